@@ -1,0 +1,24 @@
+#pragma once
+// Small helpers shared by the subcommands: parsing list arguments with messages that name
+// the argument, and JSON input that may be given inline or as a file.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace aags::cli {
+
+// "4,3,2,1" -> {4, 3, 2, 1}; throws InvalidArgument naming `field` on a bad element.
+std::vector<std::uint64_t> parse_count_list(std::string_view field, std::string_view text);
+std::vector<double> parse_number_list(std::string_view field, std::string_view text);
+std::vector<int> parse_int_list(std::string_view field, std::string_view text);
+
+// A JSON object given inline ('{"size": 20}') or as the path of a file holding one.
+nlohmann::json parse_json_argument(std::string_view field, const std::string& text_or_path);
+
+// Prints one JSON value on one line of stdout.
+void print_json_line(const nlohmann::json& value);
+
+}  // namespace aags::cli

@@ -1,0 +1,13 @@
+#pragma once
+// The subcommands of the `aags` tool; each lives in apps/<name>_command.cpp and adds itself
+// to the application. Errors a user can cause are thrown as aags::InvalidArgument and
+// reported by main() as one line on stderr with exit code 2.
+
+#include <CLI/CLI.hpp>
+
+namespace aags::cli {
+
+void add_belief_command(CLI::App& app);
+void add_confidence_command(CLI::App& app);
+
+}  // namespace aags::cli

@@ -1,0 +1,52 @@
+#pragma once
+// Confidence models (paper Appendix; DESIGN §4 [R]).
+//
+// The confidence c(ε, N, k) is the probability that every estimated outcome probability
+// p̂_i of a k-outcome multinomial sampled N times is within ε/2 of the true p_i. It is the
+// discount factor of dist2belief (the frame receives 1 - c), and its inverse N(ε, c_req)
+// is AAGS's "known" threshold. Models:
+//
+//   paper       c = 1 - (exp(-k_p(ε) N) + 1/6) / 1.25,  k_p(ε) = ε · ln(1.5(1-ε) + 1/3)²   (Eq. 7)
+//   logistic    c = 1.5 σ(k_l(ε) N) - 0.5,             k_l(ε) = ε · ln(1/((2/3)(1-ε)) + 1/2)
+//   hoeffding   c = max(0, 1 - 2k exp(-N ε² / 2))       (union bound over k outcomes)
+//   calibrated  Monte-Carlo table of P(max_i |p̂_i - p_i| < ε/2), p ~ Dirichlet(1_k)
+//
+// The inverses are exact (bracketed monotone root finding), not the paper's fitted
+// sample-count formula.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace aags {
+
+class ConfidenceModel {
+ public:
+  enum class Kind { kPaper, kLogistic, kHoeffding, kCalibrated };
+
+  constexpr ConfidenceModel(Kind kind = Kind::kLogistic) noexcept : kind_(kind) {}
+  // "paper", "logistic", "hoeffding" or "calibrated"; throws InvalidArgument otherwise.
+  static ConfidenceModel from_name(std::string_view name);
+  static const std::vector<std::string>& names();
+
+  Kind kind() const noexcept { return kind_; }
+  std::string_view name() const noexcept;
+
+  // c(ε, N, k) for ε ∈ (0, 1], N >= 0 (real N allowed), k >= 1 outcomes.
+  double confidence(double epsilon, double samples, int outcomes = 2) const;
+  // Smallest real N with c(ε, N, k) >= c; nullopt when the model never reaches c.
+  std::optional<double> samples_for(double epsilon, double confidence, int outcomes = 2) const;
+  // Smallest whole N with c(ε, N, k) >= c; nullopt when the model never reaches c.
+  std::optional<std::uint64_t> samples_needed(double epsilon, double confidence, int outcomes = 2) const;
+  // Smallest ε with c(ε, N, k) >= c; nullopt when no ε ∈ (0, 1] reaches c.
+  std::optional<double> epsilon_for(double confidence, double samples, int outcomes = 2) const;
+
+  friend bool operator==(ConfidenceModel, ConfidenceModel) = default;
+
+ private:
+  Kind kind_;
+};
+
+}  // namespace aags

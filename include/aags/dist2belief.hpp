@@ -1,0 +1,105 @@
+#pragma once
+// dist2belief: sampled outcome counts -> belief function (paper Alg. 1, Eq. 6; DESIGN §3).
+//
+//   1. p_i = n_i / N,  Bel_i = max(0, p_i - ε/2),  Pl_i = min(1, p_i + ε/2).
+//   2. m({ω_i}) = Bel_i.
+//   3. Masses x_θ of the sets |θ| >= 2 solve Eq. 6:  Σ_{θ ∋ ω_i} x_θ = Pl_i - Bel_i  for
+//      every i, and Σ_θ x_θ = 1 - Σ_i Bel_i.
+//      [R] Default: the non-negative minimum-norm solution, min ||x||² s.t. Ax = B, x >= 0
+//      (the paper's A^{-1}B / the released code's pseudo-inverse has negative masses for
+//      every k >= 4). Option kPseudoInverse keeps the literal pseudo-inverse to show it.
+//   4. k = 1: the mass 1 - Bel_1 goes to the frame Θ ∪ {L, U}.
+//   5. [R] k > K_max: the K_max - 1 most frequent outcomes are kept and the rest merged
+//      into one cell, whose value is the min (lower) / max (upper) of its members: an
+//      outer, sound approximation.
+//   6. Shafer discounting by the confidence c: masses times c, the frame gets 1 - c.
+
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+#include "aags/confidence.hpp"
+#include "aags/mass_function.hpp"
+
+namespace aags {
+
+enum class Dist2BeliefMethod { kNonNegative, kPseudoInverse };
+
+// Counts -> belief function. The mass function is over *cells*: cell c holds the observed
+// outcomes i with cell_of(i) == c. Without merging (k <= K_max) cell i is outcome i.
+class BeliefFunction {
+ public:
+  BeliefFunction() = default;
+  BeliefFunction(MassFunction mass, std::vector<std::uint16_t> cell_of_outcome, double confidence);
+
+  const MassFunction& mass() const noexcept { return mass_; }
+  double confidence() const noexcept { return confidence_; }
+  std::size_t num_outcomes() const noexcept;  // observed outcomes (before merging)
+  int num_cells() const noexcept { return mass_.num_outcomes(); }
+  int cell_of(std::size_t outcome) const noexcept;
+  bool merged() const noexcept { return !cell_of_.empty(); }
+
+  // Bel and Pl of the singleton {ω_i} of an observed outcome.
+  double belief_of(std::size_t outcome) const noexcept;
+  double plausibility_of(std::size_t outcome) const noexcept;
+
+  // Expectations of per-outcome values (values.size() == num_outcomes()). The lower uses
+  // V_min for L, the upper V_max for U; merged cells take the min / max of their members.
+  double lower_expectation(std::span<const double> values, double v_min) const noexcept;
+  double upper_expectation(std::span<const double> values, double v_max) const noexcept;
+  Interval expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
+
+ private:
+  MassFunction mass_;
+  std::vector<std::uint16_t> cell_of_;  // empty: the identity
+  double confidence_ = 1.0;
+};
+
+struct Dist2BeliefOptions {
+  double epsilon = 0.2;  // accuracy ε ∈ (0, 1]
+  int k_max = 12;        // the paper's limit on |Θ|, 2..16
+  Dist2BeliefMethod method = Dist2BeliefMethod::kNonNegative;
+  void validate() const;  // throws InvalidArgument naming the field
+};
+
+// One dist2belief with an explicit confidence c ∈ [0, 1]. counts: one entry per observed
+// outcome (zeros allowed), total > 0. Throws InvalidArgument on bad input.
+BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2BeliefOptions& options,
+                           double confidence);
+
+// Solves Eq. 6 for k = p.size() outcomes given the singleton intervals: returns x_θ indexed
+// by the subset mask θ (entries of |θ| < 2 are zero). Exposed for tests.
+std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::span<const double> pl,
+                                           Dist2BeliefMethod method);
+
+// dist2belief with the confidence from a confidence model, c = model.confidence(ε, N, k),
+// optionally overridden by a fixed confidence, memoised by the count vector: the belief
+// structure depends only on the counts, so a planner recomputes it only when a count
+// changes, and equal count vectors share one solve.
+class Dist2Belief {
+ public:
+  Dist2Belief(Dist2BeliefOptions options, ConfidenceModel model, std::optional<double> fixed_confidence = {});
+
+  const Dist2BeliefOptions& options() const noexcept { return options_; }
+  ConfidenceModel model() const noexcept { return model_; }
+  double confidence_for(std::span<const std::uint64_t> counts) const;
+
+  // The reference stays valid until clear() (the memo never evicts on its own).
+  const BeliefFunction& operator()(std::span<const std::uint64_t> counts);
+  std::size_t cache_size() const noexcept { return cache_.size(); }
+  void clear() noexcept { cache_.clear(); }
+
+ private:
+  struct CountsHash {
+    std::size_t operator()(const std::vector<std::uint64_t>& counts) const noexcept;
+  };
+  Dist2BeliefOptions options_;
+  ConfidenceModel model_;
+  std::optional<double> fixed_confidence_;
+  std::unordered_map<std::vector<std::uint64_t>, BeliefFunction, CountsHash> cache_;
+  std::vector<std::uint64_t> key_;  // scratch, avoids an allocation per lookup hit
+};
+
+}  // namespace aags

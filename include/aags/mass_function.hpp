@@ -1,0 +1,87 @@
+#pragma once
+// Dempster–Shafer mass functions (paper §II; DESIGN §2).
+//
+// The frame is the observed outcomes {ω_0 .. ω_{n-1}} (n <= 64) of one (s, a) pair plus
+// two phantom outcomes L and U whose values are the global bounds V_min and V_max. A focal
+// set is a bit mask over the outcomes plus a bit mask over the phantoms.
+//
+//   Bel(B) = Σ_{C ⊆ B} m(C)                 Pl(B) = Σ_{C ∩ B ≠ ∅} m(C)
+//   E_lower = Σ_C m(C) · min_{ω ∈ C} q(ω)   E_upper = Σ_C m(C) · max_{ω ∈ C} q(ω)
+//
+// where q(L) = V_min and q(U) = V_max (paper, Lemma 1: adding any outcome with a value in
+// [V_min, V_max] to a set that already holds L and U changes neither expectation).
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace aags {
+
+inline constexpr int kMaxOutcomes = 64;
+using OutcomeMask = std::uint64_t;
+
+// Bits of FocalSet::phantoms.
+inline constexpr std::uint8_t kPhantomLower = 1;  // L, value V_min
+inline constexpr std::uint8_t kPhantomUpper = 2;  // U, value V_max
+inline constexpr std::uint8_t kPhantomBoth = kPhantomLower | kPhantomUpper;
+
+struct FocalSet {
+  OutcomeMask outcomes = 0;
+  std::uint8_t phantoms = 0;
+
+  static constexpr FocalSet singleton(int outcome) noexcept { return {OutcomeMask{1} << outcome, 0}; }
+  constexpr bool empty() const noexcept { return outcomes == 0 && phantoms == 0; }
+  constexpr bool subset_of(FocalSet other) const noexcept {
+    return (outcomes & ~other.outcomes) == 0 && (phantoms & ~other.phantoms) == 0;
+  }
+  constexpr bool intersects(FocalSet other) const noexcept {
+    return (outcomes & other.outcomes) != 0 || (phantoms & other.phantoms) != 0;
+  }
+  friend constexpr bool operator==(FocalSet, FocalSet) = default;
+};
+
+// Mask of the first n outcomes.
+constexpr OutcomeMask all_outcomes(int n) noexcept { return n >= 64 ? ~OutcomeMask{0} : (OutcomeMask{1} << n) - 1; }
+
+struct Interval {
+  double lower = 0.0;
+  double upper = 0.0;
+};
+
+class MassFunction {
+ public:
+  MassFunction() = default;
+  // An empty mass function (no focal sets yet) over `num_outcomes` outcomes, 0..64.
+  explicit MassFunction(int num_outcomes);
+
+  int num_outcomes() const noexcept { return num_outcomes_; }
+  // Θ ∪ {L, U}: the set that receives the discounted mass.
+  FocalSet frame() const noexcept { return {all_outcomes(num_outcomes_), kPhantomBoth}; }
+
+  // Adds `mass` to focal set `set` (accumulating if the set is already focal). Masses of
+  // zero are not stored.
+  void add(FocalSet set, double mass);
+
+  std::span<const FocalSet> focal_sets() const noexcept { return sets_; }
+  std::span<const double> masses() const noexcept { return masses_; }
+  double mass_of(FocalSet set) const noexcept;
+  double total_mass() const noexcept;
+
+  double belief(FocalSet b) const noexcept;
+  double plausibility(FocalSet b) const noexcept;
+
+  // Lower and upper expectation of outcome values (values.size() == num_outcomes()).
+  double lower_expectation(std::span<const double> values, double v_min) const noexcept;
+  double upper_expectation(std::span<const double> values, double v_max) const noexcept;
+  Interval expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
+
+  // Shafer's discounting with confidence c ∈ [0, 1]: m'(C) = c·m(C), m'(frame) += 1 - c.
+  void discount(double confidence);
+
+ private:
+  int num_outcomes_ = 0;
+  std::vector<FocalSet> sets_;   // structure of arrays: sets_[i] has mass masses_[i]
+  std::vector<double> masses_;
+};
+
+}  // namespace aags

@@ -1,0 +1,52 @@
+#pragma once
+// The generative-model interface (DESIGN §1, §8). Planners see a problem only through it,
+// and so do users' own simulators: any type with the members below plugs in, and a type
+// without them fails to compile with the concept's name in the message.
+//
+//   struct MyModel {
+//     using State = ...;                          // value type, ==, std::hash<State>
+//     std::vector<int> actions(const State&) const;
+//     aags::Transition<State> step(const State&, int action, aags::Rng&) const;
+//     aags::RewardBounds reward_bounds() const;
+//   };
+//
+// The RNG is the caller's, passed to every step: a model holds no generator, so one model
+// object can serve many threads and a seed fixes a result.
+
+#include <concepts>
+#include <cstddef>
+#include <functional>
+#include <ranges>
+
+#include "aags/rng.hpp"
+
+namespace aags {
+
+using Action = int;
+
+struct RewardBounds {
+  double min = 0.0;
+  double max = 0.0;
+};
+
+template <class State>
+struct Transition {
+  State next;
+  double reward = 0.0;
+  bool terminal = false;
+};
+
+template <class S>
+concept HashableState = std::copyable<S> && std::equality_comparable<S> && requires(const S& s) {
+  { std::hash<S>{}(s) } -> std::convertible_to<std::size_t>;
+};
+
+template <class M>
+concept GenerativeModel = requires(const M& model, const typename M::State& state, Action action, Rng& rng) {
+  requires HashableState<typename M::State>;
+  { model.actions(state) } -> std::ranges::forward_range;
+  { model.step(state, action, rng) } -> std::same_as<Transition<typename M::State>>;
+  { model.reward_bounds() } -> std::same_as<RewardBounds>;
+};
+
+}  // namespace aags

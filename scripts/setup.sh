@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs every Debian package aags needs (idempotent) and builds Release into build/.
+#   scripts/setup.sh             install what is missing, then configure and build
+#   scripts/setup.sh --deps-only install what is missing, build nothing
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  build-essential cmake ninja-build pkg-config
+  libcli11-dev nlohmann-json3-dev libeigen3-dev     # CLI parsing, JSON, small dense solves
+  libgtest-dev libgmock-dev libbenchmark-dev        # tests and benchmarks
+  pybind11-dev python3-dev python3-numpy            # Python bindings (for /usr/bin/python3)
+  python3-matplotlib python3-pytest                 # plots and Python tests
+  clang-14 libclang-rt-14-dev                       # sanitizers and libFuzzer harnesses
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+sudo=""
+[ "$(id -u)" -eq 0 ] || sudo="sudo"
+$sudo apt-get update -qq
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+[ "${1:-}" = "--deps-only" ] && exit 0
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
+cmake --build build >&2

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per file: tests/<module>_test.cpp tests src/<module>.cpp.
+file(GLOB AAGS_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+foreach(source ${AAGS_TEST_SOURCES})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE aags::aags GTest::gtest_main GTest::gmock)
+  target_compile_definitions(${name} PRIVATE
+    AAGS_CLI_PATH="$<TARGET_FILE:aags_cli>"
+    AAGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(${name} aags_cli)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
