@@ -1,0 +1,256 @@
+// KL-ball maximisation (Filippi, Cappé & Garivier 2010, Appendix A); the equations are in
+// include/aags/planners/kl_ball.hpp.
+//
+// Numerics. With d_i = (v̄ − v_i)/range ∈ [0, 1] and t = (ν − v̄)/range > 0 the function of
+// the header becomes f(t) = Σ p̂_i log(t + d_i) + log Σ p̂_i/(t + d_i). Written like that, both
+// terms are ≈ log t and cancel: for a small radius (large t) the difference would be lost.
+// With d̄ = Σ p̂_i d_i and a = t + d̄ the same function is
+//     f(t) = Σ p̂_i log1p((d_i − d̄)/a) + log1p(Σ p̂_i (d̄ − d_i)/(t + d_i)),
+// whose first-order parts vanish analytically, so f keeps its relative accuracy down to
+// radii of 1e-15. Its derivative f'(t) = A − B/A with A = Σ p̂_i w_i, B = Σ p̂_i w_i²,
+// w_i = 1/(t + d_i), is evaluated as −Σ p̂_i (w_i − A)² / A (no cancellation either).
+#include "aags/planners/kl_ball.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+
+#include "aags/error.hpp"
+
+namespace aags {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+void validate(std::span<const double> p_hat, std::span<const double> values, double radius) {
+  if (p_hat.empty()) throw_invalid("kl_ball p_hat size", 0, "expected at least one outcome");
+  if (p_hat.size() != values.size()) {
+    throw_invalid("kl_ball values size", values.size(), "expected as many values as p_hat entries");
+  }
+  double total = 0.0;
+  for (std::size_t i = 0; i < p_hat.size(); ++i) {
+    if (!(p_hat[i] >= 0.0) || !std::isfinite(p_hat[i])) throw_invalid("kl_ball p_hat entry", p_hat[i], "expected >= 0");
+    if (!std::isfinite(values[i])) throw_invalid("kl_ball value", values[i], "expected a finite number");
+    total += p_hat[i];
+  }
+  if (std::abs(total - 1.0) > 1e-9) throw_invalid("kl_ball p_hat sum", total, "expected 1 (within 1e-9)");
+  if (!(radius >= 0.0)) throw_invalid("kl_ball radius", radius, "expected >= 0 (may be infinite)");
+}
+
+// The support-side quantities of the header, in the normalised coordinates of the file
+// comment. `sign` = +1 maximises, −1 minimises (values are negated on the fly).
+struct Problem {
+  std::span<const double> p_hat;
+  std::span<const double> values;
+  double sign = 1.0;
+  double top = 0.0;    // v̄ = max over the support of sign·v
+  double range = 0.0;  // v̄ − min over the support of sign·v
+  double mean_offset = 0.0;  // d̄
+
+  double v(std::size_t i) const { return sign * values[i]; }
+  double d(std::size_t i) const { return (top - v(i)) / range; }
+
+  // f(t) in the cancellation-free form.
+  double f(double t) const {
+    const double a = t + mean_offset;
+    double first = 0.0;
+    double second = 0.0;
+    for (std::size_t i = 0; i < p_hat.size(); ++i) {
+      if (p_hat[i] == 0.0) continue;
+      const double di = d(i);
+      const double x = (di - mean_offset) / a;  // log((t + d_i)/a), via log1p where that is accurate
+      first += p_hat[i] * (std::abs(x) < 0.5 ? std::log1p(x) : std::log((t + di) / a));
+      second += p_hat[i] * (mean_offset - di) / (t + di);
+    }
+    return first + std::log1p(second);
+  }
+
+  // f'(t) = −Σ p̂_i (w_i − A)² / A.
+  double f_derivative(double t) const {
+    double a = 0.0;
+    for (std::size_t i = 0; i < p_hat.size(); ++i) {
+      if (p_hat[i] > 0.0) a += p_hat[i] / (t + d(i));
+    }
+    double spread = 0.0;
+    for (std::size_t i = 0; i < p_hat.size(); ++i) {
+      if (p_hat[i] == 0.0) continue;
+      const double deviation = 1.0 / (t + d(i)) - a;
+      spread += p_hat[i] * deviation * deviation;
+    }
+    return -spread / a;
+  }
+
+  // Σ q_i v_i for q_i ∝ p̂_i/(t + d_i) on the support (t = 0: p̂ restricted to the argmax);
+  // writes s·q into p_out when given.
+  double tilted_value(double t, double scale, double* p_out) const {
+    double total = 0.0;
+    double weighted_offset = 0.0;
+    for (std::size_t i = 0; i < p_hat.size(); ++i) {
+      if (p_hat[i] == 0.0) continue;
+      const double di = d(i);
+      const double w = t > 0.0 ? p_hat[i] / (t + di) : (di == 0.0 ? p_hat[i] : 0.0);
+      total += w;
+      weighted_offset += w * di;
+    }
+    if (p_out != nullptr) {
+      for (std::size_t i = 0; i < p_hat.size(); ++i) {
+        if (p_hat[i] == 0.0) continue;
+        const double di = d(i);
+        const double w = t > 0.0 ? p_hat[i] / (t + di) : (di == 0.0 ? p_hat[i] : 0.0);
+        p_out[i] = scale * w / total;
+      }
+    }
+    return top - range * weighted_offset / total;
+  }
+
+  // Root of f(t) = radius on (0, ∞) by Newton's method inside a bisection bracket; returns
+  // 0 when the root lies below 1e-300 (the limit p ∝ p̂ on the argmax is then exact to
+  // double precision).
+  double solve(double radius) const {
+    double lo = 1.0;
+    double hi = 1.0;
+    double f_lo = f(lo);
+    if (f_lo > radius) {
+      do {
+        hi *= 4.0;
+      } while (f(hi) > radius);
+      lo = hi / 4.0;
+      f_lo = f(lo);
+    } else {
+      do {
+        lo /= 1e4;
+        if (lo < 1e-300) return 0.0;
+        f_lo = f(lo);
+      } while (f_lo <= radius);
+      hi = lo * 1e4;
+    }
+    // Invariant: f(lo) > radius >= f(hi). f is convex and decreasing, so Newton steps from
+    // lo stay left of the root; the bracket guards against rounding.
+    double t = lo;
+    double f_t = f_lo;
+    for (int iteration = 0; iteration < 200; ++iteration) {
+      const double slope = f_derivative(t);
+      double next = slope < 0.0 ? t - (f_t - radius) / slope : lo;
+      if (!(next > lo && next < hi)) next = (hi / lo > 4.0) ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
+      const double f_next = f(next);
+      if (f_next > radius) {
+        lo = next;
+      } else {
+        hi = next;
+      }
+      const bool converged = std::abs(f_next - radius) <= 1e-13 * radius || (hi - lo) <= 1e-15 * hi;
+      t = next;
+      f_t = f_next;
+      if (converged) break;
+    }
+    return t;
+  }
+};
+
+double solve_ball(std::span<const double> p_hat, std::span<const double> values, double radius, double sign,
+                  double* p_out) {
+  validate(p_hat, values, radius);
+  Problem problem{p_hat, values, sign};
+  const std::size_t k = p_hat.size();
+  if (p_out != nullptr) {
+    for (std::size_t i = 0; i < k; ++i) p_out[i] = 0.0;
+  }
+
+  double top = -kInf;
+  double bottom = kInf;
+  double mean = 0.0;
+  std::size_t best_unseen = k;  // index of the best outcome of Z, k if Z is empty
+  for (std::size_t i = 0; i < k; ++i) {
+    const double vi = problem.v(i);
+    if (p_hat[i] > 0.0) {
+      top = std::max(top, vi);
+      bottom = std::min(bottom, vi);
+      mean += p_hat[i] * vi;
+    } else if (best_unseen == k || vi > problem.v(best_unseen)) {
+      best_unseen = i;
+    }
+  }
+  problem.top = top;
+  problem.range = top - bottom;
+
+  if (radius == 0.0) {  // KL(p̂‖p) = 0 only for p = p̂
+    if (p_out != nullptr) {
+      for (std::size_t i = 0; i < k; ++i) p_out[i] = p_hat[i];
+    }
+    return sign * mean;
+  }
+
+  const bool unseen_is_better = best_unseen < k && problem.v(best_unseen) > top;
+  const double unseen_value = unseen_is_better ? problem.v(best_unseen) : 0.0;
+
+  if (problem.range == 0.0) {  // all support values equal: f ≡ 0
+    if (!unseen_is_better) {
+      if (p_out != nullptr) {
+        for (std::size_t i = 0; i < k; ++i) p_out[i] = p_hat[i];
+      }
+      return sign * top;
+    }
+    const double support_mass = std::exp(-radius);  // KL = −log(support mass) = radius
+    if (p_out != nullptr) {
+      for (std::size_t i = 0; i < k; ++i) p_out[i] = support_mass * p_hat[i];
+      p_out[best_unseen] = 1.0 - support_mass;
+    }
+    return sign * (support_mass * top + (1.0 - support_mass) * unseen_value);
+  }
+
+  for (std::size_t i = 0; i < k; ++i) problem.mean_offset += p_hat[i] * problem.d(i);
+  // (terms with p̂_i = 0 contribute nothing to d̄)
+
+  if (unseen_is_better) {
+    const double t_unseen = (unseen_value - top) / problem.range;
+    const double f_unseen = problem.f(t_unseen);
+    if (f_unseen < radius) {  // case Z: ν* = v_Z, the rest of the mass moves to the unseen outcome
+      const double support_mass = std::exp(f_unseen - radius);
+      const double support_value = problem.tilted_value(t_unseen, support_mass, p_out);
+      if (p_out != nullptr) p_out[best_unseen] = 1.0 - support_mass;
+      return sign * (support_mass * support_value + (1.0 - support_mass) * unseen_value);
+    }
+  }
+
+  const double t = radius == kInf ? 0.0 : problem.solve(radius);
+  return sign * problem.tilted_value(t, 1.0, p_out);
+}
+
+}  // namespace
+
+double kl_ball_max(std::span<const double> p_hat, std::span<const double> values, double radius) {
+  return solve_ball(p_hat, values, radius, 1.0, nullptr);
+}
+
+double kl_ball_min(std::span<const double> p_hat, std::span<const double> values, double radius) {
+  return solve_ball(p_hat, values, radius, -1.0, nullptr);
+}
+
+KlBallSolution kl_ball_argmax(std::span<const double> p_hat, std::span<const double> values, double radius) {
+  KlBallSolution solution;
+  solution.p.resize(p_hat.size());
+  solution.value = solve_ball(p_hat, values, radius, 1.0, solution.p.data());
+  return solution;
+}
+
+KlBallSolution kl_ball_argmin(std::span<const double> p_hat, std::span<const double> values, double radius) {
+  KlBallSolution solution;
+  solution.p.resize(p_hat.size());
+  solution.value = solve_ball(p_hat, values, radius, -1.0, solution.p.data());
+  return solution;
+}
+
+double kl_divergence(std::span<const double> p_hat, std::span<const double> p) {
+  assert(p_hat.size() == p.size());
+  double total = 0.0;
+  for (std::size_t i = 0; i < p_hat.size(); ++i) {
+    if (p_hat[i] == 0.0) continue;
+    if (p[i] <= 0.0) return kInf;
+    total += p_hat[i] * std::log(p_hat[i] / p[i]);
+  }
+  return total;
+}
+
+}  // namespace aags

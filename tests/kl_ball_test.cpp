@@ -1,0 +1,366 @@
+// Tests of the KL-ball maximiser (include/aags/planners/kl_ball.hpp) against independent
+// truth: closed forms, a one-dimensional bisection on the KL constraint (k = 2), a dense grid
+// over the simplex and a boundary scan by direction (k = 3), and the small-radius expansion
+// max ≈ mean + sqrt(2·ε·Var_p̂(v)).
+#include "aags/planners/kl_ball.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "aags/error.hpp"
+#include "aags/rng.hpp"
+
+namespace aags {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double dot(const std::vector<double>& p, const std::vector<double>& v) {
+  double total = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) total += p[i] * v[i];
+  return total;
+}
+
+double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+
+double mean_of(const std::vector<double>& p, const std::vector<double>& v) { return dot(p, v); }
+
+// A solution must be a distribution inside the ball whose value is the one reported.
+void expect_feasible(const std::vector<double>& p_hat, const std::vector<double>& v, double radius,
+                     const KlBallSolution& solution) {
+  double total = 0.0;
+  for (double pi : solution.p) {
+    EXPECT_GE(pi, 0.0);
+    total += pi;
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_LE(kl_divergence(p_hat, solution.p), radius * (1.0 + 1e-9) + 1e-14);
+  EXPECT_NEAR(dot(solution.p, v), solution.value, 1e-10 * (1.0 + std::abs(solution.value)));
+}
+
+// k = 2, by an independent route: the feasible set {q : KL(p̂ ‖ (q, 1−q)) ≤ ε} is an interval
+// around p̂_0 (KL is convex in q); find its ends by bisection and take the better end.
+double two_outcome_truth(const std::vector<double>& p_hat, const std::vector<double>& v, double radius) {
+  auto kl_at = [&](double q) { return kl_divergence(p_hat, std::vector<double>{q, 1.0 - q}); };
+  auto end_towards = [&](double target) {
+    if (kl_at(target) <= radius) return target;
+    double inside = p_hat[0];
+    double outside = target;
+    for (int i = 0; i < 200; ++i) {
+      const double mid = 0.5 * (inside + outside);
+      (kl_at(mid) <= radius ? inside : outside) = mid;
+    }
+    return inside;
+  };
+  const double q_high = end_towards(1.0);
+  const double q_low = end_towards(0.0);
+  return std::max(q_high * v[0] + (1 - q_high) * v[1], q_low * v[0] + (1 - q_low) * v[1]);
+}
+
+// k = 3, by an independent route. The ball is convex and contains p̂, so every direction u
+// of the plane Σ p_i = 1 meets its boundary (or the simplex's) at p̂ + ρ(u)·u, ρ found by
+// bisection; a linear objective is maximised on that boundary. Scan the directions on a fine
+// angle grid, then refine the best one by golden-section search.
+double three_outcome_truth(const std::vector<double>& p_hat, const std::vector<double>& v, double radius) {
+  const double pi = std::acos(-1.0);
+  auto point = [&](double angle, double rho) {
+    // Orthonormal basis of {Σ x_i = 0}: (1,−1,0)/√2 and (1,1,−2)/√6.
+    const double a = std::cos(angle) / std::sqrt(2.0);
+    const double b = std::sin(angle) / std::sqrt(6.0);
+    return std::vector<double>{p_hat[0] + rho * (a + b), p_hat[1] + rho * (-a + b), p_hat[2] - rho * 2.0 * b};
+  };
+  auto feasible = [&](const std::vector<double>& p) {
+    for (double x : p) {
+      if (x < 0.0) return false;
+    }
+    return kl_divergence(p_hat, p) <= radius;
+  };
+  auto boundary_value = [&](double angle) {
+    double inside = 0.0;
+    double outside = 2.0;  // beyond the simplex in every direction
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (inside + outside);
+      (feasible(point(angle, mid)) ? inside : outside) = mid;
+    }
+    return dot(point(angle, inside), v);
+  };
+  const int directions = 3000;
+  int best = 0;
+  double best_value = -kInf;
+  for (int i = 0; i < directions; ++i) {
+    const double value = boundary_value(2.0 * pi * i / directions);
+    if (value > best_value) {
+      best_value = value;
+      best = i;
+    }
+  }
+  double lo = 2.0 * pi * (best - 1) / directions;
+  double hi = 2.0 * pi * (best + 1) / directions;
+  // The boundary may have a kink (where it meets an edge of the simplex), so keep the best
+  // value seen rather than the value at the final bracket.
+  for (int i = 0; i < 100; ++i) {
+    const double m1 = lo + (hi - lo) * 0.382;
+    const double m2 = lo + (hi - lo) * 0.618;
+    const double v1 = boundary_value(m1);
+    const double v2 = boundary_value(m2);
+    best_value = std::max({best_value, v1, v2});
+    if (v1 < v2) {
+      lo = m1;
+    } else {
+      hi = m2;
+    }
+  }
+  return best_value;
+}
+
+// The best point of a grid of spacing 1/300 over the simplex that lies in the ball: a
+// feasible point, so the maximiser must never be below it.
+double three_outcome_grid(const std::vector<double>& p_hat, const std::vector<double>& v, double radius) {
+  const int n = 300;
+  double best_value = dot(p_hat, v);
+  for (int i = 0; i <= n; ++i) {
+    for (int j = 0; i + j <= n; ++j) {
+      std::vector<double> p{double(i) / n, double(j) / n, double(n - i - j) / n};
+      const double value = dot(p, v);
+      if (value > best_value && kl_divergence(p_hat, p) <= radius) best_value = value;
+    }
+  }
+  return best_value;
+}
+
+std::vector<double> random_distribution(Rng& rng, std::size_t k, bool allow_zeros) {
+  std::vector<double> p(k);
+  double total = 0.0;
+  for (auto& pi : p) {
+    pi = (allow_zeros && rng.bernoulli(0.3)) ? 0.0 : rng.exponential();
+    total += pi;
+  }
+  if (total == 0.0) {
+    p[rng.integer(k)] = 1.0;
+    return p;
+  }
+  for (auto& pi : p) pi /= total;
+  return p;
+}
+
+std::vector<double> random_values(Rng& rng, std::size_t k) {
+  std::vector<double> v(k);
+  for (auto& vi : v) vi = rng.bernoulli(0.15) ? 1.0 : -5.0 + 10.0 * rng.uniform();  // some ties at 1
+  return v;
+}
+
+double random_radius(Rng& rng) { return std::exp(std::log(1e-3) + rng.uniform() * (std::log(3.0) - std::log(1e-3))); }
+
+TEST(KlBall, HalfHalfClosedForm) {
+  // p̂ = (½, ½), v = (1, 0): −½ log(4q(1−q)) = ε  ⇒  q = (1 + sqrt(1 − e^{−2ε}))/2.
+  const std::vector<double> p_hat{0.5, 0.5};
+  const std::vector<double> v{1.0, 0.0};
+  for (double radius : {1e-10, 1e-4, 0.01, 0.1, 0.5, 2.0, 10.0}) {
+    const double q = 0.5 * (1.0 + std::sqrt(-std::expm1(-2.0 * radius)));
+    EXPECT_NEAR(kl_ball_max(p_hat, v, radius), q, 1e-12) << radius;
+    EXPECT_NEAR(kl_ball_min(p_hat, v, radius), 1.0 - q, 1e-12) << radius;
+  }
+}
+
+TEST(KlBall, TwoOutcomesAgainstBisection) {
+  Rng rng(11);
+  for (int instance = 0; instance < 300; ++instance) {
+    const auto p_hat = random_distribution(rng, 2, true);
+    const auto v = random_values(rng, 2);
+    const double radius = random_radius(rng);
+    const double truth = two_outcome_truth(p_hat, v, radius);
+    const double scale = 1.0 + std::abs(v[0]) + std::abs(v[1]);
+    EXPECT_NEAR(kl_ball_max(p_hat, v, radius), truth, 1e-9 * scale)
+        << "p̂ = " << p_hat[0] << "," << p_hat[1] << " v = " << v[0] << "," << v[1] << " ε = " << radius;
+    expect_feasible(p_hat, v, radius, kl_ball_argmax(p_hat, v, radius));
+  }
+}
+
+TEST(KlBall, ThreeOutcomesAgainstGridAndBoundaryScan) {
+  Rng rng(12);
+  for (int instance = 0; instance < 25; ++instance) {
+    const auto p_hat = random_distribution(rng, 3, true);
+    const auto v = random_values(rng, 3);
+    const double radius = random_radius(rng);
+    const auto solution = kl_ball_argmax(p_hat, v, radius);
+    expect_feasible(p_hat, v, radius, solution);
+    const double scale = 1.0 + max_of(v) - *std::min_element(v.begin(), v.end());
+    EXPECT_LE(three_outcome_grid(p_hat, v, radius), solution.value + 1e-12 * scale) << instance;
+    EXPECT_NEAR(three_outcome_truth(p_hat, v, radius), solution.value, 1e-8 * scale)
+        << instance;
+  }
+}
+
+TEST(KlBall, LargerSupportsAreLocallyOptimal) {
+  // k = 4..8: random feasible perturbations of the maximiser never improve it.
+  Rng rng(14);
+  for (int instance = 0; instance < 40; ++instance) {
+    const std::size_t k = 4 + rng.integer(5);
+    const auto p_hat = random_distribution(rng, k, true);
+    const auto v = random_values(rng, k);
+    const double radius = random_radius(rng);
+    const auto solution = kl_ball_argmax(p_hat, v, radius);
+    expect_feasible(p_hat, v, radius, solution);
+    for (int trial = 0; trial < 2000; ++trial) {
+      std::vector<double> p = solution.p;
+      const auto from = rng.integer(k);
+      const auto to = rng.integer(k);
+      const double moved = std::min(p[from], 1e-3 * rng.uniform());
+      p[from] -= moved;
+      p[to] += moved;
+      if (kl_divergence(p_hat, p) <= radius) {
+        EXPECT_LE(dot(p, v), solution.value + 1e-12);
+      }
+    }
+  }
+}
+
+TEST(KlBall, ConstraintIsActiveUnlessUnconstrained) {
+  Rng rng(15);
+  for (int instance = 0; instance < 300; ++instance) {
+    const std::size_t k = 2 + rng.integer(5);
+    const auto p_hat = random_distribution(rng, k, true);
+    const auto v = random_values(rng, k);
+    const double radius = random_radius(rng);
+    const auto solution = kl_ball_argmax(p_hat, v, radius);
+    if (solution.value < max_of(v) - 1e-9) {
+      EXPECT_NEAR(kl_divergence(p_hat, solution.p), radius, 1e-9 * radius) << instance;
+    }
+  }
+}
+
+TEST(KlBall, SmallRadiusExpansion) {
+  // KL(p̂‖p) ≈ χ²/2 near p̂, so max = mean + sqrt(2 ε Var_p̂(v)) + O(ε).
+  const std::vector<double> p_hat{0.2, 0.5, 0.3};
+  const std::vector<double> v{3.0, -1.0, 0.5};
+  const double mean = mean_of(p_hat, v);
+  double variance = 0.0;
+  for (std::size_t i = 0; i < v.size(); ++i) variance += p_hat[i] * (v[i] - mean) * (v[i] - mean);
+  for (double radius : {1e-12, 1e-9, 1e-6}) {
+    const double expected = mean + std::sqrt(2.0 * radius * variance);
+    EXPECT_NEAR(kl_ball_max(p_hat, v, radius), expected, 20.0 * radius) << radius;
+    EXPECT_NEAR(kl_ball_min(p_hat, v, radius), mean - std::sqrt(2.0 * radius * variance), 20.0 * radius);
+  }
+}
+
+TEST(KlBall, RadiusZeroGivesTheMean) {
+  const std::vector<double> p_hat{0.25, 0.0, 0.75};
+  const std::vector<double> v{4.0, 100.0, -2.0};
+  EXPECT_DOUBLE_EQ(kl_ball_max(p_hat, v, 0.0), 0.25 * 4.0 - 0.75 * 2.0);
+  EXPECT_DOUBLE_EQ(kl_ball_min(p_hat, v, 0.0), 0.25 * 4.0 - 0.75 * 2.0);
+}
+
+TEST(KlBall, HugeRadiusGivesTheLargestValue) {
+  const std::vector<double> p_hat{0.25, 0.0, 0.75};
+  const std::vector<double> v{4.0, 100.0, -2.0};
+  EXPECT_DOUBLE_EQ(kl_ball_max(p_hat, v, kInf), 100.0);   // the unseen outcome takes all mass
+  EXPECT_NEAR(kl_ball_max(p_hat, v, 50.0), 100.0, 1e-15 * 100 + 200 * std::exp(-50.0));
+  EXPECT_DOUBLE_EQ(kl_ball_min(p_hat, v, kInf), -2.0);    // minimising: all mass on the worst outcome
+  const std::vector<double> seen_only{0.25, 0.75};
+  const std::vector<double> w{4.0, -2.0};
+  EXPECT_DOUBLE_EQ(kl_ball_max(seen_only, w, kInf), 4.0);
+  EXPECT_NEAR(kl_ball_max(seen_only, w, 1e3), 4.0, 1e-12);
+  EXPECT_NEAR(kl_ball_min(seen_only, w, 1e3), -2.0, 1e-12);
+}
+
+TEST(KlBall, MassMovesToTheBestUnseenOutcome) {
+  // p̂ = (1, 0, 0), v = (0, 1, 3): p = (s, 0, 1−s) with KL = −log s = ε ⇒ value 3(1 − e^{−ε}).
+  const std::vector<double> p_hat{1.0, 0.0, 0.0};
+  const std::vector<double> v{0.0, 1.0, 3.0};
+  for (double radius : {0.01, 0.3, 2.0}) {
+    const auto solution = kl_ball_argmax(p_hat, v, radius);
+    EXPECT_NEAR(solution.value, 3.0 * (1.0 - std::exp(-radius)), 1e-13);
+    EXPECT_NEAR(solution.p[0], std::exp(-radius), 1e-13);
+    EXPECT_EQ(solution.p[1], 0.0);
+  }
+  // p̂ = (½, ½, 0), v = (0, 2, 3): mass moves to the unseen outcome exactly when the radius
+  // exceeds f(ν = 3) = ½ log 3 + ½ log 1 + log(½/3 + ½/1); values checked by the k = 3 scan.
+  const std::vector<double> half{0.5, 0.5, 0.0};
+  const std::vector<double> u{0.0, 2.0, 3.0};
+  const double f_at_three = 0.5 * std::log(3.0) + std::log(0.5 / 3.0 + 0.5);
+  for (double radius : {0.5 * f_at_three, 0.9 * f_at_three, 1.1 * f_at_three, 4.0 * f_at_three}) {
+    const auto solution = kl_ball_argmax(half, u, radius);
+    expect_feasible(half, u, radius, solution);
+    EXPECT_NEAR(solution.value, three_outcome_truth(half, u, radius), 1e-8) << radius;
+    if (radius > f_at_three) {
+      EXPECT_GT(solution.p[2], 0.0);
+    } else {
+      EXPECT_EQ(solution.p[2], 0.0);
+    }
+  }
+}
+
+TEST(KlBall, EqualValuesAndTies) {
+  const std::vector<double> p_hat{0.3, 0.7};
+  const std::vector<double> same{2.5, 2.5};
+  EXPECT_DOUBLE_EQ(kl_ball_max(p_hat, same, 0.7), 2.5);
+  EXPECT_DOUBLE_EQ(kl_ball_min(p_hat, same, 0.7), 2.5);
+  // Equal seen values and a better unseen one: s = e^{−ε} stays on the seen outcomes.
+  const std::vector<double> with_unseen{0.3, 0.7, 0.0};
+  const std::vector<double> v{2.5, 2.5, 4.0};
+  EXPECT_NEAR(kl_ball_max(with_unseen, v, 0.7), 2.5 * std::exp(-0.7) + 4.0 * (1 - std::exp(-0.7)), 1e-13);
+  // An unseen outcome tied with the best seen one cannot raise the maximum above it.
+  const std::vector<double> tied{0.4, 0.6, 0.0};
+  const std::vector<double> tv{1.0, 0.0, 1.0};
+  EXPECT_LE(kl_ball_max(tied, tv, 5.0), 1.0);
+  EXPECT_NEAR(kl_ball_max(tied, tv, 5.0), two_outcome_truth({0.4, 0.6}, {1.0, 0.0}, 5.0), 1e-12);
+  // Ties at the top of the support: mass concentrates on them in proportion to p̂.
+  const std::vector<double> top_tie{0.2, 0.3, 0.5};
+  const std::vector<double> tt{1.0, 1.0, 0.0};
+  const auto solution = kl_ball_argmax(top_tie, tt, 0.2);
+  EXPECT_NEAR(solution.p[0] / solution.p[1], 0.2 / 0.3, 1e-12);
+  EXPECT_NEAR(solution.value, two_outcome_truth({0.5, 0.5}, {1.0, 0.0}, 0.2), 1e-10);
+}
+
+TEST(KlBall, MinIsTheNegatedMaxAndOrdered) {
+  Rng rng(16);
+  for (int instance = 0; instance < 200; ++instance) {
+    const std::size_t k = 1 + rng.integer(6);
+    const auto p_hat = random_distribution(rng, k, true);
+    auto v = random_values(rng, k);
+    const double radius = random_radius(rng);
+    std::vector<double> minus(v);
+    for (double& x : minus) x = -x;
+    const double low = kl_ball_min(p_hat, v, radius);
+    const double high = kl_ball_max(p_hat, v, radius);
+    EXPECT_DOUBLE_EQ(low, -kl_ball_max(p_hat, minus, radius));
+    EXPECT_LE(low, mean_of(p_hat, v) + 1e-12);
+    EXPECT_GE(high, mean_of(p_hat, v) - 1e-12);
+    EXPECT_LE(high, kl_ball_max(p_hat, v, 2.0 * radius) + 1e-12);  // monotone in the radius
+    expect_feasible(p_hat, v, radius, kl_ball_argmin(p_hat, v, radius));
+  }
+}
+
+TEST(KlBall, LargeValueScalesAreHandled) {
+  // Sailing-like values (V_min = −8000, V_max = 22000) and many outcomes with one sample each.
+  std::vector<double> p_hat(20, 1.0 / 20);
+  std::vector<double> v(20);
+  Rng rng(17);
+  for (auto& vi : v) vi = -8000.0 + 18000.0 * rng.uniform();
+  p_hat.push_back(0.0);
+  v.push_back(22000.0);
+  const double radius = std::log(500.0) / 20.0;
+  const auto solution = kl_ball_argmax(p_hat, v, radius);
+  expect_feasible(p_hat, v, radius, solution);
+  EXPECT_NEAR(kl_divergence(p_hat, solution.p), radius, 1e-9 * radius);
+  EXPECT_GT(solution.p.back(), 0.0);
+}
+
+TEST(KlBall, RejectsBadInput) {
+  const std::vector<double> p_hat{0.5, 0.5};
+  const std::vector<double> v{1.0, 0.0};
+  EXPECT_THROW(kl_ball_max(p_hat, v, -0.1), InvalidArgument);
+  EXPECT_THROW(kl_ball_max(p_hat, v, std::nan("")), InvalidArgument);
+  EXPECT_THROW(kl_ball_max(std::vector<double>{0.5, 0.6}, v, 0.1), InvalidArgument);
+  EXPECT_THROW(kl_ball_max(std::vector<double>{1.5, -0.5}, v, 0.1), InvalidArgument);
+  EXPECT_THROW(kl_ball_max(p_hat, std::vector<double>{1.0}, 0.1), InvalidArgument);
+  EXPECT_THROW(kl_ball_max(std::vector<double>{}, std::vector<double>{}, 0.1), InvalidArgument);
+  EXPECT_THROW(kl_ball_max(p_hat, std::vector<double>{1.0, kInf}, 0.1), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace aags
