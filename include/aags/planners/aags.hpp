@@ -1,0 +1,368 @@
+#pragma once
+// AAGS, the Ambiguity Attitude Graph Search (paper Alg. 2, §III-B; DESIGN §6).
+//
+// Bounds. For a (node s, action a) with observed outcomes i (successor s'_i, count n_i,
+// mean reward r̄_i) and the belief function m = dist2belief(n) of DESIGN §3 (memoised per
+// count vector, recomputed only when N(s, a) changes):
+//   Q⁻(s,a) = E_lower[ r̄_i + γ·L(s'_i) ]   (phantom L worth V_min)
+//   Q⁺(s,a) = E_upper[ r̄_i + γ·U(s'_i) ]   (phantom U worth V_max)
+// with V_min = R_min/(1-γ), V_max = R_max/(1-γ); a terminal outcome contributes L = U = 0
+// after its reward; an unsampled action has Q⁻ = V_min, Q⁺ = V_max; a node never expanded
+// has L = V_min, U = V_max.
+// Node bounds follow the attitude: a* = argmax_a H(s,a), H = (1-α)Q⁻ + αQ⁺ (Eq. 3, first
+// action on exact ties), L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*).
+//
+// Search. Each trajectory starts at the root and, at the CURRENT node ([R] Alg. 2 writes
+// s_0), takes a = argmax_b Q⁺(s,b) (exact ties broken by the seeded RNG). If (s,a) is not
+// known, N(s,a) < N(ε, c_req, k) (k = observed outcomes, at most K_max; DESIGN §4), the
+// generative model is called (one unit of budget); otherwise the successor is drawn from the
+// empirical distribution n_i/N (free, and not recorded: it carries no new information). It
+// stops at a terminal transition or at depth D.
+//
+// Backpropagation (Alg. 2, "backpropagate"). The trajectory's nodes deepest first, then any
+// queued parents: recompute the node's bounds; with Δ(s) = best minus second-best H at s and
+// the threshold τ(s) = max(beta_scale·(1-γ)/γ·Δ(s), tolerance), queue the parents when L or U
+// has moved by more than τ(s) since the node last queued them. Tracking the drift since the
+// last propagation (rather than the change of this one recomputation) keeps every node's
+// unpropagated drift below its τ, so the graph is an approximate fixed point of the Hurwicz
+// Bellman operator (see value_iteration_oracle.hpp in the tests). A pass stops after
+// 64·nodes + 1024 recomputations at the latest, so it terminates on any cyclic graph.
+//
+// [R] The search ends when the budget is spent, after max_idle_trajectories consecutive
+// trajectories without a model call (everything on the optimistic paths is known), or when
+// a new state would exceed max_nodes (node_limit_reached).
+// Recommendation: argmax_a H(s_0, a) (Eq. 3; [R] Alg. 2's last line swaps α and 1-α),
+// exact ties broken by the seeded RNG.
+//
+// Randomness: decision number d (0, 1, ... per planner object) reseeds the planner from
+// derive_seed(seed, {d, 0}) (tie breaks, empirical draws) and derive_seed(seed, {d, 1}) (the
+// model's steps), so a seed fixes every decision and statistic.
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "aags/confidence.hpp"
+#include "aags/dist2belief.hpp"
+#include "aags/hurwicz.hpp"
+#include "aags/model.hpp"
+#include "aags/planners/decision.hpp"
+#include "aags/planners/search_graph.hpp"
+#include "aags/rng.hpp"
+
+namespace aags {
+
+struct AagsConfig {
+  double alpha = 0.5;               // ambiguity attitude α ∈ [0, 1] (Eq. 3); the paper sweeps it
+  double gamma = 0.95;              // discount γ ∈ (0, 1)
+  double epsilon = 0.2;             // accuracy ε ∈ (0, 1] of dist2belief
+  double confidence = 0.9;          // required confidence c_req ∈ (0, 1) of "known" (paper δ = 0.1)
+  std::uint64_t budget = 500;       // generative-model calls per decision, >= 1
+  int horizon = 50;                 // trajectory depth D, >= 1
+  std::string confidence_model = "logistic";  // ConfidenceModel::names()
+  int k_max = 12;                   // K_max, 2..16
+  std::string dist2belief = "nonneg";         // "nonneg" (default, [R]) or "pinv"
+  std::uint64_t seed = 0;
+  std::uint64_t max_nodes = 1'000'000;        // >= 1
+  bool reuse_graph = false;         // keep the graph between decisions (off, as in the paper)
+  std::uint64_t max_idle_trajectories = 50;   // >= 1
+  double beta_scale = 1.0;          // >= 0: τ = max(beta_scale·(1-γ)/γ·Δ, tolerance); 0 = exact
+  double tolerance = 1e-9;          // absolute propagation tolerance, > 0
+
+  // Throws InvalidArgument naming the field, the value and what is allowed.
+  void validate() const;
+  // Defaults overridden by the keys of a JSON object; unknown keys and wrong types throw
+  // InvalidArgument (the message lists the allowed keys). The result is validated.
+  static AagsConfig from_json(const nlohmann::json& json);
+  nlohmann::json to_json() const;
+
+  Dist2BeliefOptions dist2belief_options() const;
+};
+
+// Statistics of the last search beyond those of Decision.
+struct AagsSearchStatistics {
+  std::uint64_t recomputations = 0;       // node bound recomputations in all backpropagations
+  std::uint64_t propagation_cutoffs = 0;  // passes stopped by the recomputation cap
+  std::uint64_t empirical_steps = 0;      // free steps drawn from the empirical model
+  bool stopped_idle = false;              // ended by max_idle_trajectories
+};
+
+template <GenerativeModel M>
+class AagsPlanner {
+ public:
+  using State = typename M::State;
+
+  // The model must outlive the planner.
+  AagsPlanner(const M& model, AagsConfig config)
+      : model_(&model),
+        config_((config.validate(), std::move(config))),
+        dist2belief_(config_.dist2belief_options(), ConfidenceModel::from_name(config_.confidence_model)),
+        graph_(static_cast<std::size_t>(config_.max_nodes)) {
+    const RewardBounds bounds = model.reward_bounds();
+    v_min_ = bounds.min / (1.0 - config_.gamma);
+    v_max_ = bounds.max / (1.0 - config_.gamma);
+    needed_.assign(static_cast<std::size_t>(config_.k_max) + 1, 0);
+    const ConfidenceModel confidence_model = dist2belief_.model();
+    for (int k = 1; k <= config_.k_max; ++k) {
+      const auto n = confidence_model.samples_needed(config_.epsilon, config_.confidence, k);
+      needed_[static_cast<std::size_t>(k)] = n ? *n : kNever;
+    }
+  }
+
+  const AagsConfig& config() const noexcept { return config_; }
+
+  Decision plan(const State& s0) {
+    const auto start = std::chrono::steady_clock::now();
+    const std::uint64_t decision_index = decisions_++;
+    rng_.reseed(derive_seed(config_.seed, {decision_index, 0}));
+    model_rng_.reseed(derive_seed(config_.seed, {decision_index, 1}));
+    stats_ = {};
+
+    if (!config_.reuse_graph || graph_.full()) clear_graph();
+    if (dist2belief_.cache_size() > kMaxBeliefCache) {  // the memo would grow without bound
+      dist2belief_.clear();
+      std::fill(edge_belief_count_.begin(), edge_belief_count_.end(), 0);
+    }
+    root_ = add_node(s0);
+    assert(root_ != kNoNode);
+    recompute(root_);
+
+    Decision decision;
+    std::uint64_t idle = 0;
+    std::vector<NodeId> path;
+    while (decision.samples < config_.budget && idle < config_.max_idle_trajectories && !decision.node_limit_reached) {
+      path.assign(1, root_);
+      std::uint64_t calls = 0;
+      NodeId node = root_;
+      for (int depth = 0; depth < config_.horizon; ++depth) {
+        const std::size_t n_actions = graph_.num_actions(node);
+        if (n_actions == 0) break;
+        const std::size_t a = optimistic_action(node);
+        const EdgeId e = graph_.edge_id(node, a);
+        NodeId next = kNoNode;
+        bool terminal = false;
+        if (!known(e)) {
+          if (decision.samples == config_.budget) break;
+          Transition<State> t = model_->step(graph_.state(node), graph_.actions(node)[a], model_rng_);
+          ++decision.samples;
+          ++calls;
+          next = add_node(t.next);
+          if (next == kNoNode) {  // the graph is full: this transition cannot be stored
+            decision.node_limit_reached = true;
+            break;
+          }
+          graph_.record(node, a, next, t.reward, t.terminal);
+          terminal = t.terminal;
+        } else {
+          const Successor& o = sample_empirical(graph_.edge(e));
+          ++stats_.empirical_steps;
+          next = o.node;
+          terminal = o.terminal;
+        }
+        if (terminal) break;  // the terminal successor's value is 0: nothing to recompute there
+        path.push_back(next);
+        node = next;
+      }
+      ++decision.trajectories;
+      idle = calls == 0 ? idle + 1 : 0;
+      backpropagate(path);
+    }
+    stats_.stopped_idle = idle >= config_.max_idle_trajectories;
+
+    // Recommendation: argmax_a H(s_0, a), Eq. 3.
+    const std::size_t n_root = graph_.num_actions(root_);
+    scratch_h_.resize(n_root);
+    for (std::size_t a = 0; a < n_root; ++a) {
+      const EdgeId e = graph_.edge_id(root_, a);
+      scratch_h_[a] = hurwicz(edge_lower_[e], edge_upper_[e], config_.alpha);
+      decision.actions.push_back({graph_.actions(root_)[a], edge_lower_[e], edge_upper_[e], scratch_h_[a],
+                                  graph_.edge(e).count});
+    }
+    if (n_root > 0) decision.action = graph_.actions(root_)[argmax_random_tie(scratch_h_, rng_)];
+    decision.nodes = graph_.size();
+    decision.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return decision;
+  }
+
+  // ---- Read-only views of the last search (tests, diagnostics) --------------------------
+  const SearchGraph<State>& graph() const noexcept { return graph_; }
+  NodeId root() const noexcept { return root_; }
+  Interval node_bounds(NodeId node) const { return {node_lower_[node], node_upper_[node]}; }
+  Interval edge_bounds(EdgeId edge) const { return {edge_lower_[edge], edge_upper_[edge]}; }
+  // τ(s) used at the node's last recomputation.
+  double node_threshold(NodeId node) const { return node_threshold_[node]; }
+  // Index (into graph().actions(node)) of the Hurwicz-chosen action a* at the last recomputation.
+  std::size_t chosen_action(NodeId node) const { return chosen_[node]; }
+  const AagsSearchStatistics& statistics() const noexcept { return stats_; }
+  double v_min() const noexcept { return v_min_; }
+  double v_max() const noexcept { return v_max_; }
+  // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k).
+  bool known(EdgeId edge) const {
+    const Edge& e = graph_.edge(edge);
+    const std::size_t k = std::clamp<std::size_t>(e.successors.size(), 1, static_cast<std::size_t>(config_.k_max));
+    return e.count > 0 && e.count >= needed_[k];
+  }
+
+ private:
+  static constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
+  static constexpr std::size_t kMaxBeliefCache = std::size_t{1} << 16;
+
+  void clear_graph() {
+    graph_.clear();
+    node_lower_.clear();
+    node_upper_.clear();
+    propagated_lower_.clear();
+    propagated_upper_.clear();
+    node_threshold_.clear();
+    chosen_.clear();
+    edge_lower_.clear();
+    edge_upper_.clear();
+    edge_belief_.clear();
+    edge_belief_count_.clear();
+  }
+
+  // The node of `state`, created (with bounds V_min, V_max) if new; kNoNode if the graph is full.
+  NodeId add_node(const State& state) {
+    bool inserted = false;
+    const NodeId node = graph_.insert(state, model_->actions(state), &inserted);
+    if (inserted) {
+      node_lower_.push_back(v_min_);
+      node_upper_.push_back(v_max_);
+      propagated_lower_.push_back(v_min_);
+      propagated_upper_.push_back(v_max_);
+      node_threshold_.push_back(config_.tolerance);
+      chosen_.push_back(0);
+      const std::size_t edges = graph_.num_edges();
+      edge_lower_.resize(edges, v_min_);
+      edge_upper_.resize(edges, v_max_);
+      edge_belief_.resize(edges, nullptr);
+      edge_belief_count_.resize(edges, 0);
+    }
+    return node;
+  }
+
+  std::size_t optimistic_action(NodeId node) {
+    const std::size_t n = graph_.num_actions(node);
+    const EdgeId first = graph_.first_edge(node);
+    return argmax_random_tie(std::span<const double>(edge_upper_.data() + first, n), rng_);
+  }
+
+  const Successor& sample_empirical(const Edge& e) {
+    std::uint64_t draw = rng_.integer(e.count);
+    for (const Successor& o : e.successors) {
+      if (draw < o.count) return o;
+      draw -= o.count;
+    }
+    return e.successors.back();
+  }
+
+  const BeliefFunction& belief(EdgeId edge) {
+    const Edge& e = graph_.edge(edge);
+    if (edge_belief_count_[edge] != e.count) {
+      scratch_counts_.resize(e.successors.size());
+      for (std::size_t i = 0; i < e.successors.size(); ++i) scratch_counts_[i] = e.successors[i].count;
+      edge_belief_[edge] = &dist2belief_(scratch_counts_);
+      edge_belief_count_[edge] = e.count;
+    }
+    return *edge_belief_[edge];
+  }
+
+  // Recomputes Q⁻, Q⁺ of every action of `node`, then a*, L, U and τ.
+  void recompute(NodeId node) {
+    ++stats_.recomputations;
+    const std::size_t n = graph_.num_actions(node);
+    if (n == 0) {  // no action: nothing more can happen, value 0
+      node_lower_[node] = node_upper_[node] = 0.0;
+      node_threshold_[node] = config_.tolerance;
+      return;
+    }
+    double best_h = -INFINITY;
+    double second_h = -INFINITY;
+    std::size_t best = 0;
+    for (std::size_t a = 0; a < n; ++a) {
+      const EdgeId edge = graph_.edge_id(node, a);
+      const Edge& e = graph_.edge(edge);
+      if (e.count > 0) {
+        const BeliefFunction& m = belief(edge);
+        scratch_lower_.resize(e.successors.size());
+        scratch_upper_.resize(e.successors.size());
+        for (std::size_t i = 0; i < e.successors.size(); ++i) {
+          const Successor& o = e.successors[i];
+          scratch_lower_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_lower_[o.node]);
+          scratch_upper_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_upper_[o.node]);
+        }
+        edge_lower_[edge] = m.lower_expectation(scratch_lower_, v_min_);
+        edge_upper_[edge] = m.upper_expectation(scratch_upper_, v_max_);
+      }
+      const double h = hurwicz(edge_lower_[edge], edge_upper_[edge], config_.alpha);
+      if (h > best_h) {
+        second_h = best_h;
+        best_h = h;
+        best = a;
+      } else if (h > second_h) {
+        second_h = h;
+      }
+    }
+    const EdgeId chosen = graph_.edge_id(node, best);
+    chosen_[node] = best;
+    node_lower_[node] = edge_lower_[chosen];
+    node_upper_[node] = edge_upper_[chosen];
+    const double delta = n > 1 ? best_h - second_h : 0.0;
+    node_threshold_[node] =
+        std::max(config_.beta_scale * (1.0 - config_.gamma) / config_.gamma * delta, config_.tolerance);
+  }
+
+  void backpropagate(const std::vector<NodeId>& path) {
+    queue_.reset(graph_.size(), 64 * graph_.size() + 1024);
+    for (auto it = path.rbegin(); it != path.rend(); ++it) queue_.push(*it);  // deepest first
+    for (NodeId node = queue_.pop(); node != kNoNode; node = queue_.pop()) {
+      recompute(node);
+      const double tau = node_threshold_[node];
+      if (std::abs(node_lower_[node] - propagated_lower_[node]) > tau ||
+          std::abs(node_upper_[node] - propagated_upper_[node]) > tau) {
+        propagated_lower_[node] = node_lower_[node];
+        propagated_upper_[node] = node_upper_[node];
+        for (NodeId parent : graph_.parents(node)) queue_.push(parent);
+      }
+    }
+    if (queue_.cutoff()) ++stats_.propagation_cutoffs;
+  }
+
+  const M* model_;
+  AagsConfig config_;
+  Dist2Belief dist2belief_;
+  SearchGraph<State> graph_;
+  double v_min_ = 0.0;
+  double v_max_ = 0.0;
+  std::vector<std::uint64_t> needed_;  // N(ε, c_req, k) for k = 0..K_max (kNever: never known)
+  Rng rng_;
+  Rng model_rng_;
+  std::uint64_t decisions_ = 0;
+  NodeId root_ = kNoNode;
+  AagsSearchStatistics stats_;
+  PropagationQueue queue_;
+
+  // Per node.
+  std::vector<double> node_lower_, node_upper_;
+  std::vector<double> propagated_lower_, propagated_upper_;  // values when parents were last queued
+  std::vector<double> node_threshold_;
+  std::vector<std::size_t> chosen_;
+  // Per edge.
+  std::vector<double> edge_lower_, edge_upper_;
+  std::vector<const BeliefFunction*> edge_belief_;  // into dist2belief_'s memo
+  std::vector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none
+  // Scratch.
+  std::vector<std::uint64_t> scratch_counts_;
+  std::vector<double> scratch_lower_, scratch_upper_, scratch_h_;
+};
+
+}  // namespace aags
