@@ -13,3 +13,8 @@ foreach(source ${AAGS_TEST_SOURCES})
   add_dependencies(${name} aags_cli)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# The installed package builds a consumer project through find_package(aags).
+add_test(NAME install.find_package
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
