@@ -11,6 +11,7 @@ endif()
 
 option(AAGS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AAGS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(AAGS_BUILD_PYTHON "Build the Python extension module (pybind11, for /usr/bin/python3)" ON)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -59,6 +60,9 @@ if(AAGS_BUILD_TESTS)
 endif()
 if(AAGS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(AAGS_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
+  add_subdirectory(python)
 endif()
 
 # --- Installation and the exported CMake package (find_package(aags)) -------------------
