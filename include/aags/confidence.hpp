@@ -11,8 +11,23 @@
 //   hoeffding   c = max(0, 1 - 2k exp(-N ε² / 2))       (union bound over k outcomes)
 //   calibrated  Monte-Carlo table of P(max_i |p̂_i - p_i| < ε/2), p ~ Dirichlet(1_k)
 //
-// The inverses are exact (bracketed monotone root finding), not the paper's fitted
-// sample-count formula.
+// The inverses are exact (bracketed monotone root finding: doubling, then bisection to
+// double precision), not the paper's fitted sample-count formula. Notes (docs/CONFIDENCE.md):
+//   * paper and logistic do not depend on k. paper spans only [1/15, 13/15): c(ε, 0) = 1/15
+//     and c → 13/15 as N → ∞, so a required confidence >= 13/15 is never reached. Its k_p is
+//     zero at ε = 5/9 (c = 1/15 for every N there): c rises in ε on (0, ε*], ε* ≈ 0.211 (the
+//     peak of k_p), falls on [ε*, 5/9] and rises again on [5/9, 1]; epsilon_for returns the
+//     smallest ε, searching the first rising branch, then the second.
+//   * logistic: c(ε, 0) = 1/4 for every ε; at ε = 1, k_l = ∞, so c = 1 for every N > 0.
+//   * hoeffding and calibrated use k_eff = max(k, 2): one observed outcome must not mean
+//     certainty (the next sample may show a new one). calibrated covers k_eff <= 16 (the
+//     table's range; InvalidArgument beyond) and throws std::runtime_error on use when the
+//     library was built with the placeholder table.
+//   * samples_for returns the infimum of {N >= 0 : c >= C}; it is the smallest such N where
+//     c is continuous in N, i.e. everywhere except logistic at ε = 1 (infimum 0, c(0) = 1/4).
+//     epsilon_for likewise returns 0 when every ε qualifies. samples_needed is exact: the
+//     whole N with c(N) >= C > c(N-1); beyond 2^63 it reports nullopt (never).
+//   * Arguments are validated (ε ∈ (0, 1], N finite >= 0, c ∈ [0, 1], k >= 1): InvalidArgument.
 
 #include <cstdint>
 #include <optional>

@@ -1,0 +1,217 @@
+// `aags calibrate`: generates the calibrated confidence table (data/calibrated_confidence.csv)
+// by Monte-Carlo, or reports every confidence model's calibration error against a fresh
+// Monte-Carlo estimate (DESIGN §4, docs/CONFIDENCE.md).
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aags/calibration.hpp"
+#include "aags/confidence.hpp"
+#include "aags/error.hpp"
+#include "cli_util.hpp"
+#include "commands.hpp"
+
+namespace aags::cli {
+namespace {
+
+struct CalibrateArguments {
+  std::string out;
+  bool report = false;
+  bool json = false;
+  std::string seed;
+  std::string trials;
+};
+
+std::uint64_t parse_whole(std::string_view field, const std::string& text, std::uint64_t minimum) {
+  const std::vector<std::uint64_t> values = parse_count_list(field, text);
+  if (values.size() != 1 || values[0] < minimum) {
+    throw_invalid(field, text, "expected one whole number >= " + std::to_string(minimum));
+  }
+  return values[0];
+}
+
+std::string format(double value, const char* pattern = "%.4f") {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, pattern, value);
+  return buffer;
+}
+
+void run_generate(const CalibrateArguments& args) {
+  calibration::TableSpec spec = calibration::default_table_spec();
+  if (!args.seed.empty()) spec.seed = parse_whole("--seed", args.seed, 0);
+  if (!args.trials.empty()) spec.trials = parse_whole("--trials", args.trials, 1);
+  std::ofstream file(args.out, std::ios::binary | std::ios::trunc);
+  if (!file) throw_invalid("--out", args.out, "expected a writable file path");
+  const auto start = std::chrono::steady_clock::now();
+  const calibration::ConfidenceTable table = calibration::generate_table(spec);
+  const std::string csv = calibration::table_to_csv(table);
+  file << csv;
+  file.close();
+  if (!file) throw_invalid("--out", args.out, "expected a writable file path (writing failed)");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << "wrote " << args.out << ": k " << spec.outcomes.front() << ".." << spec.outcomes.back() << ", "
+            << spec.samples.size() << " values of N (1.." << spec.samples.back() << "), " << spec.epsilons.size()
+            << " values of eps; seed " << spec.seed << ", " << spec.trials << " trials per (k, N); max standard error "
+            << format(table.max_standard_error) << "; " << csv.size() << " bytes; " << format(seconds, "%.1f")
+            << " s\n";
+}
+
+struct ErrorSummary {
+  double sum_abs = 0.0;
+  double sum_signed = 0.0;
+  double max_abs = -1.0;
+  int max_k = 0;
+  double max_epsilon = 0.0;
+  std::uint64_t max_samples = 0;
+  std::uint64_t points = 0;
+
+  void add(double error, int k, double epsilon, std::uint64_t samples) {
+    sum_abs += std::abs(error);
+    sum_signed += error;
+    ++points;
+    if (std::abs(error) > max_abs) {
+      max_abs = std::abs(error);
+      max_k = k;
+      max_epsilon = epsilon;
+      max_samples = samples;
+    }
+  }
+  nlohmann::json to_json() const {
+    return {{"mean_abs_error", sum_abs / static_cast<double>(points)},
+            {"max_abs_error", max_abs},
+            {"max_at", {{"outcomes", max_k}, {"epsilon", max_epsilon}, {"samples", max_samples}}},
+            {"mean_signed_error", sum_signed / static_cast<double>(points)},
+            {"points", points}};
+  }
+};
+
+void run_report(const CalibrateArguments& args) {
+  const std::uint64_t seed = args.seed.empty() ? calibration::kDefaultReportSeed : parse_whole("--seed", args.seed, 0);
+  const std::uint64_t trials =
+      args.trials.empty() ? calibration::kDefaultReportTrials : parse_whole("--trials", args.trials, 1);
+  if (seed == calibration::kDefaultTableSeed) {
+    throw_invalid("--seed", seed, "the report needs a fresh estimate: any seed but the table's");
+  }
+  const std::vector<int> ks{2, 3, 4, 8};
+  const std::vector<double> epsilons{0.1, 0.2, 0.3, 0.5};
+  constexpr std::uint64_t kMaxSamples = 200;
+
+  const auto& names = ConfidenceModel::names();
+  std::vector<ConfidenceModel> models;
+  std::string calibrated_note;
+  for (const std::string& name : names) {
+    const ConfidenceModel model = ConfidenceModel::from_name(name);
+    if (model.kind() == ConfidenceModel::Kind::kCalibrated) {
+      try {
+        model.confidence(0.5, 1.0, 2);
+      } catch (const std::runtime_error& error) {
+        calibrated_note = error.what();
+        continue;
+      }
+    }
+    models.push_back(model);
+  }
+  // Overall and per-k summaries, [model][0] overall, [model][1 + ki] per k.
+  std::vector<std::vector<ErrorSummary>> summaries(models.size(), std::vector<ErrorSummary>(ks.size() + 1));
+  double max_standard_error = 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t ki = 0; ki < ks.size(); ++ki) {
+    for (std::uint64_t n = 1; n <= kMaxSamples; ++n) {
+      const std::vector<double> fresh = calibration::estimate_confidence(ks[ki], n, epsilons, trials, seed);
+      for (std::size_t ei = 0; ei < epsilons.size(); ++ei) {
+        max_standard_error = std::max(max_standard_error, std::sqrt(fresh[ei] * (1.0 - fresh[ei]) / static_cast<double>(trials)));
+        for (std::size_t m = 0; m < models.size(); ++m) {
+          const double error = models[m].confidence(epsilons[ei], static_cast<double>(n), ks[ki]) - fresh[ei];
+          summaries[m][0].add(error, ks[ki], epsilons[ei], n);
+          summaries[m][1 + ki].add(error, ks[ki], epsilons[ei], n);
+        }
+      }
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  if (args.json) {
+    nlohmann::json out;
+    out["reference"] = {{"seed", seed},
+                        {"trials", trials},
+                        {"max_standard_error", max_standard_error},
+                        {"outcomes", ks},
+                        {"epsilons", epsilons},
+                        {"samples", {{"min", 1}, {"max", kMaxSamples}}}};
+    out["error"] = "model confidence minus Monte-Carlo estimate";
+    nlohmann::json list = nlohmann::json::array();
+    for (std::size_t m = 0; m < models.size(); ++m) {
+      nlohmann::json entry = summaries[m][0].to_json();
+      entry["model"] = std::string(models[m].name());
+      nlohmann::json by_k = nlohmann::json::array();
+      for (std::size_t ki = 0; ki < ks.size(); ++ki) {
+        nlohmann::json row = summaries[m][1 + ki].to_json();
+        row["outcomes"] = ks[ki];
+        by_k.push_back(row);
+      }
+      entry["by_outcomes"] = by_k;
+      list.push_back(entry);
+    }
+    out["models"] = list;
+    if (!calibrated_note.empty()) out["skipped"] = {{"calibrated", calibrated_note}};
+    print_json_line(out);
+    return;
+  }
+  std::cout << "Calibration error = model c minus a fresh Monte-Carlo estimate (seed " << seed << ", " << trials
+            << " trials per (k, N), standard error <= " << format(max_standard_error) << ")\n"
+            << "grid: k in {2, 3, 4, 8}, eps in {0.1, 0.2, 0.3, 0.5}, every N in 1.." << kMaxSamples << " ("
+            << ks.size() * epsilons.size() * kMaxSamples << " points); " << format(seconds, "%.1f")
+            << " s\n\n";
+  std::printf("%-11s %-4s %10s %10s %10s   %s\n", "model", "k", "mean|err|", "max|err|", "mean err", "max at (k, eps, N)");
+  for (std::size_t m = 0; m < models.size(); ++m) {
+    for (std::size_t row = 0; row <= ks.size(); ++row) {
+      const ErrorSummary& s = summaries[m][row];
+      const std::string k_label = row == 0 ? "all" : std::to_string(ks[row - 1]);
+      std::printf("%-11s %-4s %10.4f %10.4f %+10.4f   (%d, %.1f, %llu)\n", row == 0 ? std::string(models[m].name()).c_str() : "",
+                  k_label.c_str(), s.sum_abs / static_cast<double>(s.points), s.max_abs,
+                  s.sum_signed / static_cast<double>(s.points), s.max_k, s.max_epsilon,
+                  static_cast<unsigned long long>(s.max_samples));
+    }
+  }
+  std::fflush(stdout);
+  if (!calibrated_note.empty()) std::cout << "\ncalibrated skipped: " << calibrated_note << '\n';
+}
+
+}  // namespace
+
+void add_calibrate_command(CLI::App& app) {
+  auto args = std::make_shared<CalibrateArguments>();
+  CLI::App* command = app.add_subcommand(
+      "calibrate", "Generate the calibrated confidence table (--out FILE) or report every confidence model's "
+                   "calibration error against a fresh Monte-Carlo estimate (--report)");
+  CLI::Option* out = command->add_option("--out", args->out, "write the table to this CSV file");
+  CLI::Option* report = command->add_flag("--report", args->report, "print each model's calibration error");
+  out->excludes(report);
+  command->add_flag("--json", args->json, "with --report: print one JSON object");
+  command->add_option("--seed", args->seed,
+                      "master seed (default " + std::to_string(calibration::kDefaultTableSeed) + " for the table, " +
+                          std::to_string(calibration::kDefaultReportSeed) + " for the report)");
+  command->add_option("--trials", args->trials,
+                      "Monte-Carlo trials per (k, N) (default " + std::to_string(calibration::kDefaultTableTrials) +
+                          " for the table, " + std::to_string(calibration::kDefaultReportTrials) + " for the report)");
+  command->callback([args] {
+    if (args->out.empty() == !args->report) {
+      throw_invalid("--out/--report", args->report ? "both given" : "neither given", "give exactly one of them");
+    }
+    if (args->report) {
+      run_report(*args);
+    } else {
+      if (args->json) throw_invalid("--json", "given with --out", "--json goes with --report only");
+      run_generate(*args);
+    }
+  });
+}
+
+}  // namespace aags::cli
