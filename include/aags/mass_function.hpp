@@ -9,7 +9,13 @@
 //   E_lower = Σ_C m(C) · min_{ω ∈ C} q(ω)   E_upper = Σ_C m(C) · max_{ω ∈ C} q(ω)
 //
 // where q(L) = V_min and q(U) = V_max (paper, Lemma 1: adding any outcome with a value in
-// [V_min, V_max] to a set that already holds L and U changes neither expectation).
+// [V_min, V_max] to a set that already holds L and U changes neither expectation). So a
+// focal set holding L contributes V_min to the lower and one holding U contributes V_max to
+// the upper expectation, provided outcome values lie in [V_min, V_max].
+//
+// Masses are normally non-negative; the literal pseudo-inverse option of dist2belief
+// (DESIGN §3 step 4) produces negative ones on purpose, so they are stored as given.
+// Expectations are one pass over the focal sets, with no allocation.
 
 #include <cstdint>
 #include <span>
@@ -58,9 +64,15 @@ class MassFunction {
   // Θ ∪ {L, U}: the set that receives the discounted mass.
   FocalSet frame() const noexcept { return {all_outcomes(num_outcomes_), kPhantomBoth}; }
 
-  // Adds `mass` to focal set `set` (accumulating if the set is already focal). Masses of
-  // zero are not stored.
+  // Adds `mass` to focal set `set` (accumulating if the set is already focal; a focal set
+  // whose accumulated mass becomes exactly zero is removed). Masses of zero are not stored.
+  // `set` must be non-empty and within the frame. O(number of focal sets).
   void add(FocalSet set, double mass);
+  // Like add() for a set the caller knows is not focal yet: O(1). Used to build large mass
+  // functions (2^k focal sets) without the duplicate search.
+  void append_new(FocalSet set, double mass);
+  void reserve(std::size_t focal_sets);
+  std::size_t size() const noexcept { return sets_.size(); }
 
   std::span<const FocalSet> focal_sets() const noexcept { return sets_; }
   std::span<const double> masses() const noexcept { return masses_; }
@@ -71,9 +83,16 @@ class MassFunction {
   double plausibility(FocalSet b) const noexcept;
 
   // Lower and upper expectation of outcome values (values.size() == num_outcomes()).
+  // The lower treats U as no lower than any outcome (a focal set must not be {U} alone),
+  // the upper treats L as no higher than any outcome (a focal set must not be {L} alone).
   double lower_expectation(std::span<const double> values, double v_min) const noexcept;
   double upper_expectation(std::span<const double> values, double v_max) const noexcept;
+  // Both in one pass: {lower, upper}.
   Interval expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
+  // Both in one pass with separate values for the lower and the upper (used for merged
+  // cells, whose value is the min of their members in the lower, the max in the upper).
+  Interval expectation(std::span<const double> lower_values, std::span<const double> upper_values, double v_min,
+                       double v_max) const noexcept;
 
   // Shafer's discounting with confidence c ∈ [0, 1]: m'(C) = c·m(C), m'(frame) += 1 - c.
   void discount(double confidence);
