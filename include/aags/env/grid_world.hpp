@@ -1,0 +1,97 @@
+#pragma once
+// GridWorld and GridTunnel (DESIGN §8; paper Fig. 1; released `GridWorldEnv`,
+// `GridTunnelEnv`). One class: the tunnel is a grid world with a trap.
+//
+// Actions: 0 S (0,-1), 1 W (-1,0), 2 N (0,1), 3 E (1,0), 4 stay (0,0). With probability
+// slip_prob the agent stays in place instead of moving; a move that leaves the grid stays.
+// The goal is terminal. Reward of arriving at p', d = ||goal - p'||, d_trap = ||trap - p'||:
+//   with a trap and d_trap < trap_radius:  -step_cost + (1 - (d_trap/trap_radius)²)/2
+//   else if d < goal_radius:               1 - (d/goal_radius)²
+//   else:                                  -step_cost
+// Defaults: grid_world 50×50, slip 0.1, start and goal drawn from the seed, no trap;
+// grid_tunnel 35×11, slip 0, goal (10,5), start (25,5), trap (27,5); radii 5, step cost 0.01.
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "aags/env/episode.hpp"
+#include "aags/model.hpp"
+#include "aags/rng.hpp"
+
+namespace aags {
+
+inline constexpr std::array<int, 5> kGridMoveDx = {0, -1, 0, 1, 0};
+inline constexpr std::array<int, 5> kGridMoveDy = {-1, 0, 1, 0, 0};
+inline constexpr std::array<std::string_view, 5> kGridMoveNames = {"S", "W", "N", "E", "stay"};
+
+struct GridState {
+  int x = 0;
+  int y = 0;
+  friend bool operator==(const GridState&, const GridState&) = default;
+};
+
+// Absent start / goal are drawn uniformly from derive_seed(seed, {1}) / {2}.
+struct GridConfig {
+  int width = 50;
+  int height = 50;
+  double slip_prob = 0.1;
+  std::optional<Cell> start;
+  std::optional<Cell> goal;
+  std::optional<Cell> trap;
+  double trap_radius = 5.0;
+  double goal_radius = 5.0;
+  double step_cost = 0.01;
+  int time_limit = 100;
+  std::uint64_t seed = 0;
+};
+
+// The paper's tunnel (Fig. 1): 35×11, goal (10,5), start (25,5), trap (27,5), no slip.
+GridConfig grid_tunnel_config();
+
+class GridWorld {
+ public:
+  using State = GridState;
+
+  // Throws InvalidArgument (naming the JSON key of the field) for an out-of-range value.
+  explicit GridWorld(const GridConfig& config);
+
+  std::span<const Action> actions(const State&) const noexcept;
+  Transition<State> step(const State& state, Action action, Rng& rng) const;
+  RewardBounds reward_bounds() const noexcept { return {-config_.step_cost, 1.0}; }
+  double reward(Cell next) const noexcept;
+
+  // Environment members (aags/env/episode.hpp).
+  State initial_state() const noexcept { return {start_.x, start_.y}; }
+  int time_limit() const noexcept { return config_.time_limit; }
+  Cell goal() const noexcept { return goal_; }
+  Cell position(const State& state) const noexcept { return {state.x, state.y}; }
+  bool on_reef(const State&) const noexcept { return false; }  // no reefs in a grid world
+  std::optional<Cell> trap() const noexcept { return config_.trap; }
+  const GridConfig& config() const noexcept { return config_; }
+
+  // The resolved configuration (drawn start and goal included) with make_env's keys.
+  nlohmann::json to_json() const;
+
+ private:
+  GridConfig config_;
+  Cell start_;
+  Cell goal_;
+};
+
+}  // namespace aags
+
+template <>
+struct std::hash<aags::GridState> {
+  std::size_t operator()(const aags::GridState& s) const noexcept {
+    std::uint64_t word = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(s.x)) << 32) |
+                         static_cast<std::uint32_t>(s.y);
+    return static_cast<std::size_t>(aags::splitmix64(word));
+  }
+};

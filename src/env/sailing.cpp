@@ -1,0 +1,226 @@
+#include "aags/env/sailing.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cassert>
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "aags/error.hpp"
+
+namespace aags {
+namespace {
+
+constexpr std::array<Action, 3> kBrokenRudder = {0, 1, 2};
+constexpr std::array<Action, 3> kSymmetricRudder = {-1, 0, 1};
+constexpr double kSqrt2 = 1.4142135623730951;
+
+constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
+
+void require_finite(std::string_view key, double value) {
+  if (!std::isfinite(value)) throw_invalid(key, value, "expected a finite number");
+}
+
+void require_non_negative(std::string_view key, double value) {
+  if (!(value >= 0.0) || !std::isfinite(value)) throw_invalid(key, value, "expected a finite number >= 0");
+}
+
+std::string range_text(int low, int high) {
+  return "expected an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "]";
+}
+
+void require_in_range(std::string_view key, int value, int low, int high) {
+  if (value < low || value > high) throw_invalid(key, value, range_text(low, high));
+}
+
+}  // namespace
+
+bool operator==(const SailingState& a, const SailingState& b) noexcept {
+  return a.x_ == b.x_ && a.y_ == b.y_ && a.heading_ == b.heading_ && a.words_used_ == b.words_used_ &&
+         std::memcmp(a.wind_.data(), b.wind_.data(), sizeof(std::uint64_t) * a.words_used_) == 0;
+}
+
+std::size_t SailingState::hash() const noexcept {
+  constexpr std::uint64_t kMul1 = 0x9e3779b185ebca87ULL;
+  constexpr std::uint64_t kMul2 = 0xc2b2ae3d27d4eb4fULL;
+  const std::uint64_t pose_word = static_cast<std::uint64_t>(static_cast<std::uint16_t>(x_)) |
+                                  static_cast<std::uint64_t>(static_cast<std::uint16_t>(y_)) << 16 |
+                                  static_cast<std::uint64_t>(heading_) << 32 |
+                                  static_cast<std::uint64_t>(words_used_) << 40;
+  std::array<std::uint64_t, 4> lane = {pose_word ^ 0x60bee2bee120fc15ULL, 0xa3b195354a39b70dULL,
+                                       0x1b03738712fad5c9ULL, 0xd9b4bef92a8d4c1fULL};
+  auto mix = [](std::uint64_t acc, std::uint64_t word) { return rotl(acc + word * kMul2, 31) * kMul1; };
+  const int used = words_used_;
+  int i = 0;
+  for (; i + 4 <= used; i += 4) {
+    lane[0] = mix(lane[0], wind_[i]);
+    lane[1] = mix(lane[1], wind_[i + 1]);
+    lane[2] = mix(lane[2], wind_[i + 2]);
+    lane[3] = mix(lane[3], wind_[i + 3]);
+  }
+  for (; i < used; ++i) lane[i & 3] = mix(lane[i & 3], wind_[i]);
+  std::uint64_t h = rotl(lane[0], 1) + rotl(lane[1], 7) + rotl(lane[2], 12) + rotl(lane[3], 18);
+  std::uint64_t sm = h;
+  return static_cast<std::size_t>(splitmix64(sm));
+}
+
+Sailing::Sailing(const SailingConfig& config) : config_(config) {
+  const int w = config.width;
+  const int h = config.height;
+  if (w < 2) throw_invalid("size", w, "expected a width >= 2");
+  if (h < 2) throw_invalid("size", h, "expected a height >= 2");
+  if (static_cast<long long>(w) * h > SailingState::kMaxCells) {
+    throw_invalid("size", std::to_string(w) + "x" + std::to_string(h),
+                  "expected width * height <= " + std::to_string(SailingState::kMaxCells));
+  }
+  const double p = config.wind_change_prob;
+  if (!(p >= 0.0 && p <= 1.0)) throw_invalid("wind_change_prob", p, "expected a probability in [0, 1]");
+  if (config.initial_wind) require_in_range("initial_wind", *config.initial_wind, 0, 7);
+  if (config.time_limit < 1) throw_invalid("time_limit", config.time_limit, "expected an integer >= 1");
+  if (config.start) {
+    require_in_range("start[0] (x)", config.start->x, 0, w - 1);
+    require_in_range("start[1] (y)", config.start->y, 0, h - 1);
+    require_in_range("start[2] (heading)", config.start->heading, 0, 7);
+  }
+  if (config.goal) {
+    require_in_range("goal[0] (x)", config.goal->x, 0, w - 1);
+    require_in_range("goal[1] (y)", config.goal->y, 0, h - 1);
+  }
+  const SailingRewards& r = config.rewards;
+  require_finite("reef_reward", r.reef_reward);
+  require_finite("goal_reward", r.goal_reward);
+  require_non_negative("step_cost", r.step_cost);
+  require_non_negative("shoal_penalty", r.shoal_penalty);
+  require_non_negative("goal_radius", r.goal_radius);
+  require_non_negative("near_goal_bonus", r.near_goal_bonus);
+  if (r.shoal_width < 0) throw_invalid("shoal_width", r.shoal_width, "expected an integer >= 0");
+
+  // The random parts, each from its own stream of `seed`.
+  Pose start;
+  if (config.start) {
+    start = *config.start;
+  } else {
+    Rng rng(derive_seed(config.seed, {1}));
+    start.x = static_cast<int>(rng.integer(static_cast<std::uint64_t>(w)));
+    start.y = static_cast<int>(rng.integer(static_cast<std::uint64_t>(h)));
+    start.heading = static_cast<int>(rng.integer(8));
+  }
+  if (config.goal) {
+    goal_ = *config.goal;
+  } else {
+    Rng rng(derive_seed(config.seed, {2}));
+    goal_.x = static_cast<int>(rng.integer(static_cast<std::uint64_t>(w)));
+    goal_.y = static_cast<int>(rng.integer(static_cast<std::uint64_t>(h)));
+  }
+  initial_state_ = State(start, cells());
+  Rng wind_rng(derive_seed(config.seed, {3}));
+  for (int c = 0; c < cells(); ++c) {
+    initial_state_.set_wind(c, config.initial_wind ? *config.initial_wind : static_cast<int>(wind_rng.integer(8)));
+  }
+
+  // Sound bounds: the shaping case lies in [-step_cost - 4√2 - shoal_penalty,
+  // -step_cost + near_goal_bonus] (each of the two vector differences is at most 2√2).
+  bounds_.min = std::min({r.reef_reward, r.goal_reward, -r.step_cost - 4.0 * kSqrt2 - r.shoal_penalty});
+  bounds_.max = std::max({r.reef_reward, r.goal_reward, -r.step_cost + r.near_goal_bonus});
+  changes_ = BinomialSampler(static_cast<std::uint32_t>(cells()), p);
+}
+
+std::span<const Action> Sailing::actions(const State&) const noexcept {
+  return config_.rudder == Rudder::broken ? std::span<const Action>(kBrokenRudder)
+                                          : std::span<const Action>(kSymmetricRudder);
+}
+
+bool Sailing::on_reef(Cell c) const noexcept {
+  return c.x == 0 || c.x == config_.width - 1 || c.y == 0 || c.y == config_.height - 1;
+}
+
+bool Sailing::in_shoals(Cell c) const noexcept {
+  const int band = config_.rewards.shoal_width;
+  return c.x < band || c.x > config_.width - band || c.y < band || c.y > config_.height - band;
+}
+
+double Sailing::reward(int departure_wind, int new_heading, Cell next) const noexcept {
+  const SailingRewards& r = config_.rewards;
+  if (on_reef(next)) return r.reef_reward;
+  const double gx = goal_.x - next.x;
+  const double gy = goal_.y - next.y;
+  const double d = std::hypot(gx, gy);
+  if (d == 0.0) return r.goal_reward;
+  const double hx = kDirectionDx[new_heading];
+  const double hy = kDirectionDy[new_heading];
+  const double wind_mismatch = std::hypot(kDirectionDx[departure_wind] - hx, kDirectionDy[departure_wind] - hy);
+  const double goal_mismatch = std::hypot(gx * kSqrt2 / d - hx, gy * kSqrt2 / d - hy);
+  double value = -r.step_cost - wind_mismatch - goal_mismatch;
+  if (in_shoals(next)) value -= r.shoal_penalty;
+  if (d <= r.goal_radius) value += r.near_goal_bonus * (1.0 - (d / r.goal_radius) * (d / r.goal_radius));
+  return value;
+}
+
+void Sailing::update_wind(State& state, Rng& rng) const {
+  const auto n = static_cast<std::uint32_t>(cells());
+  const std::uint32_t k = changes_(rng);
+  if (k == 0) return;
+  std::uint64_t sign_bits = 0;
+  int signs_left = 0;
+  auto turn = [&](std::uint32_t cell) {
+    if (signs_left == 0) {
+      sign_bits = rng();
+      signs_left = 64;
+    }
+    state.turn_wind(static_cast<int>(cell), (sign_bits & 1U) ? 1 : -1);
+    sign_bits >>= 1;
+    --signs_left;
+  };
+  // Floyd's algorithm: a uniform k-subset of {0..n-1} with exactly k draws.
+  std::array<std::uint64_t, SailingState::kMaxCells / 64> chosen;
+  std::fill_n(chosen.begin(), (n + 63) / 64, 0);
+  for (std::uint32_t j = n - k; j < n; ++j) {
+    auto t = static_cast<std::uint32_t>(rng.integer(j + 1));
+    if ((chosen[t >> 6] >> (t & 63)) & 1U) t = j;
+    chosen[t >> 6] |= std::uint64_t{1} << (t & 63);
+    turn(t);
+  }
+}
+
+Transition<SailingState> Sailing::step(const State& state, Action action, Rng& rng) const {
+  assert(config_.rudder == Rudder::broken ? (action >= 0 && action <= 2) : (action >= -1 && action <= 1));
+  const int heading = (state.heading() + action + 8) & 7;
+  Cell next{state.x() + kDirectionDx[heading], state.y() + kDirectionDy[heading]};
+  if (next.x < 0 || next.x >= config_.width || next.y < 0 || next.y >= config_.height) next = position(state);
+  Transition<State> result{state, reward(state.wind(cell_index(position(state))), heading, next), false};
+  result.next.set_pose({next.x, next.y, heading});
+  update_wind(result.next, rng);
+  result.terminal = config_.goal_terminal && next == goal_;
+  return result;
+}
+
+nlohmann::json Sailing::to_json() const {
+  const SailingRewards& r = config_.rewards;
+  const Pose start = initial_state_.pose();
+  nlohmann::json out = {
+      {"size", {config_.width, config_.height}},
+      {"wind_change_prob", config_.wind_change_prob},
+      {"rudder", config_.rudder == Rudder::broken ? "broken" : "symmetric"},
+      {"goal_terminal", config_.goal_terminal},
+      {"time_limit", config_.time_limit},
+      {"start", {start.x, start.y, start.heading}},
+      {"goal", {goal_.x, goal_.y}},
+      {"reef_reward", r.reef_reward},
+      {"goal_reward", r.goal_reward},
+      {"step_cost", r.step_cost},
+      {"shoal_penalty", r.shoal_penalty},
+      {"shoal_width", r.shoal_width},
+      {"goal_radius", r.goal_radius},
+      {"near_goal_bonus", r.near_goal_bonus},
+      {"seed", config_.seed},
+  };
+  if (config_.initial_wind) {
+    out["initial_wind"] = *config_.initial_wind;
+  } else {
+    out["initial_wind"] = "random";
+  }
+  return out;
+}
+
+}  // namespace aags
