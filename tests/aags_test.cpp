@@ -1,0 +1,446 @@
+// Tests of the AAGS planner (include/aags/planners/aags.hpp; DESIGN §6, paper Alg. 2).
+#include "aags/planners/aags.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "aags/error.hpp"
+#include "test_models.hpp"
+#include "value_iteration_oracle.hpp"
+
+namespace aags {
+namespace {
+
+using testing::CountingModel;
+using testing::GridModel;
+using testing::GridState;
+using testing::HashCollider;
+using testing::TabularModel;
+
+// ---- Config ---------------------------------------------------------------------------
+
+template <class F>
+std::string invalid_message(F&& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "<no InvalidArgument thrown>";
+}
+
+TEST(AagsConfig, DefaultsArePaperValuesAndValid) {
+  const AagsConfig c;
+  EXPECT_EQ(c.gamma, 0.95);
+  EXPECT_EQ(c.epsilon, 0.2);
+  EXPECT_EQ(c.confidence, 0.9);
+  EXPECT_EQ(c.budget, 500u);
+  EXPECT_EQ(c.horizon, 50);
+  EXPECT_EQ(c.k_max, 12);
+  EXPECT_FALSE(c.reuse_graph);
+  EXPECT_NO_THROW(c.validate());
+}
+
+TEST(AagsConfig, ValidateNamesTheBadField) {
+  const auto with = [](auto mutate) {
+    AagsConfig c;
+    mutate(c);
+    return invalid_message([&] { c.validate(); });
+  };
+  EXPECT_NE(with([](AagsConfig& c) { c.alpha = -0.1; }).find("alpha"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.alpha = 1.5; }).find("alpha"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.gamma = 1.0; }).find("gamma"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.gamma = 0.0; }).find("gamma"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.epsilon = 0.0; }).find("epsilon"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.epsilon = 1.01; }).find("epsilon"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.confidence = 1.0; }).find("confidence"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.confidence = 0.0; }).find("confidence"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.budget = 0; }).find("budget"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.horizon = 0; }).find("horizon"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.k_max = 1; }).find("k_max"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.k_max = 17; }).find("k_max"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.max_nodes = 0; }).find("max_nodes"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.dist2belief = "lp"; }).find("dist2belief"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.confidence_model = "magic"; }).find("magic"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.max_idle_trajectories = 0; }).find("max_idle_trajectories"), std::string::npos);
+  EXPECT_NE(with([](AagsConfig& c) { c.alpha = NAN; }).find("alpha"), std::string::npos);
+  EXPECT_EQ(with([](AagsConfig& c) { c.alpha = 1.0; }), "<no InvalidArgument thrown>");
+  EXPECT_EQ(with([](AagsConfig& c) { c.epsilon = 1.0; }), "<no InvalidArgument thrown>");
+}
+
+TEST(AagsConfig, FromJsonOverridesDefaultsAndRejectsUnknownKeys) {
+  const AagsConfig c = AagsConfig::from_json(nlohmann::json::parse(
+      R"({"alpha": 0.25, "budget": 1000, "horizon": 10, "confidence_model": "hoeffding", "reuse_graph": true,
+          "dist2belief": "pinv", "seed": 7})"));
+  EXPECT_EQ(c.alpha, 0.25);
+  EXPECT_EQ(c.budget, 1000u);
+  EXPECT_EQ(c.horizon, 10);
+  EXPECT_EQ(c.confidence_model, "hoeffding");
+  EXPECT_TRUE(c.reuse_graph);
+  EXPECT_EQ(c.dist2belief, "pinv");
+  EXPECT_EQ(c.seed, 7u);
+  EXPECT_EQ(c.gamma, 0.95);  // untouched default
+
+  const std::string unknown = invalid_message([] { AagsConfig::from_json(nlohmann::json::parse(R"({"alfa": 1})")); });
+  EXPECT_NE(unknown.find("alfa"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("alpha"), std::string::npos) << unknown;  // lists the allowed keys
+  EXPECT_NE(unknown.find("max_idle_trajectories"), std::string::npos) << unknown;
+
+  EXPECT_NE(invalid_message([] { AagsConfig::from_json(nlohmann::json::parse(R"({"budget": "many"})")); }).find("budget"),
+            std::string::npos);
+  EXPECT_NE(invalid_message([] { AagsConfig::from_json(nlohmann::json::parse(R"({"horizon": 2.5})")); }).find("horizon"),
+            std::string::npos);
+  EXPECT_NE(invalid_message([] { AagsConfig::from_json(nlohmann::json::parse(R"({"alpha": 2})")); }).find("alpha"),
+            std::string::npos);
+  EXPECT_NE(invalid_message([] { AagsConfig::from_json(nlohmann::json::parse("[1, 2]")); }).find("object"),
+            std::string::npos);
+
+  AagsConfig round;
+  round.alpha = 0.75;
+  round.max_nodes = 1234;
+  const AagsConfig back = AagsConfig::from_json(round.to_json());
+  EXPECT_EQ(back.alpha, 0.75);
+  EXPECT_EQ(back.max_nodes, 1234u);
+}
+
+// ---- Helpers --------------------------------------------------------------------------
+
+AagsConfig small_config(double alpha, std::uint64_t budget, int horizon) {
+  AagsConfig c;
+  c.alpha = alpha;
+  c.budget = budget;
+  c.horizon = horizon;
+  c.gamma = 0.9;
+  c.seed = 11;
+  return c;
+}
+
+// The oracle's value iteration on the planner's own final graph.
+template <class Planner>
+testing::OracleResult oracle_for(const Planner& planner) {
+  const AagsConfig& c = planner.config();
+  Dist2Belief d2b(c.dist2belief_options(), ConfidenceModel::from_name(c.confidence_model));
+  const testing::OracleMdp mdp = testing::graph_to_oracle_mdp(planner.graph());
+  return testing::hurwicz_value_iteration(mdp, d2b, c.alpha, c.gamma, planner.v_min(), planner.v_max());
+}
+
+// Checks every node and every edge of the final graph against the oracle. With the drift
+// below τ(s) at every node (each node's parents were computed with children values that
+// are at most 2τ away), the error of a policy-consistent approximate fixed point is at
+// most 2·γ/(1-γ)·max τ.
+template <class Planner>
+void expect_matches_oracle(const Planner& planner, double slack_factor = 1.0) {
+  const testing::OracleResult oracle = oracle_for(planner);
+  ASSERT_TRUE(oracle.converged);
+  const auto& graph = planner.graph();
+  const double gamma = planner.config().gamma;
+  double max_tau = 0.0;
+  for (NodeId n = 0; n < graph.size(); ++n) max_tau = std::max(max_tau, planner.node_threshold(n));
+  const double bound = slack_factor * 2.0 * gamma / (1.0 - gamma) * max_tau + 1e-9;
+  const NodeId root = planner.root();
+  if (std::getenv("AAGS_TEST_VERBOSE") != nullptr) {
+    std::printf("max tau %.3g bound %.3g |dL| %.3g |dU| %.3g\n", max_tau, bound,
+                std::abs(planner.node_bounds(root).lower - oracle.lower[root]),
+                std::abs(planner.node_bounds(root).upper - oracle.upper[root]));
+  }
+  EXPECT_NEAR(planner.node_bounds(root).lower, oracle.lower[root], bound);
+  EXPECT_NEAR(planner.node_bounds(root).upper, oracle.upper[root], bound);
+  for (NodeId n = 0; n < graph.size(); ++n) {
+    // Nodes off every trajectory since creation keep V_min / V_max, like the oracle's.
+    EXPECT_NEAR(planner.node_bounds(n).lower, oracle.lower[n], bound) << "node " << n;
+    EXPECT_NEAR(planner.node_bounds(n).upper, oracle.upper[n], bound) << "node " << n;
+  }
+}
+
+// ---- Exact oracle ---------------------------------------------------------------------
+
+class AagsOracle : public ::testing::TestWithParam<double> {};
+
+TEST_P(AagsOracle, ExactPropagationReachesTheFixedPointOnAStochasticCyclicMdp) {
+  const TabularModel model = testing::make_stochastic();
+  AagsConfig c = small_config(GetParam(), 400, 8);
+  c.beta_scale = 0.0;  // threshold = tolerance only
+  c.tolerance = 1e-11;
+  AagsPlanner planner(model, c);
+  const Decision d = planner.plan(0);
+  EXPECT_EQ(d.nodes, 3u);
+  EXPECT_GT(d.samples, 20u);
+  EXPECT_EQ(planner.statistics().propagation_cutoffs, 0u);
+  expect_matches_oracle(planner);
+  // The bound 2γ/(1-γ)·τ is 2e-10 here: the backpropagation computes the fixed point.
+  const auto oracle = oracle_for(planner);
+  EXPECT_NEAR(planner.node_bounds(0).lower, oracle.lower[0], 1e-8);
+  EXPECT_NEAR(planner.node_bounds(0).upper, oracle.upper[0], 1e-8);
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Interval q = planner.edge_bounds(planner.graph().edge_id(0, a));
+    EXPECT_NEAR(q.lower, oracle.q_lower[0][a], 1e-8);
+    EXPECT_NEAR(q.upper, oracle.q_upper[0][a], 1e-8);
+    EXPECT_EQ(d.actions[a].lower, q.lower);
+    EXPECT_EQ(d.actions[a].upper, q.upper);
+    EXPECT_DOUBLE_EQ(d.actions[a].value, hurwicz(q, GetParam()));
+  }
+}
+
+// beta_scale 0: exact to 2γ/(1-γ)·1e-9; beta_scale 1: the paper's β, within its bound.
+TEST_P(AagsOracle, GridBoundsMatchTheFixedPoint) {
+  const GridModel model(4, 4, {3, 3});
+  for (double beta_scale : {0.0, 1.0}) {
+    AagsConfig c = small_config(GetParam(), 300, 10);
+    c.beta_scale = beta_scale;
+    AagsPlanner planner(model, c);
+    planner.plan(GridState{0, 0});
+    expect_matches_oracle(planner);
+  }
+}
+
+TEST_P(AagsOracle, ChainBoundsMatchTheFixedPoint) {
+  const TabularModel model = testing::make_chain(5, 0.2);
+  for (double beta_scale : {0.0, 1.0}) {
+    AagsConfig c = small_config(GetParam(), 500, 6);
+    c.beta_scale = beta_scale;
+    AagsPlanner planner(model, c);
+    planner.plan(0);
+    expect_matches_oracle(planner);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Alphas, AagsOracle, ::testing::Values(0.0, 0.3, 0.5, 1.0));
+
+// ---- Chain: unique optimal first action ------------------------------------------------
+
+TEST(Aags, FindsTheUniqueOptimalFirstActionOnTheChain) {
+  // Chain of length 4, quit pays 0.2 now, advancing pays 1 after 4 steps: Q*(0, advance) =
+  // γ³ = 0.729 > 0.2 = Q*(0, quit) (γ = 0.9), checked against the true MDP below.
+  const TabularModel model = testing::make_chain(4, 0.2);
+  const auto q = model.optimal_q(0.9);
+  ASSERT_GT(q[0][1], q[0][0]);
+  for (double alpha : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      AagsConfig c = small_config(alpha, 500, 10);
+      c.seed = seed;
+      AagsPlanner planner(model, c);
+      const Decision d = planner.plan(0);
+      EXPECT_EQ(d.action, 1) << "alpha " << alpha << " seed " << seed;
+      EXPECT_EQ(d.actions.size(), 2u);
+    }
+  }
+}
+
+// ---- Attitude ---------------------------------------------------------------------------
+
+// Root 0: action 0 pays 0.5 for sure; action 1 leads to Y (reward 0), where the one action
+// pays 1 or 0 with probability 1/2. Every pair is deterministic except Y's.
+TabularModel make_deep_attitude() {
+  std::vector<std::vector<std::vector<testing::TabularOutcome>>> table(5);
+  table[0].push_back({{1.0, 1, 0.5, true}});
+  table[0].push_back({{1.0, 2, 0.0, false}});
+  table[1].push_back({{1.0, 1, 0.0, true}});
+  table[2].push_back({{0.5, 3, 1.0, true}, {0.5, 4, 0.0, true}});
+  table[3].push_back({{1.0, 3, 0.0, true}});
+  table[4].push_back({{1.0, 4, 0.0, true}});
+  return TabularModel(std::move(table), {0.0, 1.0});
+}
+
+TEST(Aags, AttitudeSwitchPointMatchesTheHandDerivation) {
+  // Hand derivation (DESIGN §3 facts, V_min = 0, V_max = W = 1/(1-γ)): a deterministic pair
+  // sampled N times has one outcome with Bel = 1 - ε/2, the frame gets the rest, then
+  // discounting by c = conf(ε, N): with c' = c(1 - ε/2),
+  //   Q⁻ = c'·v,     Q⁺ = c'·v + (1 - c')·W.
+  // Y's pair with counts (n₁, n₀), p = n₁/N in [ε/2, 1-ε/2] (no clipping), k = 2: m{1} =
+  // c(p-ε/2), m{0} = c(1-p-ε/2), m{1,0} = cε, frame 1 - c:
+  //   L(Y) = c·(p - ε/2),   U(Y) = c·(p + ε/2) + (1 - c)·W.
+  // With H₀ = H₁ ⇔ (1-α)(Q⁻₀ - Q⁻₁) = α(Q⁺₁ - Q⁺₀): α* = d⁻ / (d⁻ + d⁺), d⁻ = Q⁻₀ - Q⁻₁,
+  // d⁺ = Q⁺₁ - Q⁺₀. Below α* the known action wins, above it the ambiguous one.
+  const TabularModel model = make_deep_attitude();
+  const double gamma = 0.9, epsilon = 0.2, w = 1.0 / (1.0 - gamma);
+  const ConfidenceModel conf = ConfidenceModel::from_name("logistic");
+
+  std::vector<std::uint64_t> reference_counts;
+  double alpha_star = -1.0;
+  int switches = 0;
+  Action previous = 0;
+  for (int i = 0; i <= 100; ++i) {
+    const double alpha = i / 100.0;
+    AagsConfig c = small_config(alpha, 200, 5);
+    c.gamma = gamma;
+    c.epsilon = epsilon;
+    AagsPlanner planner(model, c);
+    const Decision d = planner.plan(0);
+    const auto& g = planner.graph();
+    const NodeId y = g.find(2);
+    ASSERT_NE(y, kNoNode);
+    const Edge& root0 = g.edge(0, 0);
+    const Edge& root1 = g.edge(0, 1);
+    const Edge& ey = g.edge(y, 0);
+    // The search does not depend on α here (argmax Q⁺ never looks at α, and the only
+    // α-dependent node bound, L(Y)/U(Y), comes from Y's single action).
+    const std::vector<std::uint64_t> counts = {root0.count, root1.count, ey.count, ey.successors.at(0).count};
+    ASSERT_EQ(ey.successors.size(), 2u);
+    if (reference_counts.empty()) reference_counts = counts;
+    ASSERT_EQ(counts, reference_counts);
+    ASSERT_EQ(ey.successors.size(), 2u);
+
+    const double c0 = conf.confidence(epsilon, static_cast<double>(root0.count), 1) * (1 - epsilon / 2);
+    const double c1 = conf.confidence(epsilon, static_cast<double>(root1.count), 1) * (1 - epsilon / 2);
+    const double cy = conf.confidence(epsilon, static_cast<double>(ey.count), 2);
+    std::uint64_t n_high = 0;
+    for (const Successor& o : ey.successors) n_high += o.node == g.find(3) ? o.count : 0;
+    const double p = static_cast<double>(n_high) / static_cast<double>(ey.count);
+    ASSERT_GE(p, epsilon / 2);
+    ASSERT_LE(p, 1 - epsilon / 2);
+    const double ly = cy * (p - epsilon / 2), uy = cy * (p + epsilon / 2) + (1 - cy) * w;
+    const double q0_lo = c0 * 0.5, q0_hi = c0 * 0.5 + (1 - c0) * w;
+    const double q1_lo = c1 * gamma * ly, q1_hi = c1 * gamma * uy + (1 - c1) * w;
+    EXPECT_NEAR(d.actions[0].lower, q0_lo, 1e-9);
+    EXPECT_NEAR(d.actions[0].upper, q0_hi, 1e-9);
+    EXPECT_NEAR(d.actions[1].lower, q1_lo, 1e-9);
+    EXPECT_NEAR(d.actions[1].upper, q1_hi, 1e-9);
+    // The design: the known action has the better lower bound, the ambiguous one the better upper.
+    ASSERT_GT(q0_lo, q1_lo);
+    ASSERT_GT(q1_hi, q0_hi);
+    const double star = (q0_lo - q1_lo) / ((q0_lo - q1_lo) + (q1_hi - q0_hi));
+    if (alpha_star < 0) alpha_star = star;
+    ASSERT_NEAR(star, alpha_star, 1e-12);
+    if (std::abs(alpha - alpha_star) > 1e-9) EXPECT_EQ(d.action, alpha < alpha_star ? 0 : 1) << "alpha " << alpha;
+    if (i > 0 && d.action != previous) ++switches;
+    previous = d.action;
+  }
+  if (std::getenv("AAGS_TEST_VERBOSE") != nullptr) {
+    std::printf("alpha* %.4f counts %lu %lu %lu %lu\n", alpha_star, (unsigned long)reference_counts[0],
+                (unsigned long)reference_counts[1], (unsigned long)reference_counts[2], (unsigned long)reference_counts[3]);
+  }
+  EXPECT_EQ(switches, 1);  // monotone in α: robust → known, optimistic → ambiguous
+  EXPECT_GT(alpha_star, 0.0);
+  EXPECT_LT(alpha_star, 1.0);
+}
+
+// ---- Budget, termination, determinism, identity ------------------------------------------
+
+TEST(Aags, BudgetIsNeverExceededAndEveryModelCallIsCounted) {
+  const CountingModel<TabularModel> model(testing::make_stochastic());
+  const CountingModel<GridModel> grid(GridModel(6, 6, {5, 5}));
+  for (std::uint64_t budget : {1u, 2u, 7u, 50u, 333u}) {
+    for (double alpha : {0.0, 0.5, 1.0}) {
+      AagsConfig c = small_config(alpha, budget, 7);
+      c.confidence_model = "hoeffding";  // many samples needed: the budget binds
+      model.reset_calls();
+      AagsPlanner planner(model, c);
+      const Decision d = planner.plan(0);
+      EXPECT_EQ(d.samples, model.calls());
+      EXPECT_LE(d.samples, budget);
+      EXPECT_EQ(d.samples, budget);  // nothing becomes known this fast with Hoeffding
+      grid.reset_calls();
+      AagsPlanner grid_planner(grid, c);
+      const Decision dg = grid_planner.plan(GridState{0, 0});
+      EXPECT_EQ(dg.samples, grid.calls());
+      EXPECT_LE(dg.samples, budget);
+    }
+  }
+}
+
+TEST(Aags, TerminatesOnACyclicGridOnceEverythingIsKnown) {
+  // 4×4 deterministic grid with a stay action, no terminal state, an unbounded budget:
+  // the search must end by itself. Each of the 16·5 pairs needs N(ε, c_req, 1) samples to
+  // become known and is never sampled from the model afterwards.
+  const CountingModel<GridModel> model(GridModel(4, 4, {3, 0}));
+  AagsConfig c = small_config(0.5, 1'000'000'000, 30);
+  AagsPlanner planner(model, c);
+  const Decision d = planner.plan(GridState{0, 0});
+  const std::uint64_t needed = *ConfidenceModel::from_name(c.confidence_model).samples_needed(c.epsilon, c.confidence, 1);
+  EXPECT_TRUE(planner.statistics().stopped_idle);
+  EXPECT_LE(d.samples, 16 * 5 * needed);
+  EXPECT_EQ(d.samples, model.calls());
+  EXPECT_LE(d.nodes, 16u);
+  EXPECT_EQ(d.action, 3);  // from (0,0) only east reaches the goal (3,0) in 3 steps
+  expect_matches_oracle(planner);
+}
+
+TEST(Aags, SameSeedGivesIdenticalDecisionsAndStatistics) {
+  const TabularModel model = testing::make_stochastic();
+  const auto run = [&](std::uint64_t seed) {
+    AagsConfig c = small_config(0.4, 120, 6);
+    c.seed = seed;
+    AagsPlanner planner(model, c);
+    std::vector<Decision> decisions;
+    for (int s : {0, 1, 2, 0}) decisions.push_back(planner.plan(s));
+    return decisions;
+  };
+  const auto a = run(5), b = run(5);
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].action, b[i].action);
+    EXPECT_EQ(a[i].samples, b[i].samples);
+    EXPECT_EQ(a[i].nodes, b[i].nodes);
+    EXPECT_EQ(a[i].trajectories, b[i].trajectories);
+    ASSERT_EQ(a[i].actions.size(), b[i].actions.size());
+    for (std::size_t j = 0; j < a[i].actions.size(); ++j) {
+      EXPECT_EQ(a[i].actions[j].lower, b[i].actions[j].lower);
+      EXPECT_EQ(a[i].actions[j].upper, b[i].actions[j].upper);
+      EXPECT_EQ(a[i].actions[j].count, b[i].actions[j].count);
+    }
+  }
+  // Decisions 0 and 3 plan from the same state with different derived seeds.
+  const auto c = run(6);
+  bool any_difference = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    for (std::size_t j = 0; j < a[i].actions.size(); ++j) any_difference |= a[i].actions[j].count != c[i].actions[j].count;
+  }
+  EXPECT_TRUE(any_difference);
+}
+
+TEST(Aags, StatesWithCollidingHashesStayDistinct) {
+  // Every state of the collider hashes to 42: a graph keyed by hash would merge them.
+  const TabularModel plain = testing::make_stochastic();
+  const HashCollider<TabularModel> colliding(plain);
+  AagsConfig c = small_config(0.5, 200, 6);
+  AagsPlanner a(plain, c);
+  AagsPlanner b(colliding, c);
+  const Decision da = a.plan(0);
+  const Decision db = b.plan({0});
+  EXPECT_EQ(db.nodes, 3u);
+  EXPECT_EQ(da.nodes, db.nodes);
+  EXPECT_EQ(da.action, db.action);
+  EXPECT_EQ(da.samples, db.samples);
+  for (std::size_t j = 0; j < da.actions.size(); ++j) {
+    EXPECT_EQ(da.actions[j].lower, db.actions[j].lower);
+    EXPECT_EQ(da.actions[j].count, db.actions[j].count);
+  }
+}
+
+TEST(Aags, NodeLimitStopsTheSearchAndIsReported) {
+  const CountingModel<GridModel> model(GridModel(10, 10, {9, 9}));
+  AagsConfig c = small_config(0.5, 500, 20);
+  c.max_nodes = 3;
+  AagsPlanner planner(model, c);
+  const Decision d = planner.plan(GridState{5, 5});
+  EXPECT_TRUE(d.node_limit_reached);
+  EXPECT_EQ(d.nodes, 3u);
+  EXPECT_LT(d.samples, 500u);
+  EXPECT_EQ(d.samples, model.calls());
+}
+
+TEST(Aags, ReusedGraphKeepsItsCounts) {
+  const TabularModel model = testing::make_stochastic();
+  AagsConfig c = small_config(0.5, 10, 4);
+  c.confidence_model = "hoeffding";
+  c.reuse_graph = true;
+  AagsPlanner planner(model, c);
+  const Decision first = planner.plan(0);
+  const Decision second = planner.plan(0);
+  const std::uint64_t total_first = first.actions[0].count + first.actions[1].count;
+  const std::uint64_t total_second = second.actions[0].count + second.actions[1].count;
+  EXPECT_GT(total_second, total_first);
+  c.reuse_graph = false;
+  AagsPlanner fresh(model, c);
+  fresh.plan(0);
+  const Decision again = fresh.plan(0);
+  EXPECT_LE(again.actions[0].count + again.actions[1].count, 10u);
+}
+
+}  // namespace
+}  // namespace aags
