@@ -69,10 +69,33 @@ struct Dist2BeliefOptions {
 BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2BeliefOptions& options,
                            double confidence);
 
-// Solves Eq. 6 for k = p.size() outcomes given the singleton intervals: returns x_θ indexed
-// by the subset mask θ (entries of |θ| < 2 are zero). Exposed for tests.
+// Solves Eq. 6 for k = bel.size() outcomes (1..16) given the singleton intervals: returns
+// x_θ indexed by the subset mask θ (entries of |θ| < 2 are zero). Exposed for tests.
 std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::span<const double> pl,
                                            Dist2BeliefMethod method);
+
+// The same solve with its diagnostics.
+//
+// kNonNegative: min ||x||² s.t. A x = B, x >= 0, through its dual in k+1 variables λ:
+//   x_θ = max(0, λ_0 + Σ_{i∈θ} λ_i), maximise g(λ) = Bᵀλ - ½||x(λ)||² (concave), i.e. solve
+//   A·max(0, Aᵀλ) = B, by semismooth Newton with an Armijo line search on g. The products
+//   A x and A_S A_Sᵀ are superset-sum transforms over the 2^k masks. x, λ satisfying
+//   x = max(0, Aᵀλ) and A x = B are the KKT conditions, so they certify optimality.
+//   If the constraints are not met within kEq6Tolerance after the solve (never for
+//   intervals built as in DESIGN §3 step 1; a guard for other input), the masses are scaled
+//   down so that Σ x <= 1 - Σ Bel and the deficit is reported in frame_mass.
+// kPseudoInverse: x = A⁺B = Aᵀ (A Aᵀ)⁺ B with (A Aᵀ)⁺, (k+1)×(k+1), computed once per k.
+// k = 1: there are no unknowns; frame_mass = 1 - Bel_1 (DESIGN §3 step 5).
+struct AmbiguousMassSolution {
+  std::vector<double> masses;  // x_θ by subset mask θ, size 2^k
+  std::vector<double> dual;    // λ_0, λ_1..λ_k (kNonNegative; empty for kPseudoInverse)
+  double residual = 0.0;       // max over the k+1 rows of |A x - B| before any repair
+  double frame_mass = 0.0;     // mass Eq. 6 could not place, for the frame (0 for k >= 2 normally)
+  int iterations = 0;          // Newton iterations
+};
+inline constexpr double kEq6Tolerance = 1e-10;
+AmbiguousMassSolution solve_ambiguous_masses_report(std::span<const double> bel, std::span<const double> pl,
+                                                    Dist2BeliefMethod method);
 
 // dist2belief with the confidence from a confidence model, c = model.confidence(ε, N, k),
 // optionally overridden by a fixed confidence, memoised by the count vector: the belief
