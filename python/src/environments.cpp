@@ -1,0 +1,211 @@
+// Python bindings of the built-in environments (DESIGN §8): aags.Sailing, aags.GridWorld,
+// aags.GridTunnel, their states, and the episode metrics (aags/env/episode.hpp).
+#include <algorithm>
+#include <string>
+#include <variant>
+
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include "aags/env/episode.hpp"
+#include "aags/env/factory.hpp"
+#include "aags/env/grid_world.hpp"
+#include "aags/env/sailing.hpp"
+#include "aags/error.hpp"
+#include "bindings.hpp"
+
+namespace aags::python {
+namespace {
+
+// The tunnel of paper Fig. 1 is a GridWorld with a trap; a subclass only so that Python
+// sees its own type (isinstance(env, aags.GridWorld) holds too).
+class GridTunnel : public GridWorld {
+ public:
+  explicit GridTunnel(GridWorld grid) : GridWorld(std::move(grid)) {}
+};
+
+template <class Env>
+Env make(std::string_view name, const py::kwargs& kwargs) {
+  const nlohmann::json config = config_json(py::none(), kwargs, name);
+  return std::get<Env>(make_env(name, config));
+}
+
+py::tuple cell_tuple(Cell c) { return py::make_tuple(c.x, c.y); }
+
+template <class Env>
+void check_action(const Env& env, const typename Env::State& state, Action action) {
+  const auto actions = env.actions(state);
+  if (std::find(actions.begin(), actions.end(), action) != actions.end()) return;
+  std::string allowed = "expected one of";
+  for (Action a : actions) allowed += " " + std::to_string(a);
+  throw_invalid("action", action, allowed);
+}
+
+// Members every environment has (aags/env/episode.hpp, Environment concept).
+template <class Env, class Class>
+void bind_environment_members(Class& cls) {
+  using State = typename Env::State;
+  cls.def("reset", [](const Env& env) { return State(env.initial_state()); }, "The start state of an episode.")
+      .def_property_readonly("initial_state", [](const Env& env) { return State(env.initial_state()); })
+      .def(
+          "actions",
+          [](const Env& env, const State& state) {
+            const auto actions = env.actions(state);
+            return std::vector<Action>(actions.begin(), actions.end());
+          },
+          py::arg("state"), "The actions available in `state`, as a list of ints.")
+      .def(
+          "step",
+          [](const Env& env, const State& state, Action action, PyRng& rng) {
+            check_action(env, state, action);
+            Transition<State> t = env.step(state, action, rng.get());
+            return py::make_tuple(std::move(t.next), t.reward, t.terminal);
+          },
+          py::arg("state"), py::arg("action"), py::arg("rng"),
+          "One transition: (next_state, reward, terminal), drawn with the aags.Rng `rng`.")
+      .def_property_readonly("reward_bounds",
+                             [](const Env& env) {
+                               const RewardBounds b = env.reward_bounds();
+                               return py::make_tuple(b.min, b.max);
+                             },
+                             "(R_min, R_max).")
+      .def_property_readonly("time_limit", &Env::time_limit, "Steps of an episode.")
+      .def_property_readonly("goal", [](const Env& env) { return cell_tuple(env.goal()); }, "Goal cell (x, y).")
+      .def(
+          "position", [](const Env& env, const State& state) { return cell_tuple(env.position(state)); },
+          py::arg("state"), "Cell (x, y) of a state.")
+      .def(
+          "on_reef", [](const Env& env, const State& state) { return env.on_reef(state); }, py::arg("state"))
+      .def_property_readonly("config", [](const Env& env) { return from_json(env.to_json()); },
+                             "The resolved configuration (drawn start and goal included), as a dict.");
+}
+
+// An episode's metrics for one of the environment types.
+class PyEpisodeTracker {
+ public:
+  PyEpisodeTracker(py::object env, py::handle start) : env_(std::move(env)) {
+    if (py::isinstance<Sailing>(env_)) {
+      const Sailing& sailing = env_.cast<const Sailing&>();
+      tracker_.emplace<EpisodeTracker<Sailing>>(sailing, start.cast<const SailingState&>());
+    } else if (py::isinstance<GridWorld>(env_)) {
+      const GridWorld& grid = env_.cast<const GridWorld&>();
+      tracker_.emplace<EpisodeTracker<GridWorld>>(grid, start.cast<const GridState&>());
+    } else {
+      throw py::type_error("EpisodeTracker: env must be aags.Sailing, aags.GridWorld or aags.GridTunnel");
+    }
+  }
+
+  void record(py::handle next, double reward, bool terminal) {
+    std::visit(
+        [&](auto& tracker) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(tracker)>, std::monostate>) {
+            using State = typename std::decay_t<decltype(tracker)>::State;
+            tracker.record(Transition<State>{next.cast<const State&>(), reward, terminal});
+          }
+        },
+        tracker_);
+  }
+
+  py::object metrics() const {
+    return std::visit(
+        [](const auto& tracker) -> py::object {
+          if constexpr (std::is_same_v<std::decay_t<decltype(tracker)>, std::monostate>) {
+            return py::none();
+          } else {
+            return from_json(to_json(tracker.metrics()));
+          }
+        },
+        tracker_);
+  }
+
+ private:
+  py::object env_;  // keeps the environment alive
+  std::variant<std::monostate, EpisodeTracker<Sailing>, EpisodeTracker<GridWorld>> tracker_;
+};
+
+}  // namespace
+
+void bind_environments(py::module_& m) {
+  py::class_<SailingState>(m, "SailingState", "A sailing state: pose (x, y, heading) and the wind field.")
+      .def_property_readonly("x", &SailingState::x)
+      .def_property_readonly("y", &SailingState::y)
+      .def_property_readonly("heading", &SailingState::heading)
+      .def_property_readonly("pose", [](const SailingState& s) { return py::make_tuple(s.x(), s.y(), s.heading()); })
+      .def("wind", &SailingState::wind, py::arg("cell"), "Wind direction 0..7 of cell index y·W + x.")
+      .def("__eq__", [](const SailingState& a, const SailingState& b) { return a == b; })
+      .def("__hash__", [](const SailingState& s) { return static_cast<py::ssize_t>(s.hash()); })
+      .def("__repr__", [](const SailingState& s) {
+        return "SailingState(x=" + std::to_string(s.x()) + ", y=" + std::to_string(s.y()) +
+               ", heading=" + std::to_string(s.heading()) + ")";
+      });
+
+  py::class_<GridState>(m, "GridState", "A grid-world state: the cell (x, y).")
+      .def(py::init([](int x, int y) { return GridState{x, y}; }), py::arg("x"), py::arg("y"))
+      .def_readonly("x", &GridState::x)
+      .def_readonly("y", &GridState::y)
+      .def("__eq__", [](const GridState& a, const GridState& b) { return a == b; })
+      .def("__hash__", [](const GridState& s) { return static_cast<py::ssize_t>(std::hash<GridState>{}(s)); })
+      .def("__iter__", [](const GridState& s) { return py::iter(py::make_tuple(s.x, s.y)); })
+      .def("__repr__", [](const GridState& s) {
+        return "GridState(x=" + std::to_string(s.x) + ", y=" + std::to_string(s.y) + ")";
+      });
+
+  py::class_<Sailing> sailing(m, "Sailing", R"doc(The sailing environment of the paper's main study (DESIGN §8).
+
+aags.Sailing(**config) with make_env's keys: size (N or [W, H]), wind_change_prob,
+initial_wind ("random" or 0..7), rudder ("broken" | "symmetric"), goal_terminal, time_limit,
+start [x, y, h], goal [x, y], reef_reward, goal_reward, step_cost, shoal_penalty, shoal_width,
+goal_radius, near_goal_bonus, seed. A bad key or value raises ValueError with the command
+line's message. Actions: 0, 1, 2 (turn 0°, 45°, 90°, broken rudder).)doc");
+  sailing.def(py::init([](const py::kwargs& kwargs) { return make<Sailing>("sailing", kwargs); }))
+      .def_property_readonly_static("name", [](py::handle) { return "sailing"; })
+      .def_property_readonly("width", [](const Sailing& s) { return s.config().width; })
+      .def_property_readonly("height", [](const Sailing& s) { return s.config().height; })
+      .def(
+          "wind_field",
+          [](const Sailing& env, const SailingState& state) {
+            const int w = env.config().width;
+            const int h = env.config().height;
+            py::array_t<int> field({h, w});
+            auto view = field.mutable_unchecked<2>();
+            for (int y = 0; y < h; ++y) {
+              for (int x = 0; x < w; ++x) view(y, x) = state.wind(env.cell_index({x, y}));
+            }
+            return field;
+          },
+          py::arg("state"), "The wind directions as an (H, W) numpy array indexed [y, x].");
+  bind_environment_members<Sailing>(sailing);
+
+  py::class_<GridWorld> grid(m, "GridWorld", R"doc(The grid world (DESIGN §8; paper Fig. 1).
+
+aags.GridWorld(**config) with make_env's keys: size (N or [W, H]), slip_prob, start [x, y],
+goal [x, y], trap [x, y], trap_radius, goal_radius, step_cost, time_limit, seed. Actions:
+0 S, 1 W, 2 N, 3 E, 4 stay; with probability slip_prob the agent stays. The goal is terminal.)doc");
+  grid.def(py::init([](const py::kwargs& kwargs) { return make<GridWorld>("grid_world", kwargs); }))
+      .def_property_readonly_static("name", [](py::handle) { return "grid_world"; })
+      .def_property_readonly("trap", [](const GridWorld& g) -> py::object {
+        if (const auto trap = g.trap()) return cell_tuple(*trap);
+        return py::none();
+      });
+  bind_environment_members<GridWorld>(grid);
+
+  py::class_<GridTunnel, GridWorld>(m, "GridTunnel", R"doc(The tunnel of paper Fig. 1: a 35×11 grid world with a trap.
+
+Defaults: goal (10, 5), start (25, 5), trap (27, 5), radii 5, no slip; the same keys as
+aags.GridWorld override them.)doc")
+      .def(py::init([](const py::kwargs& kwargs) {
+        return GridTunnel(make<GridWorld>("grid_tunnel", kwargs));
+      }))
+      .def_property_readonly_static("name", [](py::handle) { return "grid_tunnel"; });
+
+  py::class_<PyEpisodeTracker>(m, "EpisodeTracker", R"doc(Accumulates the episode metrics of DESIGN §8.
+
+tracker = aags.EpisodeTracker(env, start); tracker.record(next_state, reward, terminal) for
+every step; tracker.metrics is a dict: total_reward, steps, reef_steps, initial_distance,
+final_distance, min_distance, first_step_at_goal (None when never), terminal.)doc")
+      .def(py::init<py::object, py::handle>(), py::arg("env"), py::arg("start"))
+      .def("record", &PyEpisodeTracker::record, py::arg("next_state"), py::arg("reward"), py::arg("terminal") = false)
+      .def_property_readonly("metrics", &PyEpisodeTracker::metrics);
+}
+
+}  // namespace aags::python

@@ -1,0 +1,32 @@
+// The Python module `aags` (issue 6; docs/PYTHON.md).
+#include "aags/error.hpp"
+#include "bindings.hpp"
+
+PYBIND11_MODULE(aags, m) {
+  m.doc() = R"doc(aags: ambiguity-aware online planning (AAGS, GBOP, UCT) from Python.
+
+Planners on built-in environments or on simulators written in Python:
+
+    import aags
+    class Coin:
+        reward_bounds = (0.0, 1.0)
+        def actions(self, state): return [0, 1]
+        def step(self, state, action, rng):
+            return state, float(rng.random() < (0.3 if action == 0 else 0.6)), True
+    decision = aags.AAGS(Coin(), alpha=0.5, budget=200, seed=1).plan("start")
+    decision.action, decision.samples, decision.actions
+
+Belief functions: aags.dist2belief, aags.MassFunction; confidence models:
+aags.confidence, aags.samples_needed, aags.ConfidenceModel; the criterion: aags.hurwicz.
+Environments: aags.Sailing, aags.GridWorld, aags.GridTunnel. Parameter names are those of
+the command line's JSON configs; a bad value raises aags.InvalidArgument (a ValueError)
+with the command line's message. See docs/PYTHON.md.)doc";
+
+  // User errors of the library (aags::InvalidArgument) are ValueErrors in Python.
+  py::register_exception<aags::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
+
+  aags::python::bind_core(m);
+  aags::python::bind_environments(m);
+  aags::python::bind_planners(m);
+  m.attr("__version__") = "0.1.0";
+}

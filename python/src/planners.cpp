@@ -1,0 +1,474 @@
+// The planners in Python: aags.AAGS, aags.GBOP, aags.UCT on built-in environments
+// (planners_env.cpp) or on simulators written in Python (here).
+//
+// A Python simulator is any object with
+//   actions(state) -> sequence of ints
+//   step(state, action, rng) -> (next_state, reward, terminal)
+//   reward_bounds = (R_min, R_max)          (an attribute, or a method returning the pair)
+// where states are hashable Python values. PyModel adapts it to aags::GenerativeModel
+// (aags/model.hpp): PyState holds the Python object and its hash (computed once), equality
+// is Python's ==; step() lends the planner's aags::Rng to the aags.Rng object passed to
+// Python. The planner runs with the GIL held (the simulator is Python). An exception raised
+// by the simulator propagates through the planner to the caller unchanged (type, message,
+// traceback), and the planner is rebuilt, so it is as newly constructed afterwards.
+#include <atomic>
+#include <climits>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include "aags/error.hpp"
+#include "planners.hpp"
+
+namespace aags::python {
+
+struct PyState {
+  py::object value;
+  std::size_t hash = 0;  // the Python hash, mixed (small ints hash to themselves)
+
+  static PyState from(py::handle value) {
+    const Py_hash_t h = PyObject_Hash(value.ptr());
+    if (h == -1 && PyErr_Occurred()) throw py::error_already_set();
+    std::uint64_t word = static_cast<std::uint64_t>(h);
+    return {py::reinterpret_borrow<py::object>(value), static_cast<std::size_t>(splitmix64(word))};
+  }
+
+  // Python's ==; equal objects have equal hashes (Python's rule), so unequal hashes decide.
+  friend bool operator==(const PyState& a, const PyState& b) {
+    if (a.value.ptr() == b.value.ptr()) return true;
+    if (a.hash != b.hash) return false;
+    const int equal = PyObject_RichCompareBool(a.value.ptr(), b.value.ptr(), Py_EQ);
+    if (equal < 0) throw py::error_already_set();
+    return equal == 1;
+  }
+};
+
+}  // namespace aags::python
+
+template <>
+struct std::hash<aags::python::PyState> {
+  std::size_t operator()(const aags::python::PyState& s) const noexcept { return s.hash; }
+};
+
+namespace aags::python {
+namespace {
+
+class PyModel;
+
+// The actions of a state, fetched from Python only when iterated: the search graph asks
+// for a state's actions on every visit but reads them only when the state is new.
+class PyActions {
+ public:
+  PyActions(const PyModel& model, const PyState& state) noexcept : model_(&model), state_(&state) {}
+  const Action* begin() const {
+    fetch();
+    return actions_.data();
+  }
+  const Action* end() const {
+    fetch();
+    return actions_.data() + actions_.size();
+  }
+
+ private:
+  void fetch() const;
+  const PyModel* model_;
+  const PyState* state_;
+  mutable bool fetched_ = false;
+  mutable std::vector<Action> actions_;
+};
+
+std::string text_of(py::handle value) { return py::repr(value).cast<std::string>(); }
+
+class PyModel {
+ public:
+  using State = PyState;
+
+  explicit PyModel(py::object model) : model_(std::move(model)) {
+    std::string missing;
+    for (const char* name : {"actions", "step", "reward_bounds"}) {
+      if (!py::hasattr(model_, name)) missing += std::string(missing.empty() ? "" : ", ") + name;
+    }
+    if (!missing.empty()) {
+      throw py::type_error("model " + text_of(model_) +
+                           " is not a simulator: it needs actions(state), step(state, action, rng) and "
+                           "reward_bounds = (R_min, R_max); missing: " + missing);
+    }
+    actions_ = model_.attr("actions");
+    step_ = model_.attr("step");
+    py::object bounds = model_.attr("reward_bounds");
+    if (PyCallable_Check(bounds.ptr())) bounds = bounds();
+    bool ok = py::isinstance<py::sequence>(bounds) && !py::isinstance<py::str>(bounds) && py::len(bounds) == 2;
+    if (ok) {
+      bounds_.min = py::cast<double>(bounds[py::int_(0)]);
+      bounds_.max = py::cast<double>(bounds[py::int_(1)]);
+      ok = std::isfinite(bounds_.min) && std::isfinite(bounds_.max) && bounds_.min <= bounds_.max;
+    }
+    if (!ok) throw_invalid("reward_bounds", text_of(bounds), "expected (R_min, R_max), finite numbers with R_min <= R_max");
+    rng_object_ = py::cast(PyRng(0));
+    rng_ = rng_object_.cast<PyRng*>();
+  }
+
+  PyActions actions(const State& state) const noexcept { return PyActions(*this, state); }
+
+  std::vector<Action> fetch_actions(const State& state) const {
+    py::object result = py::reinterpret_steal<py::object>(PyObject_CallOneArg(actions_.ptr(), state.value.ptr()));
+    if (!result) throw py::error_already_set();
+    py::object sequence = py::reinterpret_steal<py::object>(
+        PySequence_Fast(result.ptr(), "actions(state) must return a sequence of ints"));
+    if (!sequence) throw py::error_already_set();
+    const Py_ssize_t n = PySequence_Fast_GET_SIZE(sequence.ptr());
+    PyObject** items = PySequence_Fast_ITEMS(sequence.ptr());
+    std::vector<Action> actions(static_cast<std::size_t>(n));
+    for (Py_ssize_t i = 0; i < n; ++i) {
+      const long a = PyLong_AsLong(items[i]);
+      if (a == -1 && PyErr_Occurred()) {
+        PyErr_Clear();
+        throw py::type_error("actions(" + text_of(state.value) + ") must return a sequence of ints, got " + text_of(result));
+      }
+      if (a < INT_MIN || a > INT_MAX) throw_invalid("action", a, "actions must fit in a C int");
+      actions[static_cast<std::size_t>(i)] = static_cast<Action>(a);
+    }
+    return actions;
+  }
+
+  Transition<State> step(const State& state, Action action, Rng& rng) const {
+    const PyRng::Loan loan(*rng_, rng);
+    PyObject* action_object = PyLong_FromLong(action);
+    if (action_object == nullptr) throw py::error_already_set();
+    PyObject* args[3] = {state.value.ptr(), action_object, rng_object_.ptr()};
+    PyObject* raw = PyObject_Vectorcall(step_.ptr(), args, 3, nullptr);
+    Py_DECREF(action_object);
+    if (raw == nullptr) throw py::error_already_set();
+    const py::object result = py::reinterpret_steal<py::object>(raw);
+
+    PyObject* next = nullptr;
+    PyObject* reward = nullptr;
+    PyObject* terminal = nullptr;
+    if (PyTuple_Check(raw) && PyTuple_GET_SIZE(raw) == 3) {
+      next = PyTuple_GET_ITEM(raw, 0);
+      reward = PyTuple_GET_ITEM(raw, 1);
+      terminal = PyTuple_GET_ITEM(raw, 2);
+    } else if (PyList_Check(raw) && PyList_GET_SIZE(raw) == 3) {
+      next = PyList_GET_ITEM(raw, 0);
+      reward = PyList_GET_ITEM(raw, 1);
+      terminal = PyList_GET_ITEM(raw, 2);
+    } else {
+      throw py::type_error("step(state, action, rng) must return (next_state, reward, terminal), got " + text_of(result));
+    }
+    const double r = PyFloat_AsDouble(reward);
+    if (r == -1.0 && PyErr_Occurred()) {
+      PyErr_Clear();
+      throw py::type_error("step(state, action, rng) returned reward " + text_of(reward) + ", expected a number");
+    }
+    // The bounds V_min, V_max of every planner assume R_min <= r <= R_max (Lemma 1).
+    if (!(r >= bounds_.min && r <= bounds_.max)) {
+      std::ostringstream allowed;
+      allowed.precision(17);
+      allowed << "must be within reward_bounds = (" << bounds_.min << ", " << bounds_.max << ")";
+      throw_invalid("reward returned by step()", r, allowed.str());
+    }
+    const int is_terminal = PyObject_IsTrue(terminal);
+    if (is_terminal < 0) throw py::error_already_set();
+    return {PyState::from(next), r, is_terminal == 1};
+  }
+
+  RewardBounds reward_bounds() const noexcept { return bounds_; }
+  const py::object& object() const noexcept { return model_; }
+
+ private:
+  py::object model_;
+  py::object actions_;
+  py::object step_;
+  py::object rng_object_;  // the aags.Rng handed to step
+  PyRng* rng_ = nullptr;
+  RewardBounds bounds_;
+};
+
+void PyActions::fetch() const {
+  if (fetched_) return;
+  actions_ = model_->fetch_actions(*state_);
+  fetched_ = true;
+}
+
+static_assert(GenerativeModel<PyModel>);
+
+template <class Config>
+class PythonPlanner final : public AnyPlanner {
+ public:
+  using Planner = typename PlannerOf<Config, PyModel>::type;
+
+  PythonPlanner(py::object model, Config config) : model_(std::move(model)), config_(std::move(config)) { reset(); }
+
+  Decision plan(py::handle state) override {
+    const PyState s = PyState::from(state);
+    try {
+      return planner_->plan(s);
+    } catch (...) {
+      // The search stopped half-way (e.g. the simulator raised): start afresh next time.
+      reset();
+      throw;
+    }
+  }
+
+  void reset() override {
+    planner_.reset();
+    planner_.emplace(model_, config_);
+  }
+
+  nlohmann::json config() const override { return config_.to_json(); }
+
+  py::dict run_episode(std::uint64_t, std::optional<int>) override {
+    throw py::type_error(
+        "run_episode needs a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel); with a Python "
+        "simulator, loop over planner.plan(state) and model.step(state, action, rng)");
+  }
+
+ private:
+  PyModel model_;
+  Config config_;
+  std::optional<Planner> planner_;
+};
+
+std::unique_ptr<AnyPlanner> make_python_planner(PlannerKind kind, py::object model, const nlohmann::json& json) {
+  return visit_config(kind, json, [&](auto config) -> std::unique_ptr<AnyPlanner> {
+    return std::make_unique<PythonPlanner<decltype(config)>>(model, std::move(config));
+  });
+}
+
+// ---- The Python classes ----------------------------------------------------------------
+
+class PlannerHandle {
+ public:
+  PlannerHandle(PlannerKind kind, py::object model, const nlohmann::json& config) : model_(std::move(model)) {
+    impl_ = make_environment_planner(kind, model_, config);
+    if (!impl_) impl_ = make_python_planner(kind, model_, config);
+  }
+  virtual ~PlannerHandle() = default;
+
+  Decision plan(py::handle state) {
+    const Busy busy(*this);
+    return impl_->plan(state);
+  }
+  py::dict run_episode(std::uint64_t seed, std::optional<int> max_steps) {
+    if (max_steps && *max_steps < 0) throw_invalid("max_steps", *max_steps, "must be >= 0");
+    const Busy busy(*this);
+    return impl_->run_episode(seed, max_steps);
+  }
+  void reset() {
+    const Busy busy(*this);
+    impl_->reset();
+  }
+  py::object config() const { return from_json(impl_->config()); }
+  const py::object& model() const noexcept { return model_; }
+
+ private:
+  // A planner serves one plan() at a time (a simulator calling its own planner, or two
+  // threads while the GIL is released, would corrupt the search).
+  class Busy {
+   public:
+    explicit Busy(PlannerHandle& handle) : handle_(handle) {
+      if (handle.busy_.exchange(true)) {
+        throw std::runtime_error("this planner is already planning (re-entrant or concurrent call)");
+      }
+    }
+    ~Busy() { handle_.busy_ = false; }
+    Busy(const Busy&) = delete;
+    Busy& operator=(const Busy&) = delete;
+
+   private:
+    PlannerHandle& handle_;
+  };
+
+  py::object model_;
+  std::unique_ptr<AnyPlanner> impl_;
+  std::atomic<bool> busy_{false};
+};
+
+// One Python type per planner.
+class AagsHandle : public PlannerHandle {
+ public:
+  using PlannerHandle::PlannerHandle;
+};
+class UctHandle : public PlannerHandle {
+ public:
+  using PlannerHandle::PlannerHandle;
+};
+class GbopHandle : public PlannerHandle {
+ public:
+  using PlannerHandle::PlannerHandle;
+};
+
+struct ParameterDoc {
+  const char* key;
+  const char* text;
+};
+
+// "<header>\n\nParameters (keyword = default: meaning):\n  key = value: text\n..."; the
+// defaults are read from the config type itself, so the text cannot drift from the code.
+std::string planner_doc(const char* header, const nlohmann::json& defaults, std::initializer_list<ParameterDoc> docs) {
+  std::string text = std::string(header) + "\n\nParameters (keyword = default: meaning; the keys of the JSON config):\n";
+  for (const ParameterDoc& d : docs) {
+    const auto it = defaults.find(d.key);
+    text += std::string("  ") + d.key + " = " + (it == defaults.end() ? "?" : it->dump()) + ": " + d.text + "\n";
+  }
+  text += R"doc(
+model: a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel) or a Python
+simulator with actions(state), step(state, action, rng) -> (next_state, reward, terminal)
+and reward_bounds = (R_min, R_max); states are hashable values. config: an optional dict of
+the same keys (e.g. loaded from a JSON file), overridden by the keyword arguments. A bad key
+or value raises aags.InvalidArgument (a ValueError) with the command line's message.
+
+plan(state) -> Decision (.action, .samples, .nodes, .trajectories, .seconds, .actions).)doc";
+  return text;
+}
+
+template <class Handle>
+void bind_planner(py::module_& m, const char* name, PlannerKind kind, const std::string& doc) {
+  // pybind11 keeps the pointer: the text must outlive the module.
+  const char* stored = (new std::string(doc))->c_str();
+  py::class_<Handle, PlannerHandle>(m, name, stored)
+      .def(py::init([kind](py::object model, py::object config, const py::kwargs& kwargs) {
+             const char* what = kind == PlannerKind::kAags ? "aags config" : kind == PlannerKind::kUct ? "uct config" : "gbop config";
+             return std::make_unique<Handle>(kind, std::move(model), config_json(config, kwargs, what));
+           }),
+           py::arg("model"), py::arg("config") = py::none());
+}
+
+std::string decision_repr(const Decision& d) {
+  std::ostringstream out;
+  out.precision(6);
+  out << "Decision(action=" << d.action << ", samples=" << d.samples << ", nodes=" << d.nodes
+      << ", trajectories=" << d.trajectories << ", seconds=" << d.seconds << ", actions=[";
+  for (std::size_t i = 0; i < d.actions.size(); ++i) {
+    const ActionStatistics& a = d.actions[i];
+    out << (i ? ", " : "") << "(action=" << a.action << ", lower=" << a.lower << ", upper=" << a.upper
+        << ", value=" << a.value << ", count=" << a.count << ")";
+  }
+  out << "])";
+  return out.str();
+}
+
+py::dict action_dict(const ActionStatistics& a) {
+  py::dict d;
+  d["action"] = a.action;
+  d["lower"] = a.lower;
+  d["upper"] = a.upper;
+  d["value"] = a.value;
+  d["count"] = a.count;
+  return d;
+}
+
+}  // namespace
+
+void bind_planners(py::module_& m) {
+  py::class_<ActionStatistics>(m, "ActionStatistics", "Search statistics of one root action.")
+      .def_readonly("action", &ActionStatistics::action)
+      .def_readonly("lower", &ActionStatistics::lower, "Q⁻(s0, a) (UCT: its mean estimate).")
+      .def_readonly("upper", &ActionStatistics::upper, "Q⁺(s0, a) (UCT: its mean estimate).")
+      .def_readonly("value", &ActionStatistics::value,
+                    "What the recommendation maximises: H for AAGS, Q⁻ for GBOP, the mean for UCT.")
+      .def_readonly("count", &ActionStatistics::count, "Samples of (s0, a).")
+      .def("to_dict", &action_dict)
+      .def("__repr__", [](const ActionStatistics& a) {
+        std::ostringstream out;
+        out.precision(6);
+        out << "ActionStatistics(action=" << a.action << ", lower=" << a.lower << ", upper=" << a.upper
+            << ", value=" << a.value << ", count=" << a.count << ")";
+        return out.str();
+      });
+
+  py::class_<Decision>(m, "Decision", "One decision and the statistics of the search that produced it.")
+      .def_readonly("action", &Decision::action, "The recommended action.")
+      .def_readonly("samples", &Decision::samples, "Generative-model calls spent (never above the budget).")
+      .def_readonly("nodes", &Decision::nodes, "Nodes of the graph / tree at the end of the search.")
+      .def_readonly("trajectories", &Decision::trajectories, "Trajectories sampled from the root.")
+      .def_readonly("seconds", &Decision::seconds, "Wall time of the decision.")
+      .def_readonly("node_limit_reached", &Decision::node_limit_reached, "The search stopped at max_nodes.")
+      .def_readonly("actions", &Decision::actions, "ActionStatistics of every root action, in the model's order.")
+      .def("to_dict",
+           [](const Decision& d) {
+             py::dict out;
+             out["action"] = d.action;
+             out["samples"] = d.samples;
+             out["nodes"] = d.nodes;
+             out["trajectories"] = d.trajectories;
+             out["seconds"] = d.seconds;
+             out["node_limit_reached"] = d.node_limit_reached;
+             py::list actions;
+             for (const ActionStatistics& a : d.actions) actions.append(action_dict(a));
+             out["actions"] = actions;
+             return out;
+           })
+      .def("__repr__", &decision_repr);
+
+  py::class_<PlannerHandle>(m, "Planner", "Base class of aags.AAGS, aags.GBOP and aags.UCT.")
+      .def("plan", &PlannerHandle::plan, py::arg("state"),
+           "One decision from `state`: a Decision (.action, .samples, .nodes, .trajectories, .seconds, .actions).")
+      .def("run_episode", &PlannerHandle::run_episode, py::arg("seed") = 0, py::arg("max_steps") = py::none(),
+           R"doc(A whole episode on the planner's built-in environment, one plan() per step.
+
+The environment's transitions are drawn from aags.Rng(seed); the episode lasts the
+environment's time_limit (or max_steps) steps or until a terminal state. Returns a dict: the
+episode metrics (total_reward, steps, reef_steps, initial_distance, final_distance,
+min_distance, first_step_at_goal, terminal) plus seed, actions, rewards and positions.)doc")
+      .def("reset", &PlannerHandle::reset, "Back to the freshly constructed planner.")
+      .def_property_readonly("config", &PlannerHandle::config, "The full configuration, as a dict of JSON keys.")
+      .def_property_readonly("model", &PlannerHandle::model);
+
+  bind_planner<AagsHandle>(
+      m, "AAGS", PlannerKind::kAags,
+      planner_doc("AAGS(model, config=None, **parameters): the Ambiguity Attitude Graph Search (paper Alg. 2; "
+                  "DESIGN §6).\n\nA graph search whose bounds come from Dempster-Shafer belief functions of the "
+                  "sampled outcome counts; actions are ranked by the α-Hurwicz criterion H = (1-α)Q⁻ + αQ⁺.",
+                  AagsConfig{}.to_json(),
+                  {{"alpha", "ambiguity attitude α in [0, 1] (0 robust, 1 optimistic)"},
+                   {"gamma", "discount γ in (0, 1)"},
+                   {"epsilon", "accuracy ε in (0, 1] of dist2belief"},
+                   {"confidence", "required confidence c_req in (0, 1) for a (s, a) to be known"},
+                   {"budget", "generative-model calls per decision, >= 1"},
+                   {"horizon", "trajectory depth D, >= 1"},
+                   {"confidence_model", "paper, logistic, hoeffding or calibrated"},
+                   {"k_max", "K_max, outcomes per (s, a) before merging, 2..16"},
+                   {"dist2belief", "\"nonneg\" (non-negative minimum norm) or \"pinv\" (the paper's literal)"},
+                   {"seed", "seed of every random choice (decision d uses derive_seed(seed, [d, ...]))"},
+                   {"max_nodes", "node cap of the graph"},
+                   {"reuse_graph", "keep the graph between decisions"},
+                   {"max_idle_trajectories", "stop after this many trajectories without a model call"},
+                   {"beta_scale", "propagation threshold scale (0: exact)"},
+                   {"tolerance", "absolute propagation tolerance, > 0"}}));
+  bind_planner<UctHandle>(
+      m, "UCT", PlannerKind::kUct,
+      planner_doc("UCT(model, config=None, **parameters): Upper Confidence bounds applied to Trees (Kocsis & "
+                  "Szepesvári 2006; DESIGN §7), the ambiguity-neutral baseline.",
+                  UctConfig{}.to_json(),
+                  {{"c", "exploration constant of UCB1, >= 0 (paper: 8)"},
+                   {"gamma", "discount γ in (0, 1)"},
+                   {"budget", "generative-model calls per decision (tree and rollouts), >= 1"},
+                   {"rollout", "random rollout length, >= 0"},
+                   {"horizon", "tree depth limit, >= 1"},
+                   {"seed", "seed of the planner's generator"},
+                   {"max_nodes", "node cap of the tree"}}));
+#if AAGS_PYTHON_HAVE_GBOP
+  bind_planner<GbopHandle>(
+      m, "GBOP", PlannerKind::kGbop,
+      planner_doc("GBOP(model, config=None, **parameters): Monte-Carlo Graph Search, stochastic GBOP (Leurent & "
+                  "Maillard 2020; DESIGN §7): KL-ball confidence regions on the search graph, recommendation "
+                  "argmax Q⁻.",
+                  GbopConfig{}.to_json(), {}));
+#endif
+
+  m.def(
+      "run_episode",
+      [](PlannerHandle& planner, std::uint64_t seed, std::optional<int> max_steps) {
+        return planner.run_episode(seed, max_steps);
+      },
+      py::arg("planner"), py::arg("seed") = 0, py::arg("max_steps") = py::none(),
+      "aags.run_episode(planner, seed=0, max_steps=None): planner.run_episode(seed, max_steps).");
+}
+
+}  // namespace aags::python

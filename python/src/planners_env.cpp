@@ -1,0 +1,101 @@
+// Planners on the built-in environments (aags.Sailing, aags.GridWorld, aags.GridTunnel):
+// the planner template is instantiated with the concrete C++ environment, so nothing of
+// Python is on the hot path, and the GIL is released while planning.
+#include <optional>
+#include <vector>
+
+#include <pybind11/stl.h>
+
+#include "aags/env/episode.hpp"
+#include "aags/env/grid_world.hpp"
+#include "aags/env/sailing.hpp"
+#include "planners.hpp"
+
+namespace aags::python {
+namespace {
+
+template <class State>
+State state_from(py::handle state) {
+  if constexpr (std::is_same_v<State, GridState>) {
+    if (!py::isinstance<GridState>(state) && py::isinstance<py::tuple>(state) && py::len(state) == 2) {
+      return GridState{py::cast<int>(state[py::int_(0)]), py::cast<int>(state[py::int_(1)])};
+    }
+  }
+  return state.cast<const State&>();
+}
+
+template <class Config, class Env>
+class EnvironmentPlanner final : public AnyPlanner {
+ public:
+  using Planner = typename PlannerOf<Config, Env>::type;
+  using State = typename Env::State;
+
+  // The environment is owned by its Python object, which the Python planner keeps alive.
+  EnvironmentPlanner(const Env& env, Config config) : env_(env), config_(std::move(config)) {
+    planner_.emplace(env_, config_);
+  }
+
+  Decision plan(py::handle state) override {
+    const State s = state_from<State>(state);
+    py::gil_scoped_release release;
+    return planner_->plan(s);
+  }
+
+  void reset() override { planner_.emplace(env_, config_); }
+
+  nlohmann::json config() const override { return config_.to_json(); }
+
+  py::dict run_episode(std::uint64_t seed, std::optional<int> max_steps) override {
+    const int limit = max_steps.value_or(env_.time_limit());
+    std::vector<Action> actions;
+    std::vector<double> rewards;
+    std::vector<Cell> positions;
+    std::optional<EpisodeMetrics> metrics;
+    {
+      py::gil_scoped_release release;
+      Rng rng(seed);
+      State state = env_.initial_state();
+      EpisodeTracker<Env> tracker(env_, state);
+      positions.push_back(env_.position(state));
+      for (int t = 0; t < limit; ++t) {
+        const Decision decision = planner_->plan(state);
+        Transition<State> transition = env_.step(state, decision.action, rng);
+        tracker.record(transition);
+        actions.push_back(decision.action);
+        rewards.push_back(transition.reward);
+        positions.push_back(env_.position(transition.next));
+        state = std::move(transition.next);
+        if (transition.terminal) break;
+      }
+      metrics = tracker.metrics();
+    }
+    py::dict result = from_json(to_json(*metrics)).cast<py::dict>();
+    result["seed"] = seed;
+    result["actions"] = actions;
+    result["rewards"] = rewards;
+    py::list cells;
+    for (Cell c : positions) cells.append(py::make_tuple(c.x, c.y));
+    result["positions"] = cells;
+    return result;
+  }
+
+ private:
+  const Env& env_;
+  Config config_;
+  std::optional<Planner> planner_;
+};
+
+}  // namespace
+
+std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handle model, const nlohmann::json& json) {
+  const bool is_sailing = py::isinstance<Sailing>(model);
+  const bool is_grid = !is_sailing && py::isinstance<GridWorld>(model);
+  if (!is_sailing && !is_grid) return nullptr;
+  return visit_config(kind, json, [&](auto config) -> std::unique_ptr<AnyPlanner> {
+    using Config = decltype(config);
+    if (is_sailing) return std::make_unique<EnvironmentPlanner<Config, Sailing>>(model.cast<const Sailing&>(), config);
+    return std::make_unique<EnvironmentPlanner<Config, GridWorld>>(model.cast<const GridWorld&>(), config);
+  });
+}
+
+}  // namespace aags::python
