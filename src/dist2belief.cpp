@@ -20,7 +20,7 @@ namespace {
 constexpr int kMaxSolveOutcomes = 16;  // Dist2BeliefOptions::k_max <= 16
 constexpr int kMaxDual = kMaxSolveOutcomes + 1;
 // The Newton iteration stops once every row of A x = B is met to this (absolute; masses are
-// at most 1). Rounding of the superset sums is about k ulp, far below.
+// at most 1). Rounding of the sums over the masks is a few ulp, far below.
 constexpr double kNewtonTarget = 1e-13;
 constexpr int kMaxNewtonIterations = 100;
 constexpr int kMaxLineSearchHalvings = 60;
@@ -31,16 +31,17 @@ using DualVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDual, 1>;
 // Per-thread buffers over the 2^k subset masks: allocated once per thread (they only grow),
 // so a solve does not allocate.
 struct Workspace {
-  std::vector<double> t;       // t_θ = λ_0 + Σ_{i∈θ} λ_i
-  std::vector<double> x;       // x_θ (zero for |θ| < 2)
-  std::vector<double> cover;   // superset sums of x: cover[S] = Σ_{θ ⊇ S} x_θ
-  std::vector<double> active;  // superset sums of [x_θ > 0]
+  std::vector<double> t;  // t_θ = λ_0 + Σ_{i∈θ} λ_i
+  std::vector<double> x;  // x_θ (zero for |θ| < 2)
+  // A x: cover[0] = Σ_θ x_θ, cover[i] = Σ_{θ ∋ i} x_θ; and the generalised Hessian
+  // A_S A_Sᵀ of the active sets S = {θ : x_θ > 0}: active[i][j] = #{θ ∈ S : i, j ∈ θ}
+  // (index 0 standing for the row of ones).
+  std::array<double, kMaxDual> cover{};
+  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> active{};
   void ensure(std::size_t masks) {
     if (t.size() >= masks) return;
     t.resize(masks);
     x.resize(masks);
-    cover.resize(masks);
-    active.resize(masks);
   }
 };
 thread_local Workspace workspace;
@@ -55,20 +56,6 @@ void fill_dual_sums(const double* lambda, int k, double* t) noexcept {
     const std::size_t half = std::size_t{1} << b;
     const double add = lambda[b + 1];
     for (std::size_t j = 0; j < half; ++j) t[half + j] = t[j] + add;
-  }
-}
-
-// In place: f[S] <- Σ_{θ ⊇ S} f[θ] for two arrays at once (the zeta transform over supersets).
-void superset_sums(int k, double* f, double* g) noexcept {
-  const std::size_t masks = std::size_t{1} << k;
-  for (int b = 0; b < k; ++b) {
-    const std::size_t bit = std::size_t{1} << b;
-    for (std::size_t base = 0; base < masks; base += 2 * bit) {
-      for (std::size_t j = base; j < base + bit; ++j) {
-        f[j] += f[j + bit];
-        g[j] += g[j + bit];
-      }
-    }
   }
 }
 
@@ -90,24 +77,57 @@ double half_squared_norm(const double* t, int k) noexcept {
   return 0.5 * sum;
 }
 
-// From t: x = max(0, t) on |θ| >= 2, then cover = superset sums of x and active = superset
-// sums of [x > 0]. Returns the residual max_i |(A x - B)_i|, with (A x)_0 = cover[∅] and
-// (A x)_i = cover[{i}], and writes the gradient B - A x.
+// From t: x = max(0, t) on |θ| >= 2, then A x and A_S A_Sᵀ by one pass over the active
+// masks (at the solution of a k = 12 problem about 1/6 of the 2^k masks are active, so this
+// beats dense superset-sum transforms). Returns the residual max_i |(A x - B)_i| and writes
+// the gradient of the dual, B - A x.
 double evaluate_primal(int k, const double* rhs, Workspace& w, double* gradient) noexcept {
   const std::size_t masks = std::size_t{1} << k;
-  for (std::size_t m = 0; m < masks; ++m) {
-    const double v = has_two_bits(m) ? std::max(0.0, w.t[m]) : 0.0;
-    w.x[m] = v;
-    w.cover[m] = v;
-    w.active[m] = v > 0.0 ? 1.0 : 0.0;
+  const int n = k + 1;
+  for (std::size_t m = 0; m < masks; ++m) w.x[m] = std::max(0.0, w.t[m]);
+  w.x[0] = 0.0;
+  for (int i = 0; i < k; ++i) w.x[std::size_t{1} << i] = 0.0;
+  for (int i = 0; i < n; ++i) {
+    w.cover[static_cast<std::size_t>(i)] = 0.0;
+    std::fill_n(w.active[static_cast<std::size_t>(i)].begin(), n, 0u);
   }
-  superset_sums(k, w.cover.data(), w.active.data());
+  std::array<std::size_t, kMaxDual> members{};
+  for (std::size_t m = 3; m < masks; ++m) {
+    const double v = w.x[m];
+    if (v <= 0.0) continue;
+    int count = 0;
+    for (std::size_t bits = m; bits != 0; bits &= bits - 1) {
+      members[static_cast<std::size_t>(count++)] = static_cast<std::size_t>(std::countr_zero(bits)) + 1;
+    }
+    w.cover[0] += v;
+    ++w.active[0][0];
+    for (int a = 0; a < count; ++a) {
+      const std::size_t i = members[static_cast<std::size_t>(a)];
+      w.cover[i] += v;
+      ++w.active[0][i];
+      for (int b = a; b < count; ++b) ++w.active[i][members[static_cast<std::size_t>(b)]];
+    }
+  }
   double residual = 0.0;
-  for (int i = 0; i <= k; ++i) {
-    const std::size_t row = i == 0 ? 0 : std::size_t{1} << (i - 1);
-    gradient[i] = rhs[i] - w.cover[row];
+  for (int i = 0; i < n; ++i) {
+    gradient[i] = rhs[i] - w.cover[static_cast<std::size_t>(i)];
     residual = std::max(residual, std::abs(gradient[i]));
   }
+  return residual;
+}
+
+// max_i |(A x - B)_i| for any x (signs allowed), also filling w.cover with A x.
+double eq6_residual(int k, const double* rhs, Workspace& w) noexcept {
+  const std::size_t masks = std::size_t{1} << k;
+  std::fill_n(w.cover.begin(), k + 1, 0.0);
+  for (std::size_t m = 3; m < masks; ++m) {
+    const double v = w.x[m];
+    if (v == 0.0) continue;
+    w.cover[0] += v;
+    for (std::size_t bits = m; bits != 0; bits &= bits - 1) w.cover[static_cast<std::size_t>(std::countr_zero(bits)) + 1] += v;
+  }
+  double residual = 0.0;
+  for (int i = 0; i <= k; ++i) residual = std::max(residual, std::abs(rhs[i] - w.cover[static_cast<std::size_t>(i)]));
   return residual;
 }
 
@@ -116,6 +136,31 @@ struct SolveStats {
   double frame_mass = 0.0;
   int iterations = 0;
 };
+
+// H s = g for the regularised (positive definite) Hessian: Cholesky, LDLT as a fallback.
+// Fixed-size Eigen types for the small systems (k <= 8) avoid the dynamic-size overhead.
+template <int N>
+DualVector solve_fixed(const DualMatrix& hessian, const DualVector& gradient) {
+  const Eigen::Matrix<double, N, N> h = hessian;
+  const Eigen::Matrix<double, N, 1> g = gradient;
+  Eigen::LLT<Eigen::Matrix<double, N, N>> cholesky(h);
+  if (cholesky.info() == Eigen::Success) return cholesky.solve(g);
+  return h.ldlt().solve(g);
+}
+
+DualVector solve_positive_definite(const DualMatrix& hessian, const DualVector& gradient) {
+  switch (hessian.rows()) {
+    case 5: return solve_fixed<5>(hessian, gradient);
+    case 6: return solve_fixed<6>(hessian, gradient);
+    case 7: return solve_fixed<7>(hessian, gradient);
+    case 8: return solve_fixed<8>(hessian, gradient);
+    case 9: return solve_fixed<9>(hessian, gradient);
+    default: break;
+  }
+  Eigen::LLT<DualMatrix> cholesky(hessian);
+  if (cholesky.info() == Eigen::Success) return cholesky.solve(gradient);
+  return hessian.ldlt().solve(gradient);
+}
 
 // Semismooth Newton on the dual of min ½||x||² s.t. A x = B, x >= 0 (see the header).
 // Leaves x in w.x and λ in lambda[0..k].
@@ -143,13 +188,10 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
   DualVector grad(n);
   for (; stats.iterations < kMaxNewtonIterations && residual > kNewtonTarget; ++stats.iterations) {
     // Generalised Hessian of -g: A_S A_Sᵀ over the active sets S = {θ : x_θ > 0}; entry
-    // (i, j) counts the active sets holding i and j: the superset sum at {i, j}.
-    hessian(0, 0) = w.active[0];
-    for (int i = 1; i <= k; ++i) {
-      const std::size_t bit_i = std::size_t{1} << (i - 1);
-      hessian(0, i) = hessian(i, 0) = hessian(i, i) = w.active[bit_i];
-      for (int j = i + 1; j <= k; ++j) {
-        hessian(i, j) = hessian(j, i) = w.active[bit_i | (std::size_t{1} << (j - 1))];
+    // (i, j) counts the active sets holding i and j.
+    for (int i = 0; i < n; ++i) {
+      for (int j = i; j < n; ++j) {
+        hessian(i, j) = hessian(j, i) = static_cast<double>(w.active[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]);
       }
     }
     // Levenberg regularisation: singular active sets (e.g. only pairs, rank k) stay
@@ -159,7 +201,7 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
       hessian(i, i) += mu;
       grad(i) = gradient[i];
     }
-    step = hessian.ldlt().solve(grad);
+    step = solve_positive_definite(hessian, grad);
     const double slope = grad.dot(step);  // > 0: ascent direction of g
 
     bool accepted = false;
@@ -225,17 +267,9 @@ SolveStats solve_pseudo_inverse(int k, const double* rhs, Workspace& w) {
   fill_dual_sums(dual.data(), k, w.t.data());
   // x = Aᵀ w: the raw t, negative entries kept (that is the point of this option).
   const std::size_t masks = std::size_t{1} << k;
-  for (std::size_t m = 0; m < masks; ++m) {
-    w.x[m] = has_two_bits(m) ? w.t[m] : 0.0;
-    w.cover[m] = w.x[m];
-    w.active[m] = 0.0;
-  }
-  superset_sums(k, w.cover.data(), w.active.data());
+  for (std::size_t m = 0; m < masks; ++m) w.x[m] = has_two_bits(m) ? w.t[m] : 0.0;
   SolveStats stats;
-  for (int i = 0; i <= k; ++i) {
-    const std::size_t row = i == 0 ? 0 : std::size_t{1} << (i - 1);
-    stats.residual = std::max(stats.residual, std::abs(rhs[i] - w.cover[row]));
-  }
+  stats.residual = eq6_residual(k, rhs, w);
   return stats;
 }
 
@@ -261,16 +295,38 @@ SolveStats solve_eq6(std::span<const double> bel, std::span<const double> pl, Di
     return stats;
   }
   if (method == Dist2BeliefMethod::kPseudoInverse) return solve_pseudo_inverse(k, rhs.data(), w);
+  if (k <= 3) {
+    // A has full column rank for k = 2 (3×1) and k = 3 (4×4, invertible), so Eq. 6 has at
+    // most one solution, which is then also the minimum-norm non-negative one:
+    //   k = 2: x_12 = r = d_1 = d_2 (taken as their mean, the least-squares value);
+    //   k = 3: x_{jl} = r - d_i ({i, j, l} = {1, 2, 3}), x_123 = d_1 + d_2 + d_3 - 2r,
+    // all >= 0 for intervals of step 1 (d_i <= r and Σd >= 2r); clamping at 0 only
+    // removes rounding.
+    std::fill_n(w.x.begin(), masks, 0.0);
+    if (k == 2) {
+      w.x[3] = std::max(0.0, (rhs[0] + rhs[1] + rhs[2]) / 3.0);
+    } else {
+      w.x[0b110] = std::max(0.0, rhs[0] - rhs[1]);
+      w.x[0b101] = std::max(0.0, rhs[0] - rhs[2]);
+      w.x[0b011] = std::max(0.0, rhs[0] - rhs[3]);
+      w.x[0b111] = std::max(0.0, rhs[1] + rhs[2] + rhs[3] - 2.0 * rhs[0]);
+    }
+  }
+  SolveStats stats;
+  if (k <= 3) {
+    stats.residual = eq6_residual(k, rhs.data(), w);
+  } else {
+    stats = solve_nonnegative(k, rhs.data(), w, lambda);
+  }
 
-  SolveStats stats = solve_nonnegative(k, rhs.data(), w, lambda);
   if (stats.residual > kEq6Tolerance) {
     // Guard (never reached for intervals built as in DESIGN §3 step 1, see the tests):
     // scale x down until no row exceeds its right-hand side, and give the mass that is
     // then missing from the total to the frame, so masses stay >= 0 and sum to 1.
     double scale = 1.0;
-    for (int i = 0; i <= k; ++i) {
-      const std::size_t row = i == 0 ? 0 : std::size_t{1} << (i - 1);
-      if (w.cover[row] > std::max(0.0, rhs[i])) scale = std::min(scale, std::max(0.0, rhs[i]) / w.cover[row]);
+    for (std::size_t i = 0; i <= static_cast<std::size_t>(k); ++i) {
+      const double bound = std::max(0.0, rhs[i]);
+      if (w.cover[i] > bound) scale = std::min(scale, bound / w.cover[i]);
     }
     for (std::size_t m = 0; m < masks; ++m) w.x[m] *= scale;
     stats.frame_mass = std::max(0.0, rhs[0] - scale * w.cover[0]);
@@ -302,7 +358,7 @@ AmbiguousMassSolution solve_ambiguous_masses_report(std::span<const double> bel,
   const SolveStats stats = solve_eq6(bel, pl, method, workspace, lambda.data());
   AmbiguousMassSolution solution;
   solution.masses.assign(workspace.x.begin(), workspace.x.begin() + (std::ptrdiff_t{1} << k));
-  if (method == Dist2BeliefMethod::kNonNegative && k >= 2) solution.dual.assign(lambda.begin(), lambda.begin() + k + 1);
+  if (method == Dist2BeliefMethod::kNonNegative && k >= 4) solution.dual.assign(lambda.begin(), lambda.begin() + k + 1);
   solution.residual = stats.residual;
   solution.frame_mass = stats.frame_mass;
   solution.iterations = stats.iterations;

@@ -262,7 +262,9 @@ std::vector<double> rhs_of(const Intervals& iv) {
 TEST(Dist2Belief, NonNegativeSolutionSatisfiesTheKktConditions) {
   // For min ½||x||² s.t. A x = B, x >= 0, the KKT conditions (sufficient, the problem being
   // convex) are: A x = B, and x_θ = max(0, λ_0 + Σ_{i∈θ} λ_i) for some λ (stationarity
-  // x = Aᵀλ + μ with μ >= 0 and μ_θ x_θ = 0). Checked here from the returned λ.
+  // x = Aᵀλ + μ with μ >= 0 and μ_θ x_θ = 0). Checked here from the returned λ. For
+  // k <= 3, A has full column rank, so a feasible x is the only one and feasibility is the
+  // whole certificate (the solver then uses the closed form and returns no λ).
   Rng rng(7);
   int cases = 0;
   for (int trial = 0; trial < 1500; ++trial) {
@@ -271,7 +273,7 @@ TEST(Dist2Belief, NonNegativeSolutionSatisfiesTheKktConditions) {
     const double epsilon = random_epsilon(rng);
     const Intervals iv = intervals_of(counts, epsilon);
     const auto solution = solve_ambiguous_masses_report(iv.bel, iv.pl, Dist2BeliefMethod::kNonNegative);
-    ASSERT_EQ(solution.dual.size(), static_cast<std::size_t>(k) + 1);
+    ASSERT_EQ(solution.dual.size(), k >= 4 ? static_cast<std::size_t>(k) + 1 : 0u);
     const std::vector<double> ax = apply_a(solution.masses, k);
     const std::vector<double> b = rhs_of(iv);
     for (int i = 0; i <= k; ++i) {
@@ -283,11 +285,12 @@ TEST(Dist2Belief, NonNegativeSolutionSatisfiesTheKktConditions) {
         ASSERT_EQ(solution.masses[mask], 0.0);
         continue;
       }
+      ASSERT_GE(solution.masses[mask], 0.0);
+      if (k <= 3) continue;
       double t = solution.dual[0];
       for (int i = 0; i < k; ++i) {
         if (mask >> i & 1) t += solution.dual[static_cast<std::size_t>(i) + 1];
       }
-      ASSERT_GE(solution.masses[mask], 0.0);
       ASSERT_NEAR(solution.masses[mask], std::max(0.0, t), 1e-12) << "trial " << trial << " mask " << mask;
     }
     // The guard that repairs unmet constraints never triggers for intervals of step 1.
@@ -361,16 +364,18 @@ std::vector<double> dykstra(const Intervals& iv, int iterations) {
   return x;
 }
 
+// Dykstra converges linearly and slowly on degenerate problems, so the comparison is loose;
+// the KKT test above is the tight check.
 TEST(Dist2Belief, NonNegativeSolutionAgreesWithDykstraForSmallK) {
   Rng rng(99);
-  for (int trial = 0; trial < 40; ++trial) {
-    const int k = 3 + static_cast<int>(rng.integer(3));  // 3..5
+  for (int trial = 0; trial < 24; ++trial) {
+    const int k = 3 + static_cast<int>(rng.integer(4));  // 3..6
     const Counts counts = random_counts(rng, k, 30);
     const Intervals iv = intervals_of(counts, random_epsilon(rng));
     const std::vector<double> newton = solve_ambiguous_masses(iv.bel, iv.pl, Dist2BeliefMethod::kNonNegative);
-    const std::vector<double> reference = dykstra(iv, 4000);
+    const std::vector<double> reference = dykstra(iv, 20000);
     for (std::size_t m = 0; m < newton.size(); ++m) {
-      EXPECT_NEAR(newton[m], reference[m], 1e-7) << "trial " << trial << " k " << k << " mask " << m;
+      EXPECT_NEAR(newton[m], reference[m], 1e-6) << "trial " << trial << " k " << k << " mask " << m;
     }
   }
 }

@@ -78,9 +78,11 @@ std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::spa
 //
 // kNonNegative: min ||x||² s.t. A x = B, x >= 0, through its dual in k+1 variables λ:
 //   x_θ = max(0, λ_0 + Σ_{i∈θ} λ_i), maximise g(λ) = Bᵀλ - ½||x(λ)||² (concave), i.e. solve
-//   A·max(0, Aᵀλ) = B, by semismooth Newton with an Armijo line search on g. The products
-//   A x and A_S A_Sᵀ are superset-sum transforms over the 2^k masks. x, λ satisfying
-//   x = max(0, Aᵀλ) and A x = B are the KKT conditions, so they certify optimality.
+//   A·max(0, Aᵀλ) = B, by semismooth Newton with an Armijo line search on g, the
+//   generalised Hessian A_S A_Sᵀ over the active sets S = {θ : x_θ > 0} regularised and
+//   factorised by Eigen. x, λ satisfying x = max(0, Aᵀλ) and A x = B are the KKT
+//   conditions, so they certify optimality. For k <= 3 A has full column rank, Eq. 6 has
+//   one solution, and it is computed in closed form (dual left empty).
 //   If the constraints are not met within kEq6Tolerance after the solve (never for
 //   intervals built as in DESIGN §3 step 1; a guard for other input), the masses are scaled
 //   down so that Σ x <= 1 - Σ Bel and the deficit is reported in frame_mass.
@@ -88,7 +90,7 @@ std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::spa
 // k = 1: there are no unknowns; frame_mass = 1 - Bel_1 (DESIGN §3 step 5).
 struct AmbiguousMassSolution {
   std::vector<double> masses;  // x_θ by subset mask θ, size 2^k
-  std::vector<double> dual;    // λ_0, λ_1..λ_k (kNonNegative; empty for kPseudoInverse)
+  std::vector<double> dual;    // λ_0, λ_1..λ_k (kNonNegative with k >= 4; else empty)
   double residual = 0.0;       // max over the k+1 rows of |A x - B| before any repair
   double frame_mass = 0.0;     // mass Eq. 6 could not place, for the frame (0 for k >= 2 normally)
   int iterations = 0;          // Newton iterations
