@@ -1,0 +1,200 @@
+// Tests of the GBOP planner (include/aags/planners/gbop.hpp; DESIGN §7).
+#include "aags/planners/gbop.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "aags/error.hpp"
+#include "test_models.hpp"
+#include "value_iteration_oracle.hpp"
+
+namespace aags {
+namespace {
+
+using testing::CountingModel;
+using testing::GridModel;
+using testing::GridState;
+using testing::TabularModel;
+
+template <class F>
+std::string invalid_message(F&& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "<no InvalidArgument thrown>";
+}
+
+TEST(GbopConfig, ValidationAndJson) {
+  EXPECT_NO_THROW(GbopConfig{}.validate());
+  const auto with = [](auto mutate) {
+    GbopConfig c;
+    mutate(c);
+    return invalid_message([&] { c.validate(); });
+  };
+  EXPECT_NE(with([](GbopConfig& c) { c.gamma = 1.0; }).find("gamma"), std::string::npos);
+  EXPECT_NE(with([](GbopConfig& c) { c.gamma = -0.5; }).find("gamma"), std::string::npos);
+  EXPECT_NE(with([](GbopConfig& c) { c.budget = 0; }).find("budget"), std::string::npos);
+  EXPECT_NE(with([](GbopConfig& c) { c.horizon = 0; }).find("horizon"), std::string::npos);
+  EXPECT_NE(with([](GbopConfig& c) { c.max_nodes = 0; }).find("max_nodes"), std::string::npos);
+
+  const GbopConfig c = GbopConfig::from_json(nlohmann::json::parse(R"({"budget": 77, "horizon": 3, "seed": 9})"));
+  EXPECT_EQ(c.budget, 77u);
+  EXPECT_EQ(c.horizon, 3);
+  EXPECT_EQ(c.seed, 9u);
+  EXPECT_EQ(c.gamma, 0.95);
+  const std::string unknown = invalid_message([] { GbopConfig::from_json(nlohmann::json::parse(R"({"alpha": 0.5})")); });
+  EXPECT_NE(unknown.find("alpha"), std::string::npos) << unknown;
+  EXPECT_NE(unknown.find("reuse_graph"), std::string::npos) << unknown;
+  EXPECT_NE(invalid_message([] { GbopConfig::from_json(nlohmann::json::parse(R"({"gamma": "high"})")); }).find("gamma"),
+            std::string::npos);
+  EXPECT_EQ(GbopConfig::from_json(c.to_json()).budget, 77u);
+}
+
+GbopConfig small_config(std::uint64_t budget, int horizon, std::uint64_t seed = 3) {
+  GbopConfig c;
+  c.gamma = 0.9;
+  c.budget = budget;
+  c.horizon = horizon;
+  c.seed = seed;
+  return c;
+}
+
+// Value iteration with KL-ball bounds on the planner's final graph, radius log(n)/N(s,a).
+template <class Planner>
+void expect_matches_kl_oracle(const Planner& planner) {
+  const testing::OracleMdp mdp = testing::graph_to_oracle_mdp(planner.graph());
+  const double beta = std::log(static_cast<double>(planner.graph_samples()));
+  const auto oracle = testing::kl_value_iteration(
+      mdp, [&](std::uint64_t count) { return beta / static_cast<double>(count); }, planner.config().gamma,
+      planner.v_min(), planner.v_max());
+  ASSERT_TRUE(oracle.converged);
+  EXPECT_TRUE(planner.statistics().final_converged);
+  // Final value iteration to 1e-9 of a γ-contraction: within γ/(1-γ)·1e-9 of the fixed point.
+  const double bound = 1e-7;
+  for (NodeId n = 0; n < planner.graph().size(); ++n) {
+    EXPECT_NEAR(planner.node_bounds(n).lower, oracle.lower[n], bound) << "node " << n;
+    EXPECT_NEAR(planner.node_bounds(n).upper, oracle.upper[n], bound) << "node " << n;
+    for (std::size_t a = 0; a < planner.graph().num_actions(n); ++a) {
+      const Interval q = planner.edge_bounds(planner.graph().edge_id(n, a));
+      EXPECT_NEAR(q.lower, oracle.q_lower[n][a], bound);
+      EXPECT_NEAR(q.upper, oracle.q_upper[n][a], bound);
+    }
+  }
+}
+
+TEST(Gbop, BoundsAreTheKlFixedPointOnAStochasticCyclicMdp) {
+  const TabularModel model = testing::make_stochastic();
+  GbopPlanner planner(model, small_config(300, 8));
+  const Decision d = planner.plan(0);
+  EXPECT_EQ(d.nodes, 3u);
+  EXPECT_EQ(planner.graph_samples(), 300u);
+  expect_matches_kl_oracle(planner);
+  for (std::size_t a = 0; a < 2; ++a) {
+    EXPECT_LE(d.actions[a].lower, d.actions[a].upper);
+    EXPECT_EQ(d.actions[a].value, d.actions[a].lower);
+  }
+}
+
+TEST(Gbop, BoundsAreTheKlFixedPointOnACyclicGridAndTheChain) {
+  const GridModel grid(4, 4, {3, 3});
+  GbopPlanner grid_planner(grid, small_config(400, 10));
+  grid_planner.plan(GridState{0, 0});
+  expect_matches_kl_oracle(grid_planner);
+  const TabularModel chain = testing::make_chain(5, 0.2);
+  GbopPlanner chain_planner(chain, small_config(200, 6));
+  chain_planner.plan(0);
+  expect_matches_kl_oracle(chain_planner);
+}
+
+TEST(Gbop, OneSampleGivesTheEmpiricalBackup) {
+  // Budget 1: one pair sampled once, n = 1, radius log(1)/1 = 0, so the ball is {p̂}: the
+  // sampled action's Q⁺ = Q⁻ = its reward + γ·(bound of the successor), the other keeps
+  // [V_min, V_max] = [0, 10]. Chain: quit pays 0.2 (terminal): Q = 0.2; advance reaches an
+  // unexpanded node: Q⁻ = 0 + 0.9·0, Q⁺ = 0 + 0.9·10 = 9.
+  const TabularModel chain = testing::make_chain(4, 0.2);
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    GbopPlanner planner(chain, small_config(1, 5, seed));
+    const Decision d = planner.plan(0);
+    ASSERT_EQ(d.samples, 1u);
+    const std::size_t sampled = d.actions[0].count == 1 ? 0 : 1;
+    const std::size_t other = 1 - sampled;
+    EXPECT_EQ(d.actions[other].count, 0u);
+    EXPECT_EQ(d.actions[other].lower, 0.0);
+    EXPECT_DOUBLE_EQ(d.actions[other].upper, 10.0);
+    if (sampled == 0) {
+      EXPECT_NEAR(d.actions[0].lower, 0.2, 1e-12);
+      EXPECT_NEAR(d.actions[0].upper, 0.2, 1e-12);
+      EXPECT_EQ(d.action, 0);  // argmax Q⁻: 0.2 > 0
+    } else {
+      EXPECT_NEAR(d.actions[1].lower, 0.0, 1e-12);
+      EXPECT_NEAR(d.actions[1].upper, 9.0, 1e-12);
+    }
+  }
+}
+
+TEST(Gbop, FindsTheUniqueOptimalFirstActionOnTheChain) {
+  const TabularModel model = testing::make_chain(4, 0.2);
+  ASSERT_GT(model.optimal_q(0.9)[0][1], model.optimal_q(0.9)[0][0]);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    GbopPlanner planner(model, small_config(500, 10, seed));
+    EXPECT_EQ(planner.plan(0).action, 1) << "seed " << seed;
+  }
+}
+
+TEST(Gbop, EveryStepCallsTheModelAndTheBudgetIsExact) {
+  const CountingModel<TabularModel> model(testing::make_stochastic());
+  const CountingModel<GridModel> grid(GridModel(5, 5, {4, 4}));
+  for (std::uint64_t budget : {1u, 3u, 10u, 99u, 250u}) {
+    model.reset_calls();
+    GbopPlanner planner(model, small_config(budget, 7));
+    const Decision d = planner.plan(0);
+    EXPECT_EQ(d.samples, budget);
+    EXPECT_EQ(model.calls(), budget);
+    EXPECT_EQ(d.trajectories, (budget + 6) / 7);  // no terminal state: full-length trajectories
+    grid.reset_calls();
+    GbopPlanner grid_planner(grid, small_config(budget, 7));
+    EXPECT_EQ(grid_planner.plan(GridState{2, 2}).samples, budget);
+    EXPECT_EQ(grid.calls(), budget);
+  }
+}
+
+TEST(Gbop, SameSeedGivesIdenticalDecisionsAndStatistics) {
+  const TabularModel model = testing::make_stochastic();
+  const auto run = [&](std::uint64_t seed) {
+    GbopPlanner planner(model, small_config(150, 6, seed));
+    std::vector<Decision> out;
+    for (int s : {0, 2, 1}) out.push_back(planner.plan(s));
+    return out;
+  };
+  const auto a = run(8), b = run(8);
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].action, b[i].action);
+    EXPECT_EQ(a[i].samples, b[i].samples);
+    EXPECT_EQ(a[i].nodes, b[i].nodes);
+    EXPECT_EQ(a[i].trajectories, b[i].trajectories);
+    for (std::size_t j = 0; j < a[i].actions.size(); ++j) {
+      EXPECT_EQ(a[i].actions[j].lower, b[i].actions[j].lower);
+      EXPECT_EQ(a[i].actions[j].upper, b[i].actions[j].upper);
+      EXPECT_EQ(a[i].actions[j].count, b[i].actions[j].count);
+    }
+  }
+}
+
+TEST(Gbop, NodeLimitIsReported) {
+  const GridModel model(10, 10, {9, 9});
+  GbopConfig c = small_config(300, 20);
+  c.max_nodes = 4;
+  GbopPlanner planner(model, c);
+  const Decision d = planner.plan(GridState{5, 5});
+  EXPECT_TRUE(d.node_limit_reached);
+  EXPECT_EQ(d.nodes, 4u);
+  EXPECT_LT(d.samples, 300u);
+}
+
+}  // namespace
+}  // namespace aags
