@@ -223,7 +223,9 @@ std::optional<double> ConfidenceModel::epsilon_for(double confidence, double sam
     }
   }
   if (!reaches(high)) return std::nullopt;
-  if (low == 0.0 && reaches(std::numeric_limits<double>::min())) return 0.0;  // every ε qualifies: infimum 0
+  // Every ε qualifies (e.g. logistic, whose c(0+, N) = σ(0)·1.5 - 0.5 = 1/4 > 0): the
+  // infimum 0 is outside the domain; give the smallest positive normal double instead.
+  if (low == 0.0 && reaches(std::numeric_limits<double>::min())) return std::numeric_limits<double>::min();
   if (low > 0.0 && reaches(low)) return low;
   return bisect(low, high, reaches);
 }

@@ -25,7 +25,7 @@
 //     library was built with the placeholder table.
 //   * samples_for returns the infimum of {N >= 0 : c >= C}; it is the smallest such N where
 //     c is continuous in N, i.e. everywhere except logistic at ε = 1 (infimum 0, c(0) = 1/4).
-//     epsilon_for likewise returns 0 when every ε qualifies. samples_needed is exact: the
+//     epsilon_for returns the smallest positive normal double when every ε qualifies. samples_needed is exact: the
 //     whole N with c(N) >= C > c(N-1); beyond 2^63 it reports nullopt (never).
 //   * Arguments are validated (ε ∈ (0, 1], N finite >= 0, c ∈ [0, 1], k >= 1): InvalidArgument.
 
