@@ -37,7 +37,7 @@ TEST(SearchGraph, InsertFindAndActions) {
 
 TEST(SearchGraph, CollidingHashesAreDistinctNodes) {
   using S = CollidingState<int>;
-  static_assert(std::hash<S>{}(S{1}) == std::hash<S>{}(S{2}));
+  EXPECT_EQ(std::hash<S>{}(S{1}), std::hash<S>{}(S{2}));
   SearchGraph<S> g;
   std::vector<NodeId> ids;
   for (int i = 0; i < 50; ++i) ids.push_back(g.insert(S{i}, std::vector<int>{0}));
