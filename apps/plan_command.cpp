@@ -1,0 +1,51 @@
+// `aags plan`: one decision of a planner from an environment's start state (issue 4).
+//   --json: {"action", "samples", "nodes", "trajectories", "seconds", "node_limit_reached",
+//            "actions": [{"action", "lower", "upper", "value", "count"}, ...]}
+//   otherwise a short report and a table of the root actions.
+// Seeds and flag overrides: apps/planner_options.hpp.
+#include <iomanip>
+#include <iostream>
+#include <memory>
+
+#include "commands.hpp"
+#include "planner_options.hpp"
+
+namespace aags::cli {
+namespace {
+
+void run_plan(const PlannerArguments& args) {
+  // Everything is validated before anything is printed.
+  const std::uint64_t seed = parse_seed(args.seed);
+  const AnyEnvironment env = make_episode_env(args, seed);
+  const nlohmann::json config = make_planner_config(args, seed);
+  const Decision decision = plan_from_start(env, args.planner, config);
+  if (args.json) {
+    std::cout << to_json(decision).dump() << '\n';
+    return;
+  }
+  std::cout << args.planner << " on " << args.env << " (seed " << seed << "): action " << decision.action << '\n'
+            << "samples " << decision.samples << ", nodes " << decision.nodes << ", trajectories "
+            << decision.trajectories << ", " << std::fixed << std::setprecision(3) << decision.seconds * 1e3 << " ms"
+            << (decision.node_limit_reached ? " (node limit reached)" : "") << '\n';
+  std::cout << std::setw(8) << "action" << std::setw(14) << "lower" << std::setw(14) << "upper" << std::setw(14)
+            << "value" << std::setw(10) << "count" << '\n';
+  for (const ActionStatistics& a : decision.actions) {
+    std::cout << std::setw(8) << a.action << std::setprecision(4) << std::setw(14) << a.lower << std::setw(14)
+              << a.upper << std::setw(14) << a.value << std::setw(10) << a.count
+              << (a.action == decision.action ? "  <-" : "") << '\n';
+  }
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto args = std::make_shared<PlannerArguments>();
+  CLI::App* command =
+      app.add_subcommand("plan", "One decision of a planner (aags, gbop, uct) from an environment's start state");
+  add_planner_options(*command, *args);
+  command->add_option("--seed", args->seed,
+                      "seed S (default 0): the env's seed unless its config has one; planner seed derived from S");
+  command->callback([args] { run_plan(*args); });
+}
+
+}  // namespace aags::cli

@@ -1,0 +1,106 @@
+#pragma once
+// The options `aags plan` and `aags run` share (apps/plan_command.cpp, apps/run_command.cpp):
+// the environment, the planner and its config, and the seeds.
+//
+// Seeds. An episode seed E fixes a whole problem: the environment config's "seed" (random
+// start, goal, wind field) is E unless the config gives one, the dynamics draw from
+// Rng(derive_seed(E, {1})) (as in `aags simulate --seed E`), and the planner's "seed" is
+// derive_seed(E, {2}) unless the planner config gives one. `aags plan --seed S` plans with
+// E = S; `aags run --seed S` runs episode i with E_i = derive_seed(S, {i}) and reports E_i,
+// so `aags plan --seed E_i` reproduces the first decision of episode i.
+//
+// Flags override planner-config keys: --alpha A -> "alpha", --budget N -> "budget",
+// --horizon D -> "horizon". A planner without such a key rejects it (its from_json lists the
+// keys it accepts).
+
+#include <charconv>
+#include <cstdint>
+#include <string>
+#include <system_error>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "aags/env/factory.hpp"
+#include "aags/error.hpp"
+#include "aags/planners/planner_factory.hpp"
+#include "aags/rng.hpp"
+#include "cli_util.hpp"
+
+namespace aags::cli {
+
+struct PlannerArguments {
+  std::string env;
+  std::string env_config;
+  std::string seed = "0";
+  std::string planner;
+  std::string planner_config;
+  std::string alpha;
+  std::string budget;
+  std::string horizon;
+  bool json = false;
+};
+
+inline void add_planner_options(CLI::App& command, PlannerArguments& args) {
+  command.add_option("--env", args.env, "sailing, grid_world or grid_tunnel")->required();
+  command.add_option("--env-config", args.env_config,
+                     "environment config: inline JSON object or a file holding one (keys: docs/ENVIRONMENTS.md)");
+  command.add_option("--planner", args.planner, "aags, gbop or uct")->required();
+  command.add_option("--planner-config", args.planner_config,
+                     "planner config: inline JSON object or a file holding one (keys: docs/PLANNERS.md)");
+  command.add_option("--alpha", args.alpha, "ambiguity attitude α in [0, 1] (aags; overrides the config's \"alpha\")");
+  command.add_option("--budget", args.budget, "generative-model calls per decision, >= 1 (overrides \"budget\")");
+  command.add_option("--horizon", args.horizon, "search depth, >= 1 (overrides \"horizon\")");
+  command.add_flag("--json", args.json, "JSON output, one object per line");
+}
+
+inline std::uint64_t parse_whole(std::string_view field, const std::string& text, std::string_view allowed) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc() || ptr != end) throw_invalid(field, text, allowed);
+  return value;
+}
+
+inline std::uint64_t parse_seed(const std::string& text) {
+  return parse_whole("--seed", text, "expected a whole number in [0, 2^64 - 1]");
+}
+
+// The environment of episode seed E.
+inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64_t episode_seed) {
+  nlohmann::json config = args.env_config.empty() ? nlohmann::json::object()
+                                                  : parse_json_argument("--env-config", args.env_config);
+  if (config.is_object() && !config.contains("seed")) config["seed"] = episode_seed;
+  return make_env(args.env, config);
+}
+
+// The planner config of episode seed E: the --planner-config object, the flags over it, and
+// the derived seed unless one is given. Checked by the planner's from_json.
+inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uint64_t episode_seed) {
+  check_planner_name(args.planner);
+  nlohmann::json config = args.planner_config.empty()
+                              ? nlohmann::json::object()
+                              : parse_json_argument("--planner-config", args.planner_config);
+  if (!config.is_object()) throw_invalid("--planner-config", config.dump(), "expected a JSON object");
+  if (!args.alpha.empty()) {
+    double alpha = 0.0;
+    const char* end = args.alpha.data() + args.alpha.size();
+    const auto [ptr, error] = std::from_chars(args.alpha.data(), end, alpha);
+    if (error != std::errc() || ptr != end) throw_invalid("--alpha", args.alpha, "expected a number in [0, 1]");
+    config["alpha"] = alpha;
+  }
+  for (const auto& [flag, key, text] : {std::tuple{"--budget", "budget", &args.budget},
+                                        std::tuple{"--horizon", "horizon", &args.horizon}}) {
+    if (text->empty()) continue;
+    long long value = 0;
+    const char* end = text->data() + text->size();
+    const auto [ptr, error] = std::from_chars(text->data(), end, value);
+    if (error != std::errc() || ptr != end) throw_invalid(flag, *text, "expected a whole number >= 1");
+    config[key] = value;  // the range is the planner's to check
+  }
+  if (!config.contains("seed")) config["seed"] = derive_seed(episode_seed, {2});
+  resolved_planner_config(args.planner, config);  // validates: throws InvalidArgument naming the key
+  return config;
+}
+
+}  // namespace aags::cli
