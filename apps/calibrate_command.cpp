@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,10 @@
 #include "aags/error.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+
+namespace aags::detail {
+std::string_view calibrated_confidence_csv();  // the embedded table (cmake/EmbedText.cmake)
+}
 
 namespace aags::cli {
 namespace {
@@ -96,7 +101,13 @@ void run_report(const CalibrateArguments& args) {
   const std::uint64_t seed = args.seed.empty() ? calibration::kDefaultReportSeed : parse_whole("--seed", args.seed, 0);
   const std::uint64_t trials =
       args.trials.empty() ? calibration::kDefaultReportTrials : parse_whole("--trials", args.trials, 1);
-  if (seed == calibration::kDefaultTableSeed) {
+  // The table the library was built with (absent: the calibrated model is skipped below).
+  std::optional<calibration::ConfidenceTable> table;
+  try {
+    table = calibration::parse_table_csv(detail::calibrated_confidence_csv());
+  } catch (const std::runtime_error&) {
+  }
+  if (seed == (table ? table->seed : calibration::kDefaultTableSeed)) {
     throw_invalid("--seed", seed, "the report needs a fresh estimate: any seed but the table's");
   }
   const std::vector<int> ks{2, 3, 4, 8};
@@ -160,6 +171,7 @@ void run_report(const CalibrateArguments& args) {
       list.push_back(entry);
     }
     out["models"] = list;
+    if (table) out["table"] = {{"seed", table->seed}, {"trials", table->trials}};
     if (!calibrated_note.empty()) out["skipped"] = {{"calibrated", calibrated_note}};
     print_json_line(out);
     return;
@@ -168,7 +180,9 @@ void run_report(const CalibrateArguments& args) {
             << " trials per (k, N), standard error <= " << format(max_standard_error) << ")\n"
             << "grid: k in {2, 3, 4, 8}, eps in {0.1, 0.2, 0.3, 0.5}, every N in 1.." << kMaxSamples << " ("
             << ks.size() * epsilons.size() * kMaxSamples << " points); " << format(seconds, "%.1f")
-            << " s\n\n";
+            << " s\n";
+  if (table) std::cout << "calibrated table: seed " << table->seed << ", " << table->trials << " trials per (k, N)\n";
+  std::cout << '\n';
   std::printf("%-11s %-4s %10s %10s %10s   %s\n", "model", "k", "mean|err|", "max|err|", "mean err", "max at (k, eps, N)");
   for (std::size_t m = 0; m < models.size(); ++m) {
     for (std::size_t row = 0; row <= ks.size(); ++row) {
