@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   aags::cli::add_calibrate_command(app);
   aags::cli::add_plan_command(app);
   aags::cli::add_run_command(app);
+  aags::cli::add_simulate_command(app);
   // Further subcommands register here.
 
   try {

@@ -36,6 +36,30 @@ std::string join(const std::vector<std::string_view>& words) {
   return text;
 }
 
+// " (did you mean \"x\"?)" for the nearest allowed word when it is a near miss (a few
+// edits, or one word starting with the other), else "".
+std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& allowed) {
+  std::string_view best;
+  std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+  for (std::string_view candidate : allowed) {
+    const std::size_t d = edit_distance(word, candidate);
+    if (d < best_distance) best_distance = d, best = candidate;
+  }
+  const bool near = best_distance <= std::max<std::size_t>(2, best.size() / 3);
+  if (!near) {
+    for (std::string_view candidate : allowed) {
+      const std::string_view shorter = word.size() < candidate.size() ? word : candidate;
+      const std::string_view longer = word.size() < candidate.size() ? candidate : word;
+      if (shorter.size() >= 3 && longer.starts_with(shorter)) {
+        best = candidate;
+        return " (did you mean \"" + std::string(best) + "\"?)";
+      }
+    }
+    return "";
+  }
+  return " (did you mean \"" + std::string(best) + "\"?)";
+}
+
 // Reads the keys of one environment's JSON config; every read is checked for its type.
 class ConfigReader {
  public:
@@ -44,14 +68,7 @@ class ConfigReader {
     if (!config.is_object()) throw_invalid("env-config", config.dump(), "expected a JSON object");
     for (const auto& [key, value] : config.items()) {
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string message = "unknown key; allowed keys: " + join(allowed);
-      std::string_view best;
-      std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-      for (std::string_view candidate : allowed) {
-        const std::size_t d = edit_distance(key, candidate);
-        if (d < best_distance) best_distance = d, best = candidate;
-      }
-      if (best_distance <= std::max<std::size_t>(2, best.size() / 3)) message += " (did you mean \"" + std::string(best) + "\"?)";
+      const std::string message = "unknown key; allowed keys: " + join(allowed) + did_you_mean(key, allowed);
       throw_invalid(key, value.dump(), message);
     }
   }
@@ -220,7 +237,7 @@ AnyEnvironment make_env(std::string_view name, const json& config) {
       return AnyEnvironment(std::in_place_type<GridWorld>, grid_config_from_json(config, grid_tunnel_config()));
     });
   }
-  throw_invalid("env", std::string(name), "expected one of: " + join(environment_names()));
+  throw_invalid("env", std::string(name), "expected one of: " + join(environment_names()) + did_you_mean(name, environment_names()));
 }
 
 }  // namespace aags
