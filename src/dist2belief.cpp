@@ -81,10 +81,16 @@ double half_squared_norm(const double* t, int k) noexcept {
 // masks (at the solution of a k = 12 problem about 1/6 of the 2^k masks are active, so this
 // beats dense superset-sum transforms). Returns the residual max_i |(A x - B)_i| and writes
 // the gradient of the dual, B - A x.
-double evaluate_primal(int k, const double* rhs, Workspace& w, double* gradient) noexcept {
+double evaluate_primal(int k, const double* lambda, const double* rhs, Workspace& w, double* gradient) noexcept {
   const std::size_t masks = std::size_t{1} << k;
   const int n = k + 1;
-  for (std::size_t m = 0; m < masks; ++m) w.x[m] = std::max(0.0, w.t[m]);
+  // A t_θ within the rounding error of its sum λ_0 + Σ λ_i is indistinguishable from 0 and
+  // is treated as 0, so that rounding does not create focal sets of mass ~1e-20 (e.g. the
+  // triples of the unclipped solution, whose t is exactly 0).
+  double magnitude = 0.0;
+  for (int i = 0; i < n; ++i) magnitude += std::abs(lambda[i]);
+  const double zero = 4.0 * std::numeric_limits<double>::epsilon() * magnitude;
+  for (std::size_t m = 0; m < masks; ++m) w.x[m] = w.t[m] > zero ? w.t[m] : 0.0;
   w.x[0] = 0.0;
   for (int i = 0; i < k; ++i) w.x[std::size_t{1} << i] = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -178,7 +184,7 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
   std::array<double, kMaxDual> trial{};
   std::array<double, kMaxDual> trial_gradient{};
   fill_dual_sums(lambda, k, w.t.data());
-  double residual = evaluate_primal(k, rhs, w, gradient.data());
+  double residual = evaluate_primal(k, lambda, rhs, w, gradient.data());
   double dual_value = -half_squared_norm(w.t.data(), k);
   for (int i = 0; i < n; ++i) dual_value += rhs[i] * lambda[i];
 
@@ -215,7 +221,7 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
       if (armijo || s == 1.0) {
         // The full step is also taken when it halves the residual: near the solution the
         // increase of g is below its rounding, while the residual still shows progress.
-        const double trial_residual = evaluate_primal(k, rhs, w, trial_gradient.data());
+        const double trial_residual = evaluate_primal(k, trial.data(), rhs, w, trial_gradient.data());
         if (armijo || trial_residual <= 0.5 * residual) {
           accepted = true;
           residual = trial_residual;
@@ -228,7 +234,7 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
     if (!accepted) {
       // No progress possible at this precision: restore x, cover of the current λ.
       fill_dual_sums(lambda, k, w.t.data());
-      residual = evaluate_primal(k, rhs, w, gradient.data());
+      residual = evaluate_primal(k, lambda, rhs, w, gradient.data());
       break;
     }
   }
