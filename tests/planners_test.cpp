@@ -1,0 +1,221 @@
+// All three planners (AAGS, GBOP, UCT) through one set of tests: each finds the unique
+// optimal first action of small deterministic problems whose optimal values are known by
+// hand, spends exactly the budget it is given at most, and is reproducible; plus the
+// by-name factory (planner_factory.hpp) on the environments of make_env.
+//
+// Problems (γ = 0.95):
+//   chain   0 → 1 → 2 → 3 → 4, "quit" pays 0.5 and ends, the last "advance" pays 1 and ends:
+//           Q*(0, advance) = γ³ = 0.857 > Q*(0, quit) = 0.5 (test_models.hpp).
+//   row     a 4×1 grid, start (0,0), goal (3,0), reward 1 per step that ends on the goal:
+//           E (action 3) reaches it after 3 steps, V = γ²/(1-γ) = 18.05; S, W, N, stay all
+//           stay in place and are worth γ·18.05 = 17.15 (no other action is optimal).
+//   tunnel  a 4×3 grid, start (0,1), goal (3,1): again only E is optimal.
+#include "aags/planners/planner_factory.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "aags/error.hpp"
+#include "test_models.hpp"
+
+namespace aags {
+namespace {
+
+using testing::CountingModel;
+using testing::GridModel;
+using testing::GridState;
+using testing::make_chain;
+using testing::TabularModel;
+
+constexpr Action kAdvance = 1;
+constexpr Action kEast = 3;
+
+// The planner's config for these problems: γ = 0.95, the given budget, horizon and seed.
+// UCT: c = 5 and rollouts of 5 steps suit these small sparse-reward problems (values in
+// [0, 20]); with the paper's sailing settings (c = 8, rollout 25) UCT needs several times the
+// budget here, because 25-step random rollouts in a 5-action grid almost never see the goal.
+nlohmann::json config_for(const std::string& planner, std::uint64_t budget, int horizon, std::uint64_t seed) {
+  nlohmann::json config = {{"gamma", 0.95}, {"budget", budget}, {"horizon", horizon}, {"seed", seed}};
+  if (planner == "uct") {
+    config["c"] = 5.0;
+    config["rollout"] = 5;
+  }
+  return config;
+}
+
+// On make_env's grid world the goal is terminal and pays R_max = 1 once, while a node never
+// expanded is worth up to V_max = R_max/(1-γ) = 20 to AAGS's upper bound: with α = 0.5 the
+// search rightly prefers unexplored cells to the goal. α = 0 (robust) values the goal by its
+// lower bound and heads for it, which is what these tests check.
+nlohmann::json terminal_goal_config_for(const std::string& planner, std::uint64_t budget, int horizon,
+                                        std::uint64_t seed) {
+  nlohmann::json config = config_for(planner, budget, horizon, seed);
+  if (planner == "aags") config["alpha"] = 0.0;
+  return config;
+}
+
+class AllPlanners : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(AllPlanners, FindsTheOptimalFirstActionOnAChain) {
+  const TabularModel chain = make_chain(4, 0.5);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Decision d = with_planner(chain, GetParam(), config_for(GetParam(), 2000, 10, seed),
+                                    [](auto& planner) { return planner.plan(0); });
+    EXPECT_EQ(d.action, kAdvance) << GetParam() << " seed " << seed;
+    EXPECT_LE(d.samples, 2000u);
+  }
+}
+
+TEST_P(AllPlanners, FindsTheOptimalFirstActionOnAGridRow) {
+  const GridModel row(4, 1, {3, 0});
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Decision d = with_planner(row, GetParam(), config_for(GetParam(), 3000, 20, seed),
+                                    [](auto& planner) { return planner.plan(GridState{0, 0}); });
+    EXPECT_EQ(d.action, kEast) << GetParam() << " seed " << seed;
+  }
+}
+
+TEST_P(AllPlanners, FindsTheOptimalFirstActionInASmallGrid) {
+  const GridModel grid(4, 3, {3, 1});
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const Decision d = with_planner(grid, GetParam(), config_for(GetParam(), 3000, 20, seed),
+                                    [](auto& planner) { return planner.plan(GridState{0, 1}); });
+    EXPECT_EQ(d.action, kEast) << GetParam() << " seed " << seed;
+  }
+}
+
+TEST_P(AllPlanners, NeverExceedsTheBudget) {
+  const GridModel grid(5, 5, {4, 4});
+  for (std::uint64_t budget : {1, 5, 64, 500}) {
+    const CountingModel<GridModel> counted(grid);
+    const Decision d = with_planner(counted, GetParam(), config_for(GetParam(), budget, 50, 7),
+                                    [](auto& planner) { return planner.plan(GridState{0, 0}); });
+    EXPECT_EQ(counted.calls(), d.samples) << GetParam();
+    EXPECT_LE(d.samples, budget) << GetParam();
+    EXPECT_EQ(d.actions.size(), 5u);
+  }
+}
+
+TEST_P(AllPlanners, SameSeedSameDecision) {
+  const TabularModel stochastic = testing::make_stochastic();
+  auto run = [&] {
+    return with_planner(stochastic, GetParam(), config_for(GetParam(), 300, 10, 11),
+                        [](auto& planner) { return planner.plan(0); });
+  };
+  const Decision a = run();
+  const Decision b = run();
+  EXPECT_EQ(a.action, b.action);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.trajectories, b.trajectories);
+  ASSERT_EQ(a.actions.size(), b.actions.size());
+  for (std::size_t i = 0; i < a.actions.size(); ++i) {
+    EXPECT_EQ(a.actions[i].lower, b.actions[i].lower);
+    EXPECT_EQ(a.actions[i].upper, b.actions[i].upper);
+    EXPECT_EQ(a.actions[i].count, b.actions[i].count);
+  }
+}
+
+TEST_P(AllPlanners, ReportsConsistentRootStatistics) {
+  const TabularModel chain = make_chain(4, 0.5);
+  const Decision d = with_planner(chain, GetParam(), config_for(GetParam(), 500, 10, 3),
+                                  [](auto& planner) { return planner.plan(0); });
+  ASSERT_EQ(d.actions.size(), 2u);
+  std::uint64_t root_counts = 0;
+  for (std::size_t a = 0; a < d.actions.size(); ++a) {
+    EXPECT_EQ(d.actions[a].action, static_cast<Action>(a));
+    EXPECT_LE(d.actions[a].lower, d.actions[a].upper);
+    root_counts += d.actions[a].count;
+  }
+  EXPECT_GE(root_counts, 1u);
+  EXPECT_LE(root_counts, d.samples);
+  EXPECT_GE(d.nodes, 1u);
+  EXPECT_GE(d.trajectories, 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, AllPlanners, ::testing::Values("aags", "gbop", "uct"));
+
+// ---- The factory --------------------------------------------------------------------------
+
+TEST(PlannerFactory, NamesAndErrors) {
+  EXPECT_THAT(planner_names(), ::testing::ElementsAre("aags", "gbop", "uct"));
+  const TabularModel chain = make_chain(3, 0.5);
+  try {
+    with_planner(chain, "mcts", nlohmann::json::object(), [](auto& planner) { return planner.plan(0); });
+    FAIL() << "unknown planner accepted";
+  } catch (const InvalidArgument& e) {
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("mcts"));
+    EXPECT_THAT(e.what(), ::testing::HasSubstr("aags, gbop, uct"));
+  }
+  // Each planner checks its own keys: alpha is AAGS's, c is UCT's.
+  EXPECT_NO_THROW(resolved_planner_config("aags", {{"alpha", 0.3}}));
+  EXPECT_THROW(resolved_planner_config("uct", {{"alpha", 0.3}}), InvalidArgument);
+  EXPECT_THROW(resolved_planner_config("gbop", {{"c", 8}}), InvalidArgument);
+  EXPECT_THROW(resolved_planner_config("aags", {{"alpha", 1.5}}), InvalidArgument);
+  EXPECT_THROW(resolved_planner_config("gbop", {{"horizon", 0}}), InvalidArgument);
+  EXPECT_EQ(resolved_planner_config("uct", {{"budget", 7}}).at("budget"), 7);
+  EXPECT_EQ(resolved_planner_config("uct", nlohmann::json::object()).at("c"), 8.0);  // the paper's default
+}
+
+TEST(PlannerFactory, PlansOnMadeEnvironments) {
+  // A grid world whose goal is 3 cells east of the start, rewarded only on arrival
+  // (goal_radius 1: reward 1 at the goal, which ends the episode, −0.01 elsewhere): every
+  // planner heads east (GridWorld actions 0 S, 1 W, 2 N, 3 E, 4 stay).
+  const AnyEnvironment env =
+      make_env("grid_world", {{"size", 9}, {"start", {2, 4}}, {"goal", {5, 4}}, {"slip_prob", 0.0}, {"goal_radius", 1.0}});
+  for (const char* planner : {"aags", "gbop", "uct"}) {
+    const Decision d = plan_from_start(env, planner, terminal_goal_config_for(planner, 2000, 10, 5));
+    EXPECT_EQ(d.action, kEast) << planner;
+    EXPECT_LE(d.samples, 2000u);
+    const nlohmann::ordered_json json = to_json(d);
+    EXPECT_EQ(json.at("action"), d.action);
+    EXPECT_EQ(json.at("actions").size(), d.actions.size());
+    EXPECT_EQ(json.at("actions")[0].at("count"), d.actions[0].count);
+  }
+  const AnyEnvironment sailing = make_env("sailing", {{"seed", 3}});
+  const Decision d = plan_from_start(sailing, "uct", {{"budget", 200}});
+  EXPECT_EQ(d.samples, 200u);
+  EXPECT_EQ(d.actions.size(), 3u);  // the broken rudder: turn 0, 1 or 2
+}
+
+TEST(PlannerFactory, EpisodesReachTheGoal) {
+  // Deterministic grid world, goal 4 cells away, rewarded only on arrival (terminal): each
+  // planner gets there in exactly 4 steps and the metrics say so.
+  const AnyEnvironment env = make_env(
+      "grid_world", {{"size", 9}, {"start", {1, 1}}, {"goal", {5, 1}}, {"slip_prob", 0.0}, {"goal_radius", 1.0}, {"time_limit", 30}});
+  for (const char* planner : {"aags", "gbop", "uct"}) {
+    const PlannedEpisode episode = run_planned_episode(env, planner, terminal_goal_config_for(planner, 1500, 10, 2), 99);
+    EXPECT_EQ(episode.metrics.first_step_at_goal, 4) << planner;
+    EXPECT_TRUE(episode.metrics.terminal) << planner;
+    EXPECT_EQ(episode.metrics.steps, 4) << planner;
+    EXPECT_DOUBLE_EQ(episode.metrics.initial_distance, 4.0);
+    EXPECT_EQ(episode.decision_seconds.size(), 4u);
+    const nlohmann::ordered_json summary = planning_summary(episode);
+    EXPECT_EQ(summary.at("decisions"), 4u);
+    EXPECT_LE(summary.at("samples_per_decision").at("max").get<std::uint64_t>(), 1500u);
+    EXPECT_LE(summary.at("seconds_per_decision").at("median").get<double>(),
+              summary.at("seconds_per_decision").at("max").get<double>());
+  }
+}
+
+TEST(PlannerFactory, PlanningSummaryStatistics) {
+  PlannedEpisode episode;
+  episode.decision_seconds = {0.004, 0.001, 0.003, 0.002};
+  episode.decision_samples = {10, 20, 30, 500};
+  const nlohmann::ordered_json summary = planning_summary(episode);
+  EXPECT_EQ(summary.at("decisions"), 4u);
+  EXPECT_DOUBLE_EQ(summary.at("seconds_per_decision").at("mean").get<double>(), 0.0025);
+  EXPECT_DOUBLE_EQ(summary.at("seconds_per_decision").at("median").get<double>(), 0.0025);
+  EXPECT_DOUBLE_EQ(summary.at("seconds_per_decision").at("max").get<double>(), 0.004);
+  EXPECT_DOUBLE_EQ(summary.at("samples_per_decision").at("mean").get<double>(), 140.0);
+  EXPECT_EQ(summary.at("samples_per_decision").at("max"), 500u);
+  EXPECT_EQ(planning_summary(PlannedEpisode{}).at("decisions"), 0u);
+}
+
+}  // namespace
+}  // namespace aags
