@@ -128,6 +128,7 @@ class AagsPlanner {
     stats_ = {};
 
     if (!config_.reuse_graph || graph_.full()) clear_graph();
+    graph_.reserve(graph_.size() + static_cast<std::size_t>(std::min<std::uint64_t>(config_.budget, kReserveCap)) + 1);
     if (dist2belief_.cache_size() > kMaxBeliefCache) {  // the memo would grow without bound
       dist2belief_.clear();
       std::fill(edge_belief_count_.begin(), edge_belief_count_.end(), 0);
@@ -213,6 +214,7 @@ class AagsPlanner {
   }
 
  private:
+  static constexpr std::uint64_t kReserveCap = 1'000'000;  // nodes reserved per decision at most
   static constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
   static constexpr std::size_t kMaxBeliefCache = std::size_t{1} << 16;
 

@@ -92,6 +92,7 @@ class GbopPlanner {
     stats_ = {};
 
     if (!config_.reuse_graph || graph_.full()) clear_graph();
+    graph_.reserve(graph_.size() + static_cast<std::size_t>(std::min<std::uint64_t>(config_.budget, kReserveCap)) + 1);
     root_ = add_node(s0);
     assert(root_ != kNoNode);
     recompute(root_);
@@ -250,6 +251,7 @@ class GbopPlanner {
   }
 
   static constexpr std::uint64_t kMaxFinalSweeps = 10000;
+  static constexpr std::uint64_t kReserveCap = 1'000'000;  // nodes reserved per decision at most
 
   const M* model_;
   GbopConfig config_;

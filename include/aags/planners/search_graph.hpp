@@ -68,6 +68,15 @@ class SearchGraph {
     parents_.clear();
   }
 
+  // Room for `nodes` nodes without reallocation (growth would copy every stored state; for
+  // sailing that is 1.6 kB each). Untouched capacity costs address space only.
+  void reserve(std::size_t nodes) {
+    nodes = std::min(nodes, max_nodes_);
+    states_.reserve(nodes);
+    parents_.reserve(nodes);
+    first_edge_.reserve(nodes + 1);
+  }
+
   NodeId find(const State& state) const { return find(state, std::hash<State>{}(state)); }
 
   // The node of `state`, created with the given actions if new; kNoNode if the state is new
