@@ -1,0 +1,196 @@
+// `aags plan` and `aags run` through the built binary (AAGS_CLI_PATH): the JSON shapes of
+// issue 4, agreement with the library (same seed scheme, same decision), flag overrides, and
+// user errors (exit 2, one line on stderr naming the problem, nothing on stdout).
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "aags/planners/planner_factory.hpp"
+
+namespace aags {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+struct CliRun {
+  int exit_code;
+  std::string out;
+  std::string err;
+};
+
+CliRun run_cli(const std::string& arguments) {
+  const std::string err_path = ::testing::TempDir() + "plan_cli_test_stderr.txt";
+  const std::string command = std::string(AAGS_CLI_PATH) + " " + arguments + " 2>" + err_path;
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string out;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
+  const int status = pclose(pipe);
+  std::ifstream err_file(err_path);
+  std::stringstream err;
+  err << err_file.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
+}
+
+std::vector<json> json_lines(const std::string& text) {
+  std::vector<json> lines;
+  std::istringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines.push_back(json::parse(line));
+  return lines;
+}
+
+const std::string kGrid =
+    "--env grid_world --env-config '{\"size\":7,\"start\":[1,3],\"goal\":[4,3],\"slip_prob\":0,\"goal_radius\":1,"
+    "\"time_limit\":12}'";
+
+TEST(PlanCli, JsonShapeForEveryPlanner) {
+  for (const char* planner : {"aags", "gbop", "uct"}) {
+    const CliRun run = run_cli("plan " + kGrid + " --planner " + planner + " --budget 300 --json");
+    ASSERT_EQ(run.exit_code, 0) << planner << ": " << run.err;
+    EXPECT_EQ(run.err, "");
+    const std::vector<json> lines = json_lines(run.out);
+    ASSERT_EQ(lines.size(), 1u);
+    const json& d = lines[0];
+    for (const char* key : {"action", "samples", "nodes", "trajectories", "seconds", "actions"}) {
+      EXPECT_TRUE(d.contains(key)) << planner << " " << key;
+    }
+    EXPECT_LE(d.at("samples").get<int>(), 300);
+    ASSERT_EQ(d.at("actions").size(), 5u);  // S, W, N, E, stay
+    for (std::size_t a = 0; a < 5; ++a) {
+      const json& entry = d.at("actions")[a];
+      EXPECT_EQ(entry.at("action"), static_cast<int>(a));
+      for (const char* key : {"lower", "upper", "value", "count"}) EXPECT_TRUE(entry.contains(key)) << key;
+      EXPECT_LE(entry.at("lower").get<double>(), entry.at("upper").get<double>());
+      if (std::string(planner) == "uct") {
+        EXPECT_EQ(entry.at("lower"), entry.at("upper"));
+        EXPECT_EQ(entry.at("value"), entry.at("upper"));
+      }
+    }
+  }
+}
+
+TEST(PlanCli, AgreesWithTheLibrary) {
+  // `plan --seed S`: the env's seed is S, the planner's derive_seed(S, {2}) (planner_options.hpp).
+  const CliRun run = run_cli("plan --env sailing --seed 5 --planner uct --budget 200 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json cli = json_lines(run.out).at(0);
+  const AnyEnvironment env = make_env("sailing", {{"seed", 5}});
+  const Decision d = plan_from_start(env, "uct", {{"budget", 200}, {"seed", derive_seed(5, {2})}});
+  EXPECT_EQ(cli.at("action"), d.action);
+  EXPECT_EQ(cli.at("samples"), d.samples);
+  EXPECT_EQ(cli.at("nodes"), d.nodes);
+  EXPECT_EQ(cli.at("trajectories"), d.trajectories);
+  for (std::size_t a = 0; a < d.actions.size(); ++a) {
+    EXPECT_DOUBLE_EQ(cli.at("actions")[a].at("value").get<double>(), d.actions[a].value);
+    EXPECT_EQ(cli.at("actions")[a].at("count"), d.actions[a].count);
+  }
+}
+
+TEST(PlanCli, FlagsOverrideTheConfig) {
+  const CliRun run = run_cli("plan " + kGrid + " --planner uct --planner-config '{\"budget\": 50, \"c\": 2}' "
+                             "--budget 77 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(json_lines(run.out).at(0).at("samples"), 77);  // UCT spends its whole budget here
+}
+
+TEST(PlanCli, TextOutput) {
+  const CliRun run = run_cli("plan " + kGrid + " --planner gbop --budget 100");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_THAT(run.out, HasSubstr("gbop on grid_world"));
+  EXPECT_THAT(run.out, HasSubstr("lower"));
+  EXPECT_THAT(run.out, HasSubstr("<-"));
+}
+
+TEST(RunCli, OneJsonLinePerEpisode) {
+  const CliRun run = run_cli("run " + kGrid + " --planner uct --planner-config '{\"c\": 5, \"rollout\": 5}' "
+                             "--budget 300 --episodes 3 --seed 9 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  EXPECT_EQ(run.err, "");  // stderr is not a terminal here: no progress line
+  const std::vector<json> lines = json_lines(run.out);
+  ASSERT_EQ(lines.size(), 3u);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const json& e = lines[i];
+    EXPECT_EQ(e.at("episode"), i);
+    EXPECT_EQ(e.at("seed"), derive_seed(9, {i}));
+    EXPECT_EQ(e.at("planner"), "uct");
+    EXPECT_EQ(e.at("planner_config").at("budget"), 300);
+    EXPECT_EQ(e.at("planner_config").at("seed"), derive_seed(derive_seed(9, {i}), {2}));
+    for (const char* key : {"total_reward", "steps", "reef_steps", "initial_distance", "final_distance",
+                            "min_distance", "first_step_at_goal", "terminal", "decisions"}) {
+      EXPECT_TRUE(e.contains(key)) << key;
+    }
+    EXPECT_EQ(e.at("decisions"), e.at("steps"));
+    EXPECT_LE(e.at("steps").get<int>(), 12);
+    EXPECT_DOUBLE_EQ(e.at("initial_distance").get<double>(), 3.0);
+    const json& seconds = e.at("seconds_per_decision");
+    EXPECT_LE(seconds.at("median").get<double>(), seconds.at("max").get<double>());
+    EXPECT_LE(e.at("samples_per_decision").at("max").get<int>(), 300);
+  }
+  // The same command gives the same episodes (timings aside).
+  const std::vector<json> again = json_lines(
+      run_cli("run " + kGrid + " --planner uct --planner-config '{\"c\": 5, \"rollout\": 5}' "
+              "--budget 300 --episodes 3 --seed 9 --json")
+          .out);
+  ASSERT_EQ(again.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(again[i].at("total_reward"), lines[i].at("total_reward"));
+    EXPECT_EQ(again[i].at("steps"), lines[i].at("steps"));
+  }
+}
+
+TEST(RunCli, TextOutput) {
+  const CliRun run = run_cli("run " + kGrid + " --planner aags --alpha 0 --budget 200 --episodes 2");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  std::istringstream lines(run.out);
+  int count = 0;
+  for (std::string line; std::getline(lines, line); ++count) {
+    EXPECT_THAT(line, HasSubstr("episode " + std::to_string(count + 1) + "/2"));
+    EXPECT_THAT(line, HasSubstr("ms/decision"));
+  }
+  EXPECT_EQ(count, 2);
+}
+
+TEST(PlanCli, BadParametersExitTwo) {
+  struct Case {
+    std::string arguments;
+    std::string message;
+  };
+  const std::vector<Case> cases = {
+      {"plan " + kGrid + " --planner aags --alpha 1.5", "alpha"},
+      {"plan " + kGrid + " --planner aags --planner-config '{\"gamma\": 1}'", "gamma"},
+      {"plan " + kGrid + " --planner aags --planner-config '{\"epsilon\": 0}'", "epsilon"},
+      {"plan " + kGrid + " --planner aags --planner-config '{\"confidence\": 1}'", "confidence"},
+      {"plan " + kGrid + " --planner aags --planner-config '{\"confidence_model\": \"magic\"}'", "magic"},
+      {"plan " + kGrid + " --planner gbop --budget 0", "budget"},
+      {"plan " + kGrid + " --planner uct --horizon 0", "horizon"},
+      {"plan " + kGrid + " --planner uct --budget many", "--budget"},
+      {"plan " + kGrid + " --planner uct --alpha 0.5", "alpha"},  // UCT has no attitude
+      {"plan " + kGrid + " --planner uct --planner-config '{\"explore\": 1}'", "explore"},
+      {"plan " + kGrid + " --planner mcts", "mcts"},
+      {"plan --env moon --planner uct", "moon"},
+      {"plan " + kGrid + " --planner uct --seed -1", "--seed"},
+      {"run " + kGrid + " --planner uct --episodes 0", "--episodes"},
+      {"run " + kGrid + " --planner aags --alpha -0.1", "alpha"},
+  };
+  for (const Case& c : cases) {
+    const CliRun run = run_cli(c.arguments);
+    EXPECT_EQ(run.exit_code, 2) << c.arguments;
+    EXPECT_EQ(run.out, "") << c.arguments;
+    EXPECT_THAT(run.err, HasSubstr(c.message)) << c.arguments;
+  }
+  // A missing required option is CLI11's to report, also with exit 2.
+  EXPECT_EQ(run_cli("plan --env sailing").exit_code, 2);
+}
+
+}  // namespace
+}  // namespace aags
