@@ -9,9 +9,21 @@ The river path: positions 0..8, the goal at 8 (reward 1, terminal), -0.02 per ot
   jump (1): three steps forward with probability 0.75; otherwise the walker falls in the
             river and is washed back to position 0.
 Jumping is optimal where the expected gain beats the risk (value iteration below prints
-the optimal policy); whether a planner jumps depends on how it treats the ambiguity of an
-outcome it has only sampled a few times: robust AAGS (α = 0) prefers the sure walk, the
-optimistic one (α = 1) the jump.
+the optimal policy, close to a tie at position 0); whether a planner jumps depends on how it
+treats the ambiguity of what it has only sampled a few times. Note what dist2belief makes of
+the sure walk: one observed outcome (k = 1) keeps ε/2 of its mass on the frame (DESIGN §3
+step 5), more ambiguity than the two-outcome jump has once both outcomes are seen, so here
+robust AAGS (α = 0) tends to jump and optimistic AAGS (α = 1) to walk. A run (budget 500,
+10 episodes) printed:
+
+    planner        first action  mean return  mean steps  jump share
+    AAGS α=0.0             jump        0.912         5.4        0.93
+    AAGS α=0.25            walk        0.828         9.6        0.06
+    AAGS α=0.5             walk        0.814        10.3        0.09
+    AAGS α=0.75            walk        0.812        10.4        0.09
+    AAGS α=1.0             walk        0.782        11.9        0.13
+    GBOP                   jump        0.906         5.7        0.65
+    UCT                    jump        0.896         6.2        0.74
 """
 import argparse
 import statistics

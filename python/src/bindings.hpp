@@ -79,5 +79,6 @@ std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handl
 void bind_core(py::module_& m);          // core.cpp: Rng, belief functions, confidence, Hurwicz
 void bind_environments(py::module_& m);  // environments.cpp
 void bind_planners(py::module_& m);      // planners.cpp
+void bind_experiment(py::module_& m);    // planners_env.cpp: run_experiment (if the runner is built)
 
 }  // namespace aags::python

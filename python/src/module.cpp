@@ -28,5 +28,6 @@ with the command line's message. See docs/PYTHON.md.)doc";
   aags::python::bind_core(m);
   aags::python::bind_environments(m);
   aags::python::bind_planners(m);
+  aags::python::bind_experiment(m);
   m.attr("__version__") = "0.1.0";
 }

@@ -459,7 +459,14 @@ min_distance, first_step_at_goal, terminal) plus seed, actions, rewards and posi
       planner_doc("GBOP(model, config=None, **parameters): Monte-Carlo Graph Search, stochastic GBOP (Leurent & "
                   "Maillard 2020; DESIGN §7): KL-ball confidence regions on the search graph, recommendation "
                   "argmax Q⁻.",
-                  GbopConfig{}.to_json(), {}));
+                  GbopConfig{}.to_json(),
+                  {{"gamma", "discount γ in (0, 1)"},
+                   {"budget", "generative-model calls per decision, >= 1"},
+                   {"horizon", "trajectory depth D, >= 1"},
+                   {"seed", "seed of the planner's random choices"},
+                   {"max_nodes", "node cap of the graph"},
+                   {"reuse_graph", "keep the graph between decisions"},
+                   {"tolerance", "value-iteration tolerance, > 0"}}));
 #endif
 
   m.def(

@@ -10,6 +10,12 @@
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
 #include "planners.hpp"
+#if AAGS_PYTHON_HAVE_RUNNER
+#include <filesystem>
+
+#include "aags/experiment/runner.hpp"
+#include "aags/experiment/study.hpp"
+#endif
 
 namespace aags::python {
 namespace {
@@ -20,6 +26,11 @@ State state_from(py::handle state) {
     if (!py::isinstance<GridState>(state) && py::isinstance<py::tuple>(state) && py::len(state) == 2) {
       return GridState{py::cast<int>(state[py::int_(0)]), py::cast<int>(state[py::int_(1)])};
     }
+  }
+  if (!py::isinstance<State>(state)) {
+    throw py::type_error("plan(state): expected a state of the planner's environment (" +
+                         py::str(py::type::of<State>().attr("__name__")).cast<std::string>() + "), got " +
+                         py::repr(state).cast<std::string>());
   }
   return state.cast<const State&>();
 }
@@ -96,6 +107,47 @@ std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handl
     if (is_sailing) return std::make_unique<EnvironmentPlanner<Config, Sailing>>(model.cast<const Sailing&>(), config);
     return std::make_unique<EnvironmentPlanner<Config, GridWorld>>(model.cast<const GridWorld&>(), config);
   });
+}
+
+void bind_experiment([[maybe_unused]] py::module_& m) {
+#if AAGS_PYTHON_HAVE_RUNNER
+  m.def(
+      "run_experiment",
+      [](py::handle config, const std::string& out_dir, int threads, bool resume, std::optional<std::string> shard,
+         bool record_episodes, bool progress) {
+        const experiment::StudyConfig study = experiment::StudyConfig::from_json(to_json(config, "config"));
+        experiment::RunOptions options;
+        options.out_dir = out_dir;
+        options.threads = threads;
+        options.resume = resume;
+        if (shard) std::tie(options.shard_index, options.shard_count) = experiment::parse_shard(*shard);
+        options.record_episodes = record_episodes;
+        options.progress = progress;
+        experiment::RunSummary summary;
+        {
+          py::gil_scoped_release release;
+          summary = experiment::run_study(study, options);
+        }
+        py::list records;
+        for (const nlohmann::json& record : experiment::read_trials(options.out_dir)) records.append(from_json(record));
+        py::dict result;
+        result["jobs_total"] = summary.jobs_total;
+        result["jobs_skipped"] = summary.jobs_skipped;
+        result["jobs_run"] = summary.jobs_run;
+        result["seconds"] = summary.seconds;
+        result["records"] = records;
+        return result;
+      },
+      py::arg("config"), py::arg("out_dir"), py::arg("threads") = 0, py::arg("resume") = false,
+      py::arg("shard") = py::none(), py::arg("record_episodes") = false, py::arg("progress") = false,
+      R"doc(Runs a study, as `aags experiment CONFIG.json --out OUT_DIR` does (docs/EXPERIMENTS.md).
+
+config: the study config as a dict (the JSON of configs/*.json); out_dir: where config.json
+and trials.jsonl (one record per finished (trial, planner)) are written; threads (0: all
+cores), resume, shard ("I/N"), record_episodes as on the command line. The GIL is released
+while the study runs. Returns {"jobs_total", "jobs_skipped", "jobs_run", "seconds",
+"records"}, records being every line of trials.jsonl as a dict.)doc");
+#endif
 }
 
 }  // namespace aags::python
