@@ -10,8 +10,11 @@ namespace aags::cli {
 void add_belief_command(CLI::App& app);
 void add_confidence_command(CLI::App& app);
 void add_calibrate_command(CLI::App& app);
+void add_experiment_command(CLI::App& app);
+void add_report_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
 void add_run_command(CLI::App& app);
-void add_simulate_command(CLI::App& app);
 
 }  // namespace aags::cli

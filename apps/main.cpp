@@ -13,9 +13,12 @@ int main(int argc, char** argv) {
   aags::cli::add_belief_command(app);
   aags::cli::add_confidence_command(app);
   aags::cli::add_calibrate_command(app);
+  aags::cli::add_experiment_command(app);
+  aags::cli::add_report_command(app);
+  aags::cli::add_merge_command(app);
+  aags::cli::add_simulate_command(app);
   aags::cli::add_plan_command(app);
   aags::cli::add_run_command(app);
-  aags::cli::add_simulate_command(app);
   // Further subcommands register here.
 
   try {

@@ -1,0 +1,66 @@
+// `aags report DIR [--baseline LABEL] [--csv] [--json]`: the summary table of a study
+// (issue 5): per entry mean and 95% bootstrap CI of total reward and reef steps, and the
+// paired difference to the baseline (the first UCT entry by default).
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include "aags/error.hpp"
+#include "aags/experiment/report.hpp"
+#include "aags/experiment/runner.hpp"
+#include "cli_util.hpp"
+#include "commands.hpp"
+
+namespace aags::cli {
+namespace {
+
+nlohmann::json interval_json(const experiment::Interval& i) { return {{"mean", i.mean}, {"low", i.low}, {"high", i.high}}; }
+
+}  // namespace
+
+void add_report_command(CLI::App& app) {
+  struct Arguments {
+    std::string dir;
+    std::optional<std::string> baseline;
+    bool csv = false;
+    bool json = false;
+  };
+  auto args = std::make_shared<Arguments>();
+  CLI::App* command = app.add_subcommand("report", "Summary of a study: means, 95% bootstrap CIs, paired differences");
+  command->add_option("DIR", args->dir, "Study directory written by `aags experiment`")->required();
+  command->add_option("--baseline", args->baseline, "Label of the baseline entry (default: the first UCT entry)");
+  command->add_flag("--csv", args->csv, "Also write DIR/summary.csv");
+  command->add_flag("--json", args->json, "Print the summary as one JSON line instead of a table");
+  command->callback([args] {
+    const std::filesystem::path dir = args->dir;
+    const nlohmann::json config = experiment::read_config_file(dir);
+    const auto records = experiment::read_trials(dir);
+    const experiment::StudyReport report = experiment::summarize(config, records, args->baseline);
+    if (args->csv) {
+      std::ofstream file(dir / "summary.csv", std::ios::trunc);
+      if (!file) throw_invalid("--csv", (dir / "summary.csv").string(), "expected a writable file");
+      file << experiment::format_csv(report);
+    }
+    if (args->json) {
+      nlohmann::json entries = nlohmann::json::array();
+      for (const auto& e : report.entries) {
+        nlohmann::json item = {{"label", e.label}, {"planner", e.planner}, {"trials", e.trials}, {"paired", e.paired},
+                               {"median_decision_seconds", e.median_decision_seconds},
+                               {"samples_per_decision", e.samples_per_decision}};
+        if (e.trials > 0) item["reward"] = interval_json(e.reward), item["reef_steps"] = interval_json(e.reef_steps);
+        if (e.reward_difference) item["reward_difference"] = interval_json(*e.reward_difference);
+        if (e.reef_difference) item["reef_difference"] = interval_json(*e.reef_difference);
+        entries.push_back(item);
+      }
+      print_json_line({{"baseline", report.baseline ? nlohmann::json(*report.baseline) : nlohmann::json()},
+                       {"expected_trials", report.expected_trials},
+                       {"entries", entries}});
+    } else {
+      std::cout << experiment::format_table(report);
+    }
+  });
+}
+
+}  // namespace aags::cli

@@ -1,0 +1,75 @@
+#pragma once
+// The experiment runner (issue 5): runs the (trial, entry) jobs of a StudyConfig on a pool
+// of threads and appends one JSON line per finished job to DIR/trials.jsonl.
+//
+// Files in DIR:
+//   config.json    the resolved StudyConfig (StudyConfig::to_json), written before any job;
+//   trials.jsonl   one record per finished (trial, entry), in completion order; each line is
+//                  written whole by one write(2) on an O_APPEND descriptor, so a killed run
+//                  leaves complete lines and at most one partial last line, which --resume
+//                  drops;
+//   episodes/      with record_episodes: one per-step trace per job,
+//                  trial-<i>_<label slug>.json (written to a temporary name, then renamed).
+// A record: label, planner, params (the resolved planner config, seed included), trial,
+// seeds {trial, env_steps, planner}, start, goal, every EpisodeMetrics field (to_json),
+// decisions, decision_seconds {median, mean, max}, samples {total, per_decision_mean,
+// per_decision_max}. Everything but decision_seconds is a function of the config alone.
+//
+// Resume: the jobs whose key (trial, label) is already in trials.jsonl are skipped; a
+// config.json that differs from the given config is refused. Shard I/N: only trials i with
+// i mod N = I. Any thread count and any shard split give the same records (seeds: study.hpp).
+
+#include <cstdint>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "aags/experiment/study.hpp"
+
+namespace aags::experiment {
+
+struct RunOptions {
+  std::filesystem::path out_dir;
+  int threads = 0;  // 0: std::thread::hardware_concurrency()
+  bool resume = false;
+  int shard_index = 0;
+  int shard_count = 1;
+  bool record_episodes = false;
+  bool progress = true;  // progress lines on stderr
+};
+
+struct RunSummary {
+  std::size_t jobs_total = 0;    // jobs of this shard
+  std::size_t jobs_skipped = 0;  // already in trials.jsonl (resume)
+  std::size_t jobs_run = 0;
+  double seconds = 0.0;
+};
+
+RunSummary run_study(const StudyConfig& config, const RunOptions& options);
+
+// The record of one finished job (the line written to trials.jsonl).
+nlohmann::json run_job(const StudyConfig& config, int trial, std::size_t entry, bool record_trace,
+                       nlohmann::json* trace_out);
+
+// "I/N" -> {I, N} with 0 <= I < N; throws InvalidArgument naming --shard.
+std::pair<int, int> parse_shard(const std::string& text);
+
+// Reads DIR/config.json (InvalidArgument if missing or not JSON).
+nlohmann::json read_config_file(const std::filesystem::path& dir);
+// Reads the complete lines of DIR/trials.jsonl (none if the file does not exist); a
+// trailing partial line (no final newline) is ignored; a malformed complete line throws.
+std::vector<nlohmann::json> read_trials(const std::filesystem::path& dir);
+
+// Merges the shard directories into out_dir: same config.json in all (InvalidArgument
+// otherwise), no (trial, label) twice; writes out_dir/config.json and out_dir/trials.jsonl
+// sorted by (trial, entry order), and copies episodes/. Returns the number of records.
+std::size_t merge_studies(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& dirs);
+
+// File-name-safe form of a label ("AAGS alpha=0.5" -> "AAGS_alpha_0.5").
+std::string label_slug(const std::string& label);
+
+}  // namespace aags::experiment

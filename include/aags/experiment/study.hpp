@@ -1,0 +1,82 @@
+#pragma once
+// A study: one environment, many trials, several planner entries (DESIGN §9; issue 5).
+//
+// Config file (JSON):
+//   {
+//     "env": "sailing",                    // a make_env name (aags/env/factory.hpp)
+//     "env_config": {...},                 // make_env keys, except "seed" (set per trial)
+//     "trials": 500,                       // >= 1
+//     "steps": 100,                        // steps per episode, >= 1 (default: the env's time_limit)
+//     "master_seed": 2023,                 // non-negative integer
+//     "planners": [                        // >= 1 entries
+//       {"label": "UCT", "planner": "uct", "params": {"c": 8, "rollout": 25}},
+//       {"label": "AAGS α={alpha}", "planner": "aags", "params": {"horizon": 50},
+//        "sweep": {"alpha": [0, 0.5, 1]}}  // one entry per value (Cartesian product over keys)
+//     ]
+//   }
+// A sweep entry expands into one entry per combination of values; its label gets every
+// "{key}" replaced by the value (a string as is, any other value as JSON text, e.g. 0.05),
+// or " key=value" appended for keys
+// the label does not mention. Labels of the expanded list must be distinct. Planner params
+// are checked by the planner's own from_json at load time, "seed" excluded (set per trial).
+//
+// Seeds (the paired design of §9: every planner meets the same problem):
+//   trial seed    t_i    = derive_seed(master, {i})            -> env_config "seed": start,
+//                                                                 goal, initial wind
+//   env step seed e_i    = derive_seed(t_i, {kEnvironmentStepStream})  wind evolution
+//   planner seed  p_{ij} = derive_seed(master, {i, h_j})       h_j = FNV-1a hash of the label
+// All three depend only on (master, i, label): never on the thread count, the shard split,
+// the order of the entries or a resumed run.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace aags::experiment {
+
+struct PlannerEntry {
+  std::string label;
+  std::string planner;     // "uct", "gbop" or "aags"
+  nlohmann::json params;   // without "seed"
+};
+
+struct StudyConfig {
+  std::string env;
+  nlohmann::json env_config = nlohmann::json::object();
+  int trials = 1;
+  int steps = 0;  // 0 in a config means "the environment's time_limit"; resolved by from_json
+  std::uint64_t master_seed = 0;
+  std::vector<PlannerEntry> entries;  // expanded: no sweeps left
+
+  // Parses, expands sweeps, resolves `steps`, and validates everything (env config and
+  // planner params included). Throws InvalidArgument naming the field (e.g.
+  // "planners[2].params.alpha"), the value and what is allowed; an unknown key gets the
+  // list of allowed keys and a "did you mean" for a near miss.
+  static StudyConfig from_json(const nlohmann::json& json);
+  // The resolved config (expanded entries, resolved steps): what DIR/config.json holds.
+  // from_json(to_json()) == *this.
+  nlohmann::json to_json() const;
+};
+
+// The planner names a study accepts.
+std::vector<std::string> planner_names();
+
+// Checks planner params (without "seed") by the planner's from_json and returns the fully
+// resolved planner config as JSON (every field, "seed" included as given).
+nlohmann::json resolve_planner_params(const std::string& planner, const nlohmann::json& params);
+
+// 64-bit FNV-1a of a label: the stable planner-entry id of the seed derivation.
+std::uint64_t label_id(const std::string& label) noexcept;
+
+inline constexpr std::uint64_t kEnvironmentStepStream = 0x5354455053ULL;  // "STEPS"
+
+struct TrialSeeds {
+  std::uint64_t trial = 0;
+  std::uint64_t env_steps = 0;
+  std::uint64_t planner = 0;
+};
+TrialSeeds trial_seeds(std::uint64_t master_seed, int trial, const std::string& label) noexcept;
+
+}  // namespace aags::experiment

@@ -1,0 +1,241 @@
+#!/usr/bin/python3
+"""Figures of a study directory written by `aags experiment` (issue 5; paper Figs. 1, 3-5).
+
+Usage: /usr/bin/python3 scripts/plot_results.py DIR [--out FIGDIR] [--window W]
+                                                [--episode-label LABEL] [--episode-trial I]
+
+Writes PNGs into FIGDIR (default DIR/figures):
+  reward_vs_distance.png  total reward against initial start-goal distance, two panels:
+                          (a) UCT, GBOP and AAGS alpha=0, (b) AAGS per alpha (paper Fig. 4);
+  reef_vs_distance.png    reef steps against initial distance, same panels (paper Fig. 5);
+  tunnel_paths.png        grid studies with --record-episodes: the agent's path for each
+                          alpha (columns) and horizon (rows) (paper Fig. 1);
+  sailing_episode.png     sailing studies with --record-episodes: one episode drawn over
+                          its initial wind field with start, goal, reefs and track (Fig. 3).
+
+Curves are moving averages over the trials sorted by initial distance (window W trials,
+default max(5, n/10)), as in the paper; the band is the moving mean +- 1.96 standard
+errors of the window (a pointwise normal 95% interval).
+"""
+import argparse
+import json
+import math
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def load_study(directory):
+    with open(os.path.join(directory, "config.json")) as f:
+        config = json.load(f)
+    records = []
+    with open(os.path.join(directory, "trials.jsonl")) as f:
+        for line in f:
+            if line.endswith("\n") and line.strip():
+                records.append(json.loads(line))
+    return config, records
+
+
+def moving_average(x, y, window):
+    """Moving mean and 1.96-standard-error band of y over x sorted, `window` points wide."""
+    order = np.argsort(x, kind="stable")
+    x, y = np.asarray(x, float)[order], np.asarray(y, float)[order]
+    n = len(x)
+    window = max(1, min(window, n))
+    centres, means, halves = [], [], []
+    for start in range(0, n - window + 1):
+        xs, ys = x[start:start + window], y[start:start + window]
+        centres.append(xs.mean())
+        means.append(ys.mean())
+        sd = ys.std(ddof=1) if window > 1 else 0.0
+        halves.append(1.96 * sd / math.sqrt(window))
+    return np.array(centres), np.array(means), np.array(halves)
+
+
+def entry_groups(config, records):
+    """(baselines, per_alpha): lists of (label, records) in config order."""
+    by_label = {}
+    for r in records:
+        by_label.setdefault(r["label"], []).append(r)
+    baselines, per_alpha = [], []
+    for entry in config["planners"]:
+        label, planner = entry["label"], entry["planner"]
+        rs = by_label.get(label, [])
+        if not rs:
+            continue
+        alpha = rs[0]["params"].get("alpha")
+        if planner in ("uct", "gbop"):
+            baselines.append((label, rs))
+        elif planner == "aags":
+            per_alpha.append((label, rs))
+            if alpha == 0:
+                baselines.append((label, rs))
+    return baselines, per_alpha
+
+
+def plot_metric(config, records, metric, ylabel, path, window):
+    baselines, per_alpha = entry_groups(config, records)
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
+    panels = [(axes[0], baselines, "(a) baselines and robust AAGS"), (axes[1], per_alpha, "(b) AAGS per alpha")]
+    for ax, group, title in panels:
+        colours = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(group)))) if group is per_alpha else [None] * len(group)
+        for (label, rs), colour in zip(group, colours):
+            x = [r["initial_distance"] for r in rs]
+            y = [r[metric] for r in rs]
+            w = window or max(5, len(rs) // 10)
+            cx, m, h = moving_average(x, y, w)
+            line, = ax.plot(cx, m, label=f"{label} (n={len(rs)})", color=colour)
+            ax.fill_between(cx, m - h, m + h, color=line.get_color(), alpha=0.15, linewidth=0)
+        ax.set_title(title)
+        ax.set_xlabel("initial distance start-goal (cells)")
+        ax.grid(alpha=0.3)
+        if group:
+            ax.legend(fontsize=8)
+    axes[0].set_ylabel(ylabel)
+    fig.suptitle(f"{ylabel} vs initial distance: moving average over trials sorted by distance, band = ±1.96 SE")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def episode_files(directory):
+    folder = os.path.join(directory, "episodes")
+    if not os.path.isdir(folder):
+        return []
+    return sorted(os.path.join(folder, name) for name in os.listdir(folder) if name.endswith(".json"))
+
+
+def load_trace(path):
+    with open(path) as f:
+        return json.load(f)
+
+
+def plot_tunnel_paths(directory, records, path):
+    files = episode_files(directory)
+    if not files:
+        return False
+    traces = {}
+    for file in files:
+        t = load_trace(file)
+        traces.setdefault(t["label"], []).append(t)
+    params = {r["label"]: r["params"] for r in records}
+    alphas = sorted({p.get("alpha") for p in params.values() if "alpha" in p}, reverse=True)
+    horizons = sorted({p.get("horizon") for p in params.values() if "horizon" in p})
+    if not alphas or not horizons:
+        return False
+    fig, axes = plt.subplots(len(horizons), len(alphas), figsize=(3.2 * len(alphas), 1.6 * len(horizons) + 0.8),
+                             squeeze=False)
+    for row, horizon in enumerate(horizons):
+        for col, alpha in enumerate(alphas):
+            ax = axes[row][col]
+            labels = [l for l, p in params.items() if p.get("alpha") == alpha and p.get("horizon") == horizon]
+            for label in labels:
+                for t in traces.get(label, []):
+                    xs = [s["x"] for s in t["states"]]
+                    ys = [s["y"] for s in t["states"]]
+                    jitter = 0.08 * (t["trial"] % 5 - 2)
+                    ax.plot(np.array(xs) + jitter, np.array(ys) + jitter, "-", lw=1.2, alpha=0.7)
+                    w, h = t["width"], t["height"]
+                    ax.set_xlim(-0.5, w - 0.5)
+                    ax.set_ylim(-0.5, h - 0.5)
+                    ax.plot(*t["goal"], "g*", ms=12)
+                    if "trap" in t:
+                        ax.plot(*t["trap"], "rx", ms=10, mew=2)
+                    ax.plot(xs[0], ys[0], "ko", ms=5)
+            ax.set_title(f"alpha={alpha}, horizon={horizon}", fontsize=9)
+            ax.set_aspect("equal")
+            ax.tick_params(labelsize=6)
+    fig.suptitle("Tunnel paths (black dot start, green star goal, red x trap); one line per trial")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
+DX = [0, -1, -1, -1, 0, 1, 1, 1]
+DY = [-1, -1, 0, 1, 1, 1, 0, -1]
+
+
+def plot_sailing_episode(directory, path, label=None, trial=None):
+    files = episode_files(directory)
+    chosen = None
+    for file in files:
+        t = load_trace(file)
+        if "wind" not in t["states"][0]:
+            return False
+        if (label is None or t["label"] == label) and (trial is None or t["trial"] == trial):
+            chosen = t
+            break
+    if chosen is None:
+        return False
+    t = chosen
+    w, h = t["width"], t["height"]
+    wind = np.array([int(c) for c in t["states"][0]["wind"]]).reshape(h, w)  # row y, column x
+    gx, gy = np.meshgrid(np.arange(w), np.arange(h))
+    u = np.array(DX)[wind] / np.hypot(np.array(DX)[wind], np.array(DY)[wind])
+    v = np.array(DY)[wind] / np.hypot(np.array(DX)[wind], np.array(DY)[wind])
+    fig, ax = plt.subplots(figsize=(7.5, 7.5))
+    reef = np.zeros((h, w))
+    reef[0, :] = reef[-1, :] = reef[:, 0] = reef[:, -1] = 1
+    ax.imshow(reef, origin="lower", cmap="Reds", alpha=0.35, extent=(-0.5, w - 0.5, -0.5, h - 0.5))
+    ax.quiver(gx, gy, u, v, color="0.55", scale=1.2 * max(w, h), width=0.002, headwidth=4)
+    xs = [s["x"] for s in t["states"]]
+    ys = [s["y"] for s in t["states"]]
+    ax.plot(xs, ys, "-o", color="tab:blue", ms=3, lw=1.5, label="boat track")
+    ax.plot(xs[0], ys[0], "ks", ms=9, label="start")
+    ax.plot(*t["goal"], "g*", ms=16, label="goal")
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(-0.5, h - 0.5)
+    ax.set_aspect("equal")
+    total = sum(t["rewards"])
+    reefs = sum(1 for s in t["states"][1:] if s["x"] in (0, w - 1) or s["y"] in (0, h - 1))
+    ax.set_title(f"{t['label']}, trial {t['trial']}: total reward {total:.1f}, reef steps {reefs}\n"
+                 "arrows: initial wind field; red border: reefs")
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return True
+
+
+def main(argv):
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("dir")
+    parser.add_argument("--out", help="figure directory (default DIR/figures)")
+    parser.add_argument("--window", type=int, default=0, help="moving-average window in trials")
+    parser.add_argument("--episode-label", help="label of the sailing episode to draw")
+    parser.add_argument("--episode-trial", type=int, help="trial of the sailing episode to draw")
+    args = parser.parse_args(argv)
+    try:
+        config, records = load_study(args.dir)
+    except (OSError, json.JSONDecodeError) as error:
+        print(f"plot_results.py: error: {error}", file=sys.stderr)
+        return 2
+    if not records:
+        print("plot_results.py: error: no records in trials.jsonl", file=sys.stderr)
+        return 2
+    out = args.out or os.path.join(args.dir, "figures")
+    os.makedirs(out, exist_ok=True)
+    written = []
+    if config["env"] == "sailing":
+        for metric, ylabel, name in [("total_reward", "total reward", "reward_vs_distance.png"),
+                                     ("reef_steps", "reef steps", "reef_vs_distance.png")]:
+            plot_metric(config, records, metric, ylabel, os.path.join(out, name), args.window)
+            written.append(name)
+        if plot_sailing_episode(args.dir, os.path.join(out, "sailing_episode.png"), args.episode_label,
+                                args.episode_trial):
+            written.append("sailing_episode.png")
+    elif plot_tunnel_paths(args.dir, records, os.path.join(out, "tunnel_paths.png")):
+        written.append("tunnel_paths.png")
+    for name in written:
+        print(os.path.join(out, name))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

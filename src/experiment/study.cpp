@@ -1,0 +1,210 @@
+// StudyConfig: parsing, sweep expansion, validation (issue 5; DESIGN §9).
+#include "aags/experiment/study.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <set>
+#include <string_view>
+#include <variant>
+
+#include "aags/env/factory.hpp"
+#include "aags/error.hpp"
+#include "aags/rng.hpp"
+
+namespace aags::experiment {
+namespace {
+
+using nlohmann::json;
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+// Throws for the first key of `object` not in `allowed`, with a "did you mean".
+void check_keys(const std::string& where, const json& object, const std::vector<std::string_view>& allowed) {
+  std::string list;
+  for (std::string_view key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
+  for (const auto& [key, value] : object.items()) {
+    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+    std::string message = "unknown key; allowed keys: " + list;
+    std::string_view best;
+    std::size_t best_distance = std::numeric_limits<std::size_t>::max();
+    for (std::string_view candidate : allowed) {
+      const std::size_t d = edit_distance(key, candidate);
+      if (d < best_distance) best_distance = d, best = candidate;
+    }
+    if (best_distance <= std::max<std::size_t>(2, best.size() / 3)) message += " (did you mean \"" + std::string(best) + "\"?)";
+    throw_invalid(where + key, '"' + key + '"', message);
+  }
+}
+
+const json& require(const json& object, const std::string& where, const std::string& key) {
+  const auto it = object.find(key);
+  if (it == object.end()) throw_invalid(where + key, "(missing)", "this key is required");
+  return *it;
+}
+
+int read_positive_int(const json& value, const std::string& field) {
+  if (!value.is_number_integer() || value.get<long long>() < 1 || value.get<long long>() > 100'000'000) {
+    throw_invalid(field, value.dump(), "expected an integer in 1..100000000");
+  }
+  return value.get<int>();
+}
+
+std::string read_string(const json& value, const std::string& field, std::string_view what = "expected a non-empty string") {
+  if (!value.is_string() || value.get<std::string>().empty()) throw_invalid(field, value.dump(), what);
+  return value.get<std::string>();
+}
+
+void replace_all(std::string& text, const std::string& from, const std::string& to) {
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
+    text.replace(at, from.size(), to);
+  }
+}
+
+// Expands one planner entry of the config into the entries of its sweep.
+std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
+  const std::string where = "planners[" + std::to_string(index) + "].";
+  if (!item.is_object()) throw_invalid("planners[" + std::to_string(index) + "]", item.dump(), "expected a JSON object");
+  check_keys(where, item, {"label", "planner", "params", "sweep"});
+  PlannerEntry base;
+  base.planner = read_string(require(item, where, "planner"), where + "planner");
+  const auto names = planner_names();
+  if (std::find(names.begin(), names.end(), base.planner) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    throw_invalid(where + "planner", '"' + base.planner + '"', "expected one of: " + list);
+  }
+  base.label = item.contains("label") ? read_string(item["label"], where + "label") : base.planner;
+  base.params = item.value("params", json::object());
+  if (!base.params.is_object()) throw_invalid(where + "params", base.params.dump(), "expected a JSON object");
+  if (base.params.contains("seed")) {
+    throw_invalid(where + "params.seed", base.params["seed"].dump(),
+                  "not allowed: planner seeds are derived from master_seed, the trial and the label");
+  }
+
+  std::vector<PlannerEntry> expanded{base};
+  if (const auto sweep = item.find("sweep"); sweep != item.end()) {
+    if (!sweep->is_object() || sweep->empty()) {
+      throw_invalid(where + "sweep", sweep->dump(), "expected a non-empty object {\"key\": [value, ...]}");
+    }
+    for (const auto& [key, values] : sweep->items()) {
+      if (!values.is_array() || values.empty()) {
+        throw_invalid(where + "sweep." + key, values.dump(), "expected a non-empty array of values");
+      }
+      if (key == "seed") throw_invalid(where + "sweep.seed", values.dump(), "not allowed: seeds are derived");
+      if (base.params.contains(key)) {
+        throw_invalid(where + "sweep." + key, values.dump(), "this key is also given in params; give it in one place");
+      }
+      std::vector<PlannerEntry> next;
+      for (const PlannerEntry& partial : expanded) {
+        for (const json& value : values) {
+          PlannerEntry entry = partial;
+          entry.params[key] = value;
+          const std::string placeholder = "{" + key + "}";
+          const std::string text = value.is_string() ? value.get<std::string>() : value.dump();
+          if (base.label.find(placeholder) != std::string::npos) {
+            replace_all(entry.label, placeholder, text);
+          } else {
+            entry.label += " " + key + "=" + text;
+          }
+          next.push_back(std::move(entry));
+        }
+      }
+      expanded = std::move(next);
+    }
+  }
+  for (const PlannerEntry& entry : expanded) {
+    try {
+      resolve_planner_params(entry.planner, entry.params);
+    } catch (const InvalidArgument& error) {
+      throw InvalidArgument(where + "params (entry \"" + entry.label + "\"): " + error.what());
+    }
+  }
+  return expanded;
+}
+
+}  // namespace
+
+std::uint64_t label_id(const std::string& label) noexcept {
+  std::uint64_t hash = 0xcbf29ce484222325ULL;
+  for (unsigned char c : label) {
+    hash ^= c;
+    hash *= 0x100000001b3ULL;
+  }
+  return hash;
+}
+
+TrialSeeds trial_seeds(std::uint64_t master_seed, int trial, const std::string& label) noexcept {
+  TrialSeeds seeds;
+  const auto i = static_cast<std::uint64_t>(trial);
+  seeds.trial = derive_seed(master_seed, {i});
+  seeds.env_steps = derive_seed(seeds.trial, {kEnvironmentStepStream});
+  seeds.planner = derive_seed(master_seed, {i, label_id(label)});
+  return seeds;
+}
+
+StudyConfig StudyConfig::from_json(const json& input) {
+  if (!input.is_object()) throw_invalid("config", input.dump().substr(0, 80), "expected a JSON object");
+  check_keys("", input, {"env", "env_config", "trials", "steps", "master_seed", "planners", "description"});
+  StudyConfig config;
+  config.env = read_string(require(input, "", "env"), "env");
+  config.env_config = input.value("env_config", json::object());
+  if (!config.env_config.is_object()) throw_invalid("env_config", config.env_config.dump(), "expected a JSON object");
+  if (config.env_config.contains("seed")) {
+    throw_invalid("env_config.seed", config.env_config["seed"].dump(),
+                  "not allowed: each trial's problem seed is derived from master_seed and the trial index");
+  }
+  config.trials = read_positive_int(require(input, "", "trials"), "trials");
+  const json& seed = require(input, "", "master_seed");
+  if (!seed.is_number_unsigned() && !(seed.is_number_integer() && seed.get<long long>() >= 0)) {
+    throw_invalid("master_seed", seed.dump(), "expected a non-negative integer");
+  }
+  config.master_seed = seed.get<std::uint64_t>();
+
+  // The environment config is checked by building trial 0's environment.
+  json env_config = config.env_config;
+  env_config["seed"] = 0;
+  const AnyEnvironment env = make_env(config.env, env_config);
+  const int time_limit = std::visit([](const auto& e) { return e.time_limit(); }, env);
+  config.steps = input.contains("steps") ? read_positive_int(input["steps"], "steps") : time_limit;
+
+  const json& planners = require(input, "", "planners");
+  if (!planners.is_array() || planners.empty()) throw_invalid("planners", planners.dump().substr(0, 80), "expected a non-empty array of planner entries");
+  std::set<std::string> labels;
+  for (std::size_t i = 0; i < planners.size(); ++i) {
+    for (PlannerEntry& entry : expand_entry(planners[i], i)) {
+      if (!labels.insert(entry.label).second) {
+        throw_invalid("planners[" + std::to_string(i) + "].label", '"' + entry.label + '"',
+                      "labels must be distinct across all (expanded) entries");
+      }
+      config.entries.push_back(std::move(entry));
+    }
+  }
+  if (input.contains("description") && !input["description"].is_string()) {
+    throw_invalid("description", input["description"].dump(), "expected a string");
+  }
+  return config;
+}
+
+json StudyConfig::to_json() const {
+  json planners = json::array();
+  for (const PlannerEntry& entry : entries) {
+    planners.push_back({{"label", entry.label}, {"planner", entry.planner}, {"params", entry.params}});
+  }
+  return {{"env", env},       {"env_config", env_config}, {"trials", trials},
+          {"steps", steps},   {"master_seed", master_seed}, {"planners", planners}};
+}
+
+}  // namespace aags::experiment

@@ -1,0 +1,364 @@
+// The experiment runner end to end through the `aags` binary (issue 5): smoke study,
+// thread-count invariance, kill + resume, shards + merge, config validation.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "aags/experiment/runner.hpp"
+#include "aags/experiment/study.hpp"
+#include "aags/rng.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using testing::HasSubstr;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string read_file(const fs::path& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::ostringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// Runs the aags binary with `args` (no shell), capturing stdout and stderr.
+Result run_cli(const std::vector<std::string>& args, const fs::path& scratch) {
+  const fs::path out_path = scratch / "stdout.txt", err_path = scratch / "stderr.txt";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(out, 1);
+    ::dup2(err, 2);
+    std::vector<char*> argv;
+    std::string program = AAGS_CLI_PATH;
+    argv.push_back(program.data());
+    std::vector<std::string> copy = args;
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  Result result;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  result.out = read_file(out_path);
+  result.err = read_file(err_path);
+  return result;
+}
+
+// The records of a study directory with the wall-time statistics removed (the only
+// fields that depend on the machine), as a sorted set of JSON texts.
+std::multiset<std::string> record_set(const fs::path& dir) {
+  std::multiset<std::string> set;
+  std::istringstream lines(read_file(dir / "trials.jsonl"));
+  for (std::string line; std::getline(lines, line);) {
+    json record = json::parse(line);
+    record.erase("decision_seconds");
+    set.insert(record.dump());
+  }
+  return set;
+}
+
+class ExperimentTest : public testing::Test {
+ protected:
+  void SetUp() override {
+    scratch_ = fs::temp_directory_path() /
+               ("aags_experiment_test_" + std::to_string(::getpid()) + "_" +
+                testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(scratch_);
+    fs::create_directories(scratch_);
+  }
+  void TearDown() override { fs::remove_all(scratch_); }
+
+  fs::path write_config(const std::string& name, const json& config) {
+    const fs::path path = scratch_ / name;
+    std::ofstream(path) << config.dump(2);
+    return path;
+  }
+  Result aags(const std::vector<std::string>& args) { return run_cli(args, scratch_); }
+
+  fs::path scratch_;
+  const std::string smoke_ = std::string(AAGS_SOURCE_DIR) + "/configs/smoke.json";
+};
+
+TEST_F(ExperimentTest, SmokeStudyWritesOneCompleteRecordPerTrialAndEntry) {
+  const fs::path dir = scratch_ / "smoke";
+  const Result r = aags({"experiment", smoke_, "--out", dir.string(), "--threads", "2", "--record-episodes"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("12/12 jobs"));  // final progress line
+  const json summary = json::parse(r.out);
+  EXPECT_EQ(summary["jobs"], 12);
+  EXPECT_EQ(summary["run"], 12);
+
+  const json config = json::parse(read_file(dir / "config.json"));
+  ASSERT_EQ(config["planners"].size(), 3u);  // UCT + the alpha sweep {0, 1}
+  EXPECT_EQ(config["planners"][1]["label"], "AAGS alpha=0");
+  EXPECT_EQ(config["planners"][2]["params"]["alpha"], 1);
+
+  const auto records = aags::experiment::read_trials(dir);
+  ASSERT_EQ(records.size(), 12u);
+  std::set<std::pair<int, std::string>> keys;
+  std::map<int, json> start_of_trial;
+  for (const json& record : records) {
+    keys.insert({record["trial"].get<int>(), record["label"].get<std::string>()});
+    EXPECT_EQ(record["steps"], 6);
+    EXPECT_EQ(record["decisions"], 6);
+    EXPECT_LE(record["samples"]["per_decision_max"].get<int>(), 40);  // the budget of every entry
+    EXPECT_GT(record["samples"]["total"].get<int>(), 0);
+    EXPECT_GE(record["decision_seconds"]["max"].get<double>(), record["decision_seconds"]["median"].get<double>());
+    const int trial = record["trial"];
+    // Seeds follow the documented derivation (study.hpp).
+    EXPECT_EQ(record["seeds"]["trial"].get<std::uint64_t>(), aags::derive_seed(7, {static_cast<std::uint64_t>(trial)}));
+    EXPECT_EQ(record["params"]["seed"], record["seeds"]["planner"]);
+    // Paired design: every entry of a trial meets the same start and goal.
+    const json problem = {record["start"], record["goal"], record["initial_distance"]};
+    if (!start_of_trial.count(trial)) start_of_trial[trial] = problem;
+    EXPECT_EQ(start_of_trial[trial], problem) << "trial " << trial;
+    const auto& start = record["start"];
+    const auto& goal = record["goal"];
+    EXPECT_DOUBLE_EQ(record["initial_distance"].get<double>(),
+                     std::hypot(start[0].get<double>() - goal[0].get<double>(), start[1].get<double>() - goal[1].get<double>()));
+    // Per-step trace of the episode.
+    const std::string name = "trial-" + std::to_string(trial) + "_" + aags::experiment::label_slug(record["label"]) + ".json";
+    const json trace = json::parse(read_file(dir / "episodes" / name));
+    ASSERT_EQ(trace["states"].size(), 7u);
+    EXPECT_EQ(trace["states"][0]["x"], start[0]);
+    EXPECT_EQ(trace["states"][0]["wind"].get<std::string>().size(), 144u);  // 12 x 12 cells
+    double total = 0.0;
+    for (const json& reward : trace["rewards"]) total += reward.get<double>();
+    EXPECT_NEAR(total, record["total_reward"].get<double>(), 1e-9);
+  }
+  EXPECT_EQ(keys.size(), 12u);
+  EXPECT_EQ(start_of_trial.size(), 4u);
+  // Different trials draw different problems.
+  EXPECT_NE(start_of_trial[0], start_of_trial[1]);
+
+  // Running again into the same directory without --resume is refused.
+  const Result again = aags({"experiment", smoke_, "--out", dir.string()});
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_THAT(again.err, HasSubstr("--resume"));
+}
+
+TEST_F(ExperimentTest, RecordsDoNotDependOnTheThreadCount) {
+  const fs::path one = scratch_ / "one", two = scratch_ / "two";
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", one.string(), "--threads", "1", "--quiet"}).exit_code, 0);
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", two.string(), "--threads", "2", "--quiet"}).exit_code, 0);
+  const auto a = record_set(one), b = record_set(two);
+  EXPECT_EQ(a.size(), 12u);
+  EXPECT_EQ(a, b);
+}
+
+TEST_F(ExperimentTest, KilledRunResumedEqualsAnUninterruptedRun) {
+  // Longer episodes so that the kill lands in the middle of the run.
+  json config = json::parse(read_file(smoke_));
+  config["trials"] = 10;
+  config["steps"] = 40;
+  for (json& entry : config["planners"]) entry["params"]["budget"] = 150;
+  const fs::path path = write_config("kill.json", config);
+  const fs::path whole = scratch_ / "whole", killed = scratch_ / "killed";
+  ASSERT_EQ(aags({"experiment", path.string(), "--out", whole.string(), "--threads", "2", "--quiet"}).exit_code, 0);
+
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ::execl(AAGS_CLI_PATH, AAGS_CLI_PATH, "experiment", path.c_str(), "--out", killed.c_str(), "--threads", "2", nullptr);
+    _exit(127);
+  }
+  // Wait for a few records, then SIGKILL: no chance to clean up.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  std::size_t lines_before_kill = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const std::string text = read_file(killed / "trials.jsonl");
+    lines_before_kill = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    if (lines_before_kill >= 3) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  const std::size_t after_kill = aags::experiment::read_trials(killed).size();
+  ASSERT_GE(after_kill, 3u);
+  ASSERT_LT(after_kill, 30u);
+  // A crash in the middle of a write leaves a partial last line: simulate it.
+  std::ofstream(killed / "trials.jsonl", std::ios::app) << R"({"label": "UCT", "trial": 9, "total_rew)";
+
+  const Result resumed = aags({"experiment", path.string(), "--out", killed.string(), "--threads", "2", "--resume"});
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const json summary = json::parse(resumed.out);
+  EXPECT_EQ(summary["skipped"].get<std::size_t>(), after_kill);
+  EXPECT_EQ(summary["run"].get<std::size_t>(), 30u - after_kill);
+  EXPECT_EQ(record_set(killed), record_set(whole));
+
+  // Resuming with a different config is refused.
+  config["master_seed"] = 8;
+  const fs::path other = write_config("other.json", config);
+  const Result refused = aags({"experiment", other.string(), "--out", killed.string(), "--resume"});
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_THAT(refused.err, HasSubstr("differs"));
+  EXPECT_TRUE(refused.out.empty());
+}
+
+TEST_F(ExperimentTest, ShardsMergedEqualTheWholeStudy) {
+  const fs::path whole = scratch_ / "whole", s0 = scratch_ / "s0", s1 = scratch_ / "s1", s2 = scratch_ / "s2";
+  const fs::path merged = scratch_ / "merged";
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", whole.string(), "--quiet"}).exit_code, 0);
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", s0.string(), "--shard", "0/3", "--quiet"}).exit_code, 0);
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", s1.string(), "--shard", "1/3", "--quiet"}).exit_code, 0);
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", s2.string(), "--shard", "2/3", "--quiet"}).exit_code, 0);
+  // Shard 0 of 3 over trials 0..3 holds trials 0 and 3.
+  std::set<int> trials;
+  for (const json& record : aags::experiment::read_trials(s0)) trials.insert(record["trial"].get<int>());
+  EXPECT_EQ(trials, (std::set<int>{0, 3}));
+
+  const Result r = aags({"merge", merged.string(), s0.string(), s1.string(), s2.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["records"], 12);
+  EXPECT_EQ(record_set(merged), record_set(whole));
+  EXPECT_EQ(read_file(merged / "config.json"), read_file(whole / "config.json"));
+
+  // The same shard twice: duplicate records.
+  const Result twice = aags({"merge", (scratch_ / "twice").string(), s0.string(), s0.string()});
+  EXPECT_EQ(twice.exit_code, 2);
+  EXPECT_THAT(twice.err, HasSubstr("twice"));
+  // A directory of another study.
+  json config = json::parse(read_file(smoke_));
+  config["master_seed"] = 99;
+  const fs::path other = scratch_ / "other";
+  ASSERT_EQ(aags({"experiment", write_config("o.json", config).string(), "--out", other.string(), "--shard", "1/3",
+                  "--quiet"})
+                .exit_code,
+            0);
+  const Result mixed = aags({"merge", (scratch_ / "mixed").string(), s0.string(), other.string()});
+  EXPECT_EQ(mixed.exit_code, 2);
+  EXPECT_THAT(mixed.err, HasSubstr("differs"));
+}
+
+TEST_F(ExperimentTest, ConfigErrorsExitTwoWithAMessageNamingTheField) {
+  const json base = json::parse(read_file(smoke_));
+  struct Case {
+    std::string what;
+    json config;
+    std::vector<std::string> message;
+  };
+  std::vector<Case> cases;
+  {
+    json c = base;
+    c["trails"] = c["trials"];
+    c.erase("trials");
+    cases.push_back({"misspelt key", c, {"trails", "did you mean \"trials\""}});
+  }
+  {
+    json c = base;
+    c["trials"] = "4";
+    cases.push_back({"wrong type", c, {"trials", "\"4\"", "integer"}});
+  }
+  {
+    json c = base;
+    c["trials"] = 0;
+    cases.push_back({"bad value", c, {"trials", "0"}});
+  }
+  {
+    json c = base;
+    c["planners"][1]["sweep"]["alpha"] = {0, 1.5};
+    cases.push_back({"planner parameter out of range", c, {"planners[1]", "alpha", "1.5"}});
+  }
+  {
+    json c = base;
+    c["planners"][0]["planner"] = "uctt";
+    cases.push_back({"unknown planner", c, {"planners[0].planner", "uctt", "aags"}});
+  }
+  {
+    json c = base;
+    c["planners"][0]["params"]["rolout"] = 5;
+    cases.push_back({"unknown planner key", c, {"rolout"}});
+  }
+  {
+    json c = base;
+    c["env_config"]["seed"] = 3;
+    cases.push_back({"env seed given", c, {"env_config.seed", "derived"}});
+  }
+  {
+    json c = base;
+    c["env_config"]["size"] = -3;
+    cases.push_back({"bad env config", c, {"size", "-3"}});
+  }
+  {
+    json c = base;
+    c["planners"].push_back(c["planners"][0]);
+    cases.push_back({"duplicate label", c, {"label", "UCT", "distinct"}});
+  }
+  for (const Case& c : cases) {
+    const Result r = aags({"experiment", write_config("bad.json", c.config).string(), "--out", (scratch_ / "bad").string()});
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << c.what;
+    for (const std::string& part : c.message) EXPECT_THAT(r.err, HasSubstr(part)) << c.what;
+    EXPECT_FALSE(fs::exists(scratch_ / "bad" / "config.json")) << c.what;
+  }
+  const Result shard = aags({"experiment", smoke_, "--out", (scratch_ / "x").string(), "--shard", "3/3"});
+  EXPECT_EQ(shard.exit_code, 2);
+  EXPECT_THAT(shard.err, HasSubstr("--shard"));
+}
+
+TEST(StudyConfig, SweepsExpandToLabelledEntriesAndRoundTrip) {
+  const json input = {
+      {"env", "grid_tunnel"},
+      {"trials", 2},
+      {"master_seed", 1},
+      {"planners",
+       {{{"label", "A a={alpha} D={horizon}"}, {"planner", "aags"}, {"sweep", {{"alpha", {0, 0.5}}, {"horizon", {10, 100}}}}},
+        {{"label", "U"}, {"planner", "uct"}, {"sweep", {{"c", {1, 2}}}}},
+        {{"label", "M {confidence_model}"}, {"planner", "aags"}, {"sweep", {{"confidence_model", {"paper"}}}}}}}};
+  const auto config = aags::experiment::StudyConfig::from_json(input);
+  std::vector<std::string> labels;
+  for (const auto& entry : config.entries) labels.push_back(entry.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"A a=0 D=10", "A a=0 D=100", "A a=0.5 D=10", "A a=0.5 D=100", "U c=1",
+                                              "U c=2", "M paper"}));
+  EXPECT_EQ(config.entries[2].params["alpha"], 0.5);
+  EXPECT_EQ(config.entries[2].params["horizon"], 10);
+  EXPECT_EQ(config.steps, 100);  // the tunnel's time limit
+  const auto again = aags::experiment::StudyConfig::from_json(config.to_json());
+  EXPECT_EQ(again.to_json(), config.to_json());
+}
+
+TEST(StudyConfig, PlannerSeedsDependOnTrialAndLabelOnly) {
+  const auto a = aags::experiment::trial_seeds(5, 3, "UCT");
+  EXPECT_EQ(a.trial, aags::derive_seed(5, {3}));
+  EXPECT_EQ(a.planner, aags::derive_seed(5, {3, aags::experiment::label_id("UCT")}));
+  EXPECT_EQ(a.trial, aags::experiment::trial_seeds(5, 3, "GBOP").trial);  // same problem for every planner
+  EXPECT_NE(a.planner, aags::experiment::trial_seeds(5, 3, "GBOP").planner);
+  EXPECT_NE(a.trial, aags::experiment::trial_seeds(5, 4, "UCT").trial);
+  // FNV-1a reference values (offset basis for "", and "a" from the published test vectors).
+  EXPECT_EQ(aags::experiment::label_id(""), 0xcbf29ce484222325ULL);
+  EXPECT_EQ(aags::experiment::label_id("a"), 0xaf63dc4c8601ec8cULL);
+}
+
+}  // namespace

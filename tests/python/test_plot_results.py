@@ -1,0 +1,69 @@
+"""scripts/plot_results.py: the moving average against a hand computation, and the figures of
+a hand-made study directory (issue 5). Needs only Debian's matplotlib and numpy."""
+import importlib.util
+import json
+import math
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+SCRIPT = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "plot_results.py"
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location("plot_results", SCRIPT)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_moving_average_matches_hand_computation():
+    plot = load_script()
+    # Sorted by x: (1, 10), (2, 20), (3, 30); windows of 2: centres 1.5, 2.5; means 15, 25;
+    # sd of {10, 20} (ddof 1) = 7.0711, half-width 1.96 * 7.0711 / sqrt(2) = 9.8.
+    centres, means, halves = plot.moving_average([3, 1, 2], [30, 10, 20], 2)
+    assert list(centres) == [1.5, 2.5]
+    assert list(means) == [15.0, 25.0]
+    assert halves == pytest.approx([9.8, 9.8], rel=1e-12)
+
+
+def write_study(directory):
+    planners = [{"label": "UCT", "planner": "uct", "params": {}},
+                {"label": "GBOP", "planner": "gbop", "params": {}},
+                {"label": "AAGS alpha=0", "planner": "aags", "params": {"alpha": 0}},
+                {"label": "AAGS alpha=1", "planner": "aags", "params": {"alpha": 1}}]
+    config = {"env": "sailing", "env_config": {"size": 6}, "trials": 12, "steps": 3, "master_seed": 1,
+              "planners": planners}
+    (directory / "config.json").write_text(json.dumps(config))
+    with open(directory / "trials.jsonl", "w") as f:
+        for trial in range(12):
+            for j, p in enumerate(planners):
+                f.write(json.dumps({"label": p["label"], "planner": p["planner"], "params": p["params"],
+                                    "trial": trial, "initial_distance": float(trial), "total_reward": 10.0 * trial + j,
+                                    "reef_steps": trial % 3}) + "\n")
+        f.write('{"label": "UCT", "tri')  # a partial last line (a run in flight) is ignored
+    (directory / "episodes").mkdir()
+    states = [{"x": x, "y": 2, "heading": 6, "wind": "0123456701234567012345670123456701234567"[:36]} for x in (1, 2, 3, 4)]
+    trace = {"env": "sailing", "label": "UCT", "trial": 0, "width": 6, "height": 6, "goal": [4, 4], "start": [1, 2, 6],
+             "states": states, "actions": [0, 0, 0], "rewards": [-1.0, -1.0, -1.0]}
+    (directory / "episodes" / "trial-0_UCT.json").write_text(json.dumps(trace))
+
+
+def test_figures_of_a_hand_made_study(tmp_path):
+    write_study(tmp_path)
+    result = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path)], capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr
+    names = sorted(pathlib.Path(line).name for line in result.stdout.split())
+    assert names == ["reef_vs_distance.png", "reward_vs_distance.png", "sailing_episode.png"]
+    for name in names:
+        data = (tmp_path / "figures" / name).read_bytes()
+        assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10_000
+
+
+def test_missing_directory_is_an_error(tmp_path):
+    result = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "none")], capture_output=True, text=True,
+                            check=False)
+    assert result.returncode == 2
+    assert "error" in result.stderr
