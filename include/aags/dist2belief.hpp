@@ -9,9 +9,13 @@
 //      (the paper's A^{-1}B / the released code's pseudo-inverse has negative masses for
 //      every k >= 4). Option kPseudoInverse keeps the literal pseudo-inverse to show it.
 //   4. k = 1: the mass 1 - Bel_1 goes to the frame Θ ∪ {L, U}.
-//   5. [R] k > K_max: the K_max - 1 most frequent outcomes are kept and the rest merged
-//      into one cell, whose value is the min (lower) / max (upper) of its members: an
-//      outer, sound approximation.
+//   5. [R] k > K_max: the K_max - 1 most frequent outcomes (ties: lower index first) are
+//      kept, in index order, and the rest merged into one cell whose count is the sum of
+//      its members'; its value is the min (lower) / max (upper) of its members. That is
+//      outer with respect to which member holds the cell's mass, but NOT with respect to
+//      the unmerged belief function: the merged cell gets one interval p_M ± ε/2, narrower
+//      than its members' intervals together, so the bounds can be tighter than unmerged
+//      (tests/dist2belief_test.cpp shows a case).
 //   6. Shafer discounting by the confidence c: masses times c, the frame gets 1 - c.
 
 #include <cstdint>
@@ -99,8 +103,9 @@ inline constexpr double kEq6Tolerance = 1e-10;
 AmbiguousMassSolution solve_ambiguous_masses_report(std::span<const double> bel, std::span<const double> pl,
                                                     Dist2BeliefMethod method);
 
-// dist2belief with the confidence from a confidence model, c = model.confidence(ε, N, k),
-// optionally overridden by a fixed confidence, memoised by the count vector: the belief
+// dist2belief with the confidence from a confidence model, c = model.confidence(ε, N, k)
+// with k = the number of cells, min(#outcomes, K_max) (one interval per cell), optionally
+// overridden by a fixed confidence, memoised by the count vector: the belief
 // structure depends only on the counts, so a planner recomputes it only when a count
 // changes, and equal count vectors share one solve.
 class Dist2Belief {
