@@ -12,6 +12,11 @@
 //
 // The RNG is the caller's, passed to every step: a model holds no generator, so one model
 // object can serve many threads and a seed fixes a result.
+//
+// Episodes (start state, time limit, goal, reef) and their metrics are one level up:
+// aags::Environment and aags::EpisodeTracker in aags/env/episode.hpp. The paper's
+// environments are in aags/env/; choosing one by name is aags::make_env in
+// aags/env/factory.hpp; docs/ENVIRONMENTS.md shows how to write your own.
 
 #include <concepts>
 #include <cstddef>
