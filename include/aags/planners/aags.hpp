@@ -31,6 +31,9 @@
 // [R] The search ends when the budget is spent, after max_idle_trajectories consecutive
 // trajectories without a model call (everything on the optimistic paths is known), or when
 // a new state would exceed max_nodes (node_limit_reached).
+// Config keys beyond the paper's parameters: beta_scale (1 = the paper's β, 0 = propagate
+// every change above `tolerance`, used by the exact-oracle tests), tolerance, max_nodes,
+// reuse_graph, max_idle_trajectories.
 // Recommendation: argmax_a H(s_0, a) (Eq. 3; [R] Alg. 2's last line swaps α and 1-α),
 // exact ties broken by the seeded RNG.
 //
@@ -179,7 +182,10 @@ class AagsPlanner {
     }
     stats_.stopped_idle = idle >= config_.max_idle_trajectories;
 
-    // Recommendation: argmax_a H(s_0, a), Eq. 3.
+    // Config keys beyond the paper's parameters: beta_scale (1 = the paper's β, 0 = propagate
+// every change above `tolerance`, used by the exact-oracle tests), tolerance, max_nodes,
+// reuse_graph, max_idle_trajectories.
+// Recommendation: argmax_a H(s_0, a), Eq. 3.
     const std::size_t n_root = graph_.num_actions(root_);
     scratch_h_.resize(n_root);
     for (std::size_t a = 0; a < n_root; ++a) {

@@ -174,8 +174,10 @@ class SearchGraph {
 // guarantees termination on cyclic graphs whatever the numerics.
 class PropagationQueue {
  public:
+  // O(entries left over), not O(nodes): a flag is set exactly for the nodes still queued.
   void reset(std::size_t num_nodes, std::size_t max_pops) {
-    queued_.assign(num_nodes, 0);
+    for (std::size_t i = head_; i < queue_.size(); ++i) queued_[queue_[i]] = 0;
+    queued_.resize(num_nodes, 0);
     queue_.clear();
     head_ = 0;
     pops_ = 0;
