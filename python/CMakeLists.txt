@@ -41,6 +41,12 @@ if(EXISTS ${PROJECT_SOURCE_DIR}/include/aags/experiment/runner.hpp)
   target_compile_definitions(aags_python PRIVATE AAGS_PYTHON_HAVE_RUNNER=1)
 endif()
 
+# The trivial model of bench_overhead.py as a C++ model (the planners' own cost on it);
+# built on request only: cmake --build build --target aags_ring_reference
+add_executable(aags_ring_reference EXCLUDE_FROM_ALL ring_reference.cpp)
+target_link_libraries(aags_ring_reference PRIVATE aags::aags)
+set_target_properties(aags_ring_reference PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+
 # The type stub beside the module (IDEs, mypy; help() reads the docstrings).
 configure_file(aags.pyi ${CMAKE_CURRENT_BINARY_DIR}/aags.pyi COPYONLY)
 
