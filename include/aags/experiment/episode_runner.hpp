@@ -23,6 +23,7 @@
 #include "aags/env/factory.hpp"
 #include "aags/env/sailing.hpp"
 #include "aags/planners/decision.hpp"
+#include "aags/planners/planner_factory.hpp"
 #include "aags/rng.hpp"
 
 namespace aags::experiment {
@@ -56,34 +57,29 @@ nlohmann::json state_json(const E& env, const typename E::State& state) {
 
 }  // namespace detail
 
+// The episode loop is the planner factory's run_planned_episode (the one loop of the
+// project); this adds the start, the goal and, on request, the per-step trace.
 template <Environment E, class Planner>
 EpisodeOutcome run_episode(const E& env, Planner& planner, int steps, Rng& env_rng, bool record_trace) {
   using State = typename E::State;
-  State state = env.initial_state();
-  EpisodeTracker<E> tracker(env, state);
   EpisodeOutcome outcome;
-  const Cell start = env.position(state);
+  const State& initial = env.initial_state();
+  const Cell start = env.position(initial);
   outcome.start = {start.x, start.y};
-  if constexpr (std::is_same_v<E, Sailing>) outcome.start.push_back(state.heading());
+  if constexpr (std::is_same_v<E, Sailing>) outcome.start.push_back(initial.heading());
   outcome.goal = {env.goal().x, env.goal().y};
   nlohmann::json states = nlohmann::json::array(), actions = nlohmann::json::array(), rewards = nlohmann::json::array();
-  if (record_trace) states.push_back(detail::state_json(env, state));
-  outcome.decision_seconds.reserve(static_cast<std::size_t>(steps));
-  for (int t = 0; t < steps; ++t) {
-    const Decision decision = planner.plan(state);
-    outcome.decision_seconds.push_back(decision.seconds);
-    outcome.decision_samples.push_back(decision.samples);
-    Transition<State> transition = env.step(state, decision.action, env_rng);
-    tracker.record(transition);
-    if (record_trace) {
-      actions.push_back(decision.action);
-      rewards.push_back(transition.reward);
-      states.push_back(detail::state_json(env, transition.next));
-    }
-    state = std::move(transition.next);
-    if (transition.terminal) break;
-  }
-  outcome.metrics = tracker.metrics();
+  if (record_trace) states.push_back(detail::state_json(env, initial));
+  PlannedEpisode episode = run_planned_episode(
+      env, planner, env_rng, steps, [&](const Decision& decision, const Transition<State>& transition) {
+        if (!record_trace) return;
+        actions.push_back(decision.action);
+        rewards.push_back(transition.reward);
+        states.push_back(detail::state_json(env, transition.next));
+      });
+  outcome.metrics = episode.metrics;
+  outcome.decision_seconds = std::move(episode.decision_seconds);
+  outcome.decision_samples = std::move(episode.decision_samples);
   if (record_trace) {
     outcome.trace = {{"width", env.config().width}, {"height", env.config().height}, {"goal", outcome.goal},
                      {"states", std::move(states)}, {"actions", std::move(actions)}, {"rewards", std::move(rewards)}};

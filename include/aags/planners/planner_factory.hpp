@@ -11,7 +11,7 @@
 //   });
 //
 // Episodes: run_planned_episode() runs the closed loop
-//   s_0 = env.initial_state();  for t < env.time_limit():  a_t = plan(s_t).action;
+//   s_0 = env.initial_state();  for t < steps (default env.time_limit()):  a_t = plan(s_t).action;
 //   (s_{t+1}, r_t, terminal) = env.step(s_t, a_t, env_rng);  stop after a terminal transition
 // with one planner object for the whole episode, and returns the environment's episode
 // metrics (EpisodeTracker, aags/env/episode.hpp) with the per-decision planning statistics.
@@ -95,20 +95,34 @@ struct PlannedEpisode {
 // {"mean", "median", "max"}, "samples_per_decision": {"mean", "max"}} (zeros when no decision).
 nlohmann::ordered_json planning_summary(const PlannedEpisode& episode);
 
+// Does nothing with a step: the default observer of run_planned_episode.
+struct IgnoreSteps {
+  template <class State>
+  void operator()(const Decision&, const Transition<State>&) const noexcept {}
+};
+
 // One episode (closed loop of the header comment) with `planner`, already built for `env`;
-// the environment's randomness comes from `env_rng`.
-template <Environment E, class Planner>
-PlannedEpisode run_planned_episode(const E& env, Planner& planner, Rng& env_rng) {
+// the environment's randomness comes from `env_rng`. It lasts `steps` steps (negative: the
+// environment's time_limit()) or until a terminal transition. `on_step(decision,
+// transition)` sees every step in order (the experiment runner records its traces so).
+// This is the one episode loop of the project: `aags run` and `aags experiment` both use it.
+template <Environment E, class Planner, class OnStep = IgnoreSteps>
+PlannedEpisode run_planned_episode(const E& env, Planner& planner, Rng& env_rng, int steps = -1,
+                                   OnStep&& on_step = {}) {
   using State = typename E::State;
+  if (steps < 0) steps = env.time_limit();
   State state = env.initial_state();
   EpisodeTracker<E> tracker(env, state);
   PlannedEpisode episode;
-  for (int t = 0; t < env.time_limit(); ++t) {
+  episode.decision_seconds.reserve(static_cast<std::size_t>(steps));
+  episode.decision_samples.reserve(static_cast<std::size_t>(steps));
+  for (int t = 0; t < steps; ++t) {
     const Decision decision = planner.plan(state);
     episode.decision_seconds.push_back(decision.seconds);
     episode.decision_samples.push_back(decision.samples);
     Transition<State> transition = env.step(state, decision.action, env_rng);
     tracker.record(transition);
+    on_step(decision, transition);
     if (transition.terminal) break;
     state = std::move(transition.next);
   }
