@@ -306,7 +306,9 @@ TEST(Aags, AttitudeSwitchPointMatchesTheHandDerivation) {
     const double star = (q0_lo - q1_lo) / ((q0_lo - q1_lo) + (q1_hi - q0_hi));
     if (alpha_star < 0) alpha_star = star;
     ASSERT_NEAR(star, alpha_star, 1e-12);
-    if (std::abs(alpha - alpha_star) > 1e-9) EXPECT_EQ(d.action, alpha < alpha_star ? 0 : 1) << "alpha " << alpha;
+    if (std::abs(alpha - alpha_star) > 1e-9) {
+      EXPECT_EQ(d.action, alpha < alpha_star ? 0 : 1) << "alpha " << alpha;
+    }
     if (i > 0 && d.action != previous) ++switches;
     previous = d.action;
   }
