@@ -33,15 +33,14 @@ using DualVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDual, 1>;
 struct Workspace {
   std::vector<double> t;  // t_θ = λ_0 + Σ_{i∈θ} λ_i
   std::vector<double> x;  // x_θ (zero for |θ| < 2)
-  // A x: cover[0] = Σ_θ x_θ, cover[i] = Σ_{θ ∋ i} x_θ; and the generalised Hessian
-  // A_S A_Sᵀ of the active sets S = {θ : x_θ > 0}: active[i][j] = #{θ ∈ S : i, j ∈ θ}
-  // (index 0 standing for the row of ones).
+  std::vector<double> fold;  // scratch of cover_residual, 2^(k-1) entries
+  // A x: cover[0] = Σ_θ x_θ, cover[i] = Σ_{θ ∋ i} x_θ.
   std::array<double, kMaxDual> cover{};
-  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> active{};
   void ensure(std::size_t masks) {
     if (t.size() >= masks) return;
     t.resize(masks);
     x.resize(masks);
+    fold.resize(masks / 2 + 1);
   }
 };
 thread_local Workspace workspace;
@@ -59,29 +58,10 @@ void fill_dual_sums(const double* lambda, int k, double* t) noexcept {
   }
 }
 
-// ½ Σ_{|θ|>=2} max(0, t_θ)², the quadratic part of the dual g(λ) = Bᵀλ - ½||x(λ)||².
-double half_squared_norm(const double* t, int k) noexcept {
-  const std::size_t masks = std::size_t{1} << k;
-  double sum = 0.0;
-  for (std::size_t m = 0; m < masks; ++m) {
-    const double v = std::max(0.0, t[m]);
-    sum += v * v;
-  }
-  // Remove the empty set and the singletons, which are not unknowns of Eq. 6.
-  double v = std::max(0.0, t[0]);
-  sum -= v * v;
-  for (int i = 0; i < k; ++i) {
-    v = std::max(0.0, t[std::size_t{1} << i]);
-    sum -= v * v;
-  }
-  return 0.5 * sum;
-}
-
-// From t: x = max(0, t) on |θ| >= 2, then A x and A_S A_Sᵀ by one pass over the active
-// masks (at the solution of a k = 12 problem about 1/6 of the 2^k masks are active, so this
-// beats dense superset-sum transforms). Returns the residual max_i |(A x - B)_i| and writes
-// the gradient of the dual, B - A x.
-double evaluate_primal(int k, const double* lambda, const double* rhs, Workspace& w, double* gradient) noexcept {
+// From t: x = max(0, t) on |θ| >= 2. Returns ½||x||², the quadratic part of the dual
+// g(λ) = Bᵀλ - ½||x(λ)||². The loop is branch-free with four partial sums so that it
+// pipelines (a single running sum would serialise the 2^k additions).
+double fill_primal(int k, const double* lambda, Workspace& w) noexcept {
   const std::size_t masks = std::size_t{1} << k;
   const int n = k + 1;
   // A t_θ within the rounding error of its sum λ_0 + Σ λ_i is indistinguishable from 0 and
@@ -90,36 +70,122 @@ double evaluate_primal(int k, const double* lambda, const double* rhs, Workspace
   double magnitude = 0.0;
   for (int i = 0; i < n; ++i) magnitude += std::abs(lambda[i]);
   const double zero = 4.0 * std::numeric_limits<double>::epsilon() * magnitude;
-  for (std::size_t m = 0; m < masks; ++m) w.x[m] = w.t[m] > zero ? w.t[m] : 0.0;
-  w.x[0] = 0.0;
-  for (int i = 0; i < k; ++i) w.x[std::size_t{1} << i] = 0.0;
-  for (int i = 0; i < n; ++i) {
-    w.cover[static_cast<std::size_t>(i)] = 0.0;
-    std::fill_n(w.active[static_cast<std::size_t>(i)].begin(), n, 0u);
-  }
-  std::array<std::size_t, kMaxDual> members{};
-  for (std::size_t m = 3; m < masks; ++m) {
-    const double v = w.x[m];
-    if (v <= 0.0) continue;
-    int count = 0;
-    for (std::size_t bits = m; bits != 0; bits &= bits - 1) {
-      members[static_cast<std::size_t>(count++)] = static_cast<std::size_t>(std::countr_zero(bits)) + 1;
-    }
-    w.cover[0] += v;
-    ++w.active[0][0];
-    for (int a = 0; a < count; ++a) {
-      const std::size_t i = members[static_cast<std::size_t>(a)];
-      w.cover[i] += v;
-      ++w.active[0][i];
-      for (int b = a; b < count; ++b) ++w.active[i][members[static_cast<std::size_t>(b)]];
+  const double* t = w.t.data();
+  double* x = w.x.data();
+  std::array<double, 4> sum{};
+  for (std::size_t m = 0; m < masks; m += 4) {  // masks >= 16 (k >= 4)
+    for (std::size_t j = 0; j < 4; ++j) {
+      const double v = t[m + j] > zero ? t[m + j] : 0.0;
+      x[m + j] = v;
+      sum[j] += v * v;
     }
   }
+  // The empty set and the singletons are not unknowns of Eq. 6.
+  double removed = x[0] * x[0];
+  x[0] = 0.0;
+  for (int i = 0; i < k; ++i) {
+    double& v = x[std::size_t{1} << i];
+    removed += v * v;
+    v = 0.0;
+  }
+  return 0.5 * (((sum[0] + sum[1]) + (sum[2] + sum[3])) - removed);
+}
+
+// A x and the residual max_i |(A x - B)_i|; writes the gradient of the dual, B - A x.
+// cover[b+1] = Σ_{θ ∋ b} x_θ by folding the top bit: the masks with bit b are the upper
+// half of the current array, whose sum is cover[b+1], and adding the upper half onto the
+// lower half leaves the same problem for bits 0..b-1 (2·2^k additions in all, contiguous).
+// After the last fold one entry is left: Σ_θ x_θ = cover[0].
+double cover_residual(int k, const double* rhs, Workspace& w, double* gradient) noexcept {
+  const int n = k + 1;
+  const double* source = w.x.data();
+  double* folded = w.fold.data();
+  for (int b = k - 1; b >= 0; --b) {
+    const std::size_t half = std::size_t{1} << b;
+    std::array<double, 4> sum{};
+    if (half >= 4) {
+      for (std::size_t j = 0; j < half; j += 4) {
+        for (std::size_t l = 0; l < 4; ++l) {
+          const double upper = source[half + j + l];
+          sum[l] += upper;
+          folded[j + l] = source[j + l] + upper;
+        }
+      }
+    } else {
+      for (std::size_t j = 0; j < half; ++j) {
+        sum[0] += source[half + j];
+        folded[j] = source[j] + source[half + j];
+      }
+    }
+    w.cover[static_cast<std::size_t>(b) + 1] = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+    source = folded;
+  }
+  w.cover[0] = source[0];
   double residual = 0.0;
   for (int i = 0; i < n; ++i) {
     gradient[i] = rhs[i] - w.cover[static_cast<std::size_t>(i)];
     residual = std::max(residual, std::abs(gradient[i]));
   }
   return residual;
+}
+
+// Bit count without relying on a popcnt instruction (the build does not assume one).
+inline std::uint32_t popcount64(std::uint64_t v) noexcept {
+  v = v - ((v >> 1) & 0x5555555555555555ULL);
+  v = (v & 0x3333333333333333ULL) + ((v >> 2) & 0x3333333333333333ULL);
+  v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
+  return static_cast<std::uint32_t>((v * 0x0101010101010101ULL) >> 56);
+}
+
+// The generalised Hessian of -g, A_S A_Sᵀ over the active sets S: entry (i, j) counts the
+// active sets holding i and j (index 0 standing for the row of ones). Counted with popcounts
+// over a bitset of S instead of per set and pair: within a 64-mask word the elements 1..6 are
+// bits 0..5 of the position, so the sets of a word holding element a are those under the
+// fixed pattern kPosition[a]; the elements 7..k are bits of the word index, shared by all
+// sets of the word. Per word that is at most 1 + 6 + 15 popcounts, O(2^k / 64 · k²) in all.
+void build_hessian(int k, const Workspace& w, DualMatrix& hessian) noexcept {
+  constexpr std::array<std::uint64_t, 6> kPosition{0xAAAAAAAAAAAAAAAAULL, 0xCCCCCCCCCCCCCCCCULL,
+                                                  0xF0F0F0F0F0F0F0F0ULL, 0xFF00FF00FF00FF00ULL,
+                                                  0xFFFF0000FFFF0000ULL, 0xFFFFFFFF00000000ULL};
+  const int n = k + 1;
+  const int low = std::min(k, 6);
+  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> count{};  // upper triangle i <= j
+  const std::size_t masks = std::size_t{1} << k;
+  for (std::size_t base = 0; base < masks; base += 64) {
+    // The active sets S = {θ : x_θ > 0} of this word as a bitset.
+    const std::size_t size = std::min<std::size_t>(64, masks);
+    std::uint64_t s = 0;
+    for (std::size_t j = 0; j < size; ++j) s |= std::uint64_t{w.x[base + j] > 0.0} << j;
+    if (s == 0) continue;
+    const std::size_t word = base / 64;
+    const auto all = popcount64(s);
+    std::array<std::uint32_t, 6> with{};  // with[a]: sets of the word holding element a + 1
+    count[0][0] += all;
+    for (int a = 0; a < low; ++a) {
+      const std::uint64_t sa = s & kPosition[static_cast<std::size_t>(a)];
+      with[static_cast<std::size_t>(a)] = popcount64(sa);
+      count[0][static_cast<std::size_t>(a) + 1] += with[static_cast<std::size_t>(a)];
+      count[static_cast<std::size_t>(a) + 1][static_cast<std::size_t>(a) + 1] += with[static_cast<std::size_t>(a)];
+      for (int b = a + 1; b < low; ++b) {
+        count[static_cast<std::size_t>(a) + 1][static_cast<std::size_t>(b) + 1] +=
+            popcount64(sa & kPosition[static_cast<std::size_t>(b)]);
+      }
+    }
+    // Elements from the word index: every set of the word holds them.
+    for (std::size_t high = word; high != 0; high &= high - 1) {
+      const std::size_t e = static_cast<std::size_t>(std::countr_zero(high)) + 7;  // dual index
+      count[0][e] += all;
+      for (int a = 0; a < low; ++a) count[static_cast<std::size_t>(a) + 1][e] += with[static_cast<std::size_t>(a)];
+      for (std::size_t other = high; other != 0; other &= other - 1) {
+        count[e][static_cast<std::size_t>(std::countr_zero(other)) + 7] += all;
+      }
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      hessian(i, j) = hessian(j, i) = static_cast<double>(count[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]);
+    }
+  }
 }
 
 // max_i |(A x - B)_i| for any x (signs allowed), also filling w.cover with A x.
@@ -144,7 +210,7 @@ struct SolveStats {
 };
 
 // H s = g for the regularised (positive definite) Hessian: Cholesky, LDLT as a fallback.
-// Fixed-size Eigen types for the small systems (k <= 8) avoid the dynamic-size overhead.
+// Fixed-size Eigen types for the systems of k <= 12 avoid the dynamic-size overhead.
 template <int N>
 DualVector solve_fixed(const DualMatrix& hessian, const DualVector& gradient) {
   const Eigen::Matrix<double, N, N> h = hessian;
@@ -161,6 +227,10 @@ DualVector solve_positive_definite(const DualMatrix& hessian, const DualVector& 
     case 7: return solve_fixed<7>(hessian, gradient);
     case 8: return solve_fixed<8>(hessian, gradient);
     case 9: return solve_fixed<9>(hessian, gradient);
+    case 10: return solve_fixed<10>(hessian, gradient);
+    case 11: return solve_fixed<11>(hessian, gradient);
+    case 12: return solve_fixed<12>(hessian, gradient);
+    case 13: return solve_fixed<13>(hessian, gradient);
     default: break;
   }
   Eigen::LLT<DualMatrix> cholesky(hessian);
@@ -184,8 +254,8 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
   std::array<double, kMaxDual> trial{};
   std::array<double, kMaxDual> trial_gradient{};
   fill_dual_sums(lambda, k, w.t.data());
-  double residual = evaluate_primal(k, lambda, rhs, w, gradient.data());
-  double dual_value = -half_squared_norm(w.t.data(), k);
+  double dual_value = -fill_primal(k, lambda, w);
+  double residual = cover_residual(k, rhs, w, gradient.data());
   for (int i = 0; i < n; ++i) dual_value += rhs[i] * lambda[i];
 
   SolveStats stats;
@@ -193,13 +263,8 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
   DualVector step(n);
   DualVector grad(n);
   for (; stats.iterations < kMaxNewtonIterations && residual > kNewtonTarget; ++stats.iterations) {
-    // Generalised Hessian of -g: A_S A_Sᵀ over the active sets S = {θ : x_θ > 0}; entry
-    // (i, j) counts the active sets holding i and j.
-    for (int i = 0; i < n; ++i) {
-      for (int j = i; j < n; ++j) {
-        hessian(i, j) = hessian(j, i) = static_cast<double>(w.active[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]);
-      }
-    }
+    // Generalised Hessian of -g, A_S A_Sᵀ, from the active sets of the current λ.
+    build_hessian(k, w, hessian);
     // Levenberg regularisation: singular active sets (e.g. only pairs, rank k) stay
     // solvable, and it vanishes with the residual so the local convergence stays fast.
     const double mu = 1e-12 * (1.0 + hessian(0, 0)) + residual;
@@ -215,13 +280,13 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
     for (int halving = 0; halving < kMaxLineSearchHalvings && !accepted; ++halving, s *= 0.5) {
       for (int i = 0; i < n; ++i) trial[i] = lambda[i] + s * step(i);
       fill_dual_sums(trial.data(), k, w.t.data());
-      double trial_value = -half_squared_norm(w.t.data(), k);
+      double trial_value = -fill_primal(k, trial.data(), w);
       for (int i = 0; i < n; ++i) trial_value += rhs[i] * trial[i];
       const bool armijo = trial_value >= dual_value + 1e-4 * s * slope;
       if (armijo || s == 1.0) {
         // The full step is also taken when it halves the residual: near the solution the
         // increase of g is below its rounding, while the residual still shows progress.
-        const double trial_residual = evaluate_primal(k, trial.data(), rhs, w, trial_gradient.data());
+        const double trial_residual = cover_residual(k, rhs, w, trial_gradient.data());
         if (armijo || trial_residual <= 0.5 * residual) {
           accepted = true;
           residual = trial_residual;
@@ -234,7 +299,8 @@ SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lam
     if (!accepted) {
       // No progress possible at this precision: restore x, cover of the current λ.
       fill_dual_sums(lambda, k, w.t.data());
-      residual = evaluate_primal(k, lambda, rhs, w, gradient.data());
+      fill_primal(k, lambda, w);
+      residual = cover_residual(k, rhs, w, gradient.data());
       break;
     }
   }
