@@ -149,7 +149,8 @@ void build_hessian(int k, const Workspace& w, DualMatrix& hessian) noexcept {
                                                   0xFFFF0000FFFF0000ULL, 0xFFFFFFFF00000000ULL};
   const int n = k + 1;
   const int low = std::min(k, 6);
-  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> count{};  // upper triangle i <= j
+  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> count;  // upper triangle i <= j < n
+  for (int i = 0; i < n; ++i) std::fill_n(count[static_cast<std::size_t>(i)].begin(), n, 0u);
   const std::size_t masks = std::size_t{1} << k;
   for (std::size_t base = 0; base < masks; base += 64) {
     // The active sets S = {θ : x_θ > 0} of this word as a bitset.
@@ -209,33 +210,40 @@ struct SolveStats {
   int iterations = 0;
 };
 
-// H s = g for the regularised (positive definite) Hessian: Cholesky, LDLT as a fallback.
-// Fixed-size Eigen types for the systems of k <= 12 avoid the dynamic-size overhead.
-template <int N>
-DualVector solve_fixed(const DualMatrix& hessian, const DualVector& gradient) {
-  const Eigen::Matrix<double, N, N> h = hessian;
-  const Eigen::Matrix<double, N, 1> g = gradient;
-  Eigen::LLT<Eigen::Matrix<double, N, N>> cholesky(h);
-  if (cholesky.info() == Eigen::Success) return cholesky.solve(g);
-  return h.ldlt().solve(g);
-}
-
+// H s = g for the regularised (positive definite) Hessian, n = k + 1 <= 17: a hand-written
+// Cholesky H = L Lᵀ with the two triangular solves (for these tiny systems the generic
+// library kernels cost more than the arithmetic); LDLT as a fallback should rounding make
+// H numerically indefinite (tiny μ on a singular active-set Hessian).
 DualVector solve_positive_definite(const DualMatrix& hessian, const DualVector& gradient) {
-  switch (hessian.rows()) {
-    case 5: return solve_fixed<5>(hessian, gradient);
-    case 6: return solve_fixed<6>(hessian, gradient);
-    case 7: return solve_fixed<7>(hessian, gradient);
-    case 8: return solve_fixed<8>(hessian, gradient);
-    case 9: return solve_fixed<9>(hessian, gradient);
-    case 10: return solve_fixed<10>(hessian, gradient);
-    case 11: return solve_fixed<11>(hessian, gradient);
-    case 12: return solve_fixed<12>(hessian, gradient);
-    case 13: return solve_fixed<13>(hessian, gradient);
-    default: break;
+  const int n = static_cast<int>(hessian.rows());
+  std::array<std::array<double, kMaxDual>, kMaxDual> lower;  // lower[i][j] = L_ij, j <= i (only these are set)
+  for (int j = 0; j < n; ++j) {
+    auto& row_j = lower[static_cast<std::size_t>(j)];
+    double diagonal = hessian(j, j);
+    for (int p = 0; p < j; ++p) diagonal -= row_j[static_cast<std::size_t>(p)] * row_j[static_cast<std::size_t>(p)];
+    if (!(diagonal > 0.0)) return hessian.ldlt().solve(gradient);
+    const double pivot = std::sqrt(diagonal);
+    row_j[static_cast<std::size_t>(j)] = pivot;
+    for (int i = j + 1; i < n; ++i) {
+      auto& row_i = lower[static_cast<std::size_t>(i)];
+      double v = hessian(i, j);
+      for (int p = 0; p < j; ++p) v -= row_i[static_cast<std::size_t>(p)] * row_j[static_cast<std::size_t>(p)];
+      row_i[static_cast<std::size_t>(j)] = v / pivot;
+    }
   }
-  Eigen::LLT<DualMatrix> cholesky(hessian);
-  if (cholesky.info() == Eigen::Success) return cholesky.solve(gradient);
-  return hessian.ldlt().solve(gradient);
+  DualVector step(n);
+  for (int i = 0; i < n; ++i) {  // L y = g
+    const auto& row_i = lower[static_cast<std::size_t>(i)];
+    double v = gradient(i);
+    for (int p = 0; p < i; ++p) v -= row_i[static_cast<std::size_t>(p)] * step(p);
+    step(i) = v / row_i[static_cast<std::size_t>(i)];
+  }
+  for (int i = n - 1; i >= 0; --i) {  // Lᵀ s = y
+    double v = step(i);
+    for (int p = i + 1; p < n; ++p) v -= lower[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)] * step(p);
+    step(i) = v / lower[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)];
+  }
+  return step;
 }
 
 // Semismooth Newton on the dual of min ½||x||² s.t. A x = B, x >= 0 (see the header).
