@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace aags {
 
@@ -24,5 +25,10 @@ template <class Value>
   message << field << " = " << value << " is invalid: " << allowed;
   throw InvalidArgument(message.str());
 }
+
+// " (did you mean \"x\"?)" for the allowed word nearest to `word` when it is a near miss
+// (few edits, or one word starting with the other), else "": the suggestion every
+// unknown-key and unknown-name message carries.
+std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& allowed);
 
 }  // namespace aags

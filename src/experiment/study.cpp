@@ -16,35 +16,13 @@ namespace {
 
 using nlohmann::json;
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t above = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = above;
-    }
-  }
-  return row[b.size()];
-}
-
 // Throws for the first key of `object` not in `allowed`, with a "did you mean".
 void check_keys(const std::string& where, const json& object, const std::vector<std::string_view>& allowed) {
   std::string list;
   for (std::string_view key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
   for (const auto& [key, value] : object.items()) {
     if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    std::string message = "unknown key; allowed keys: " + list;
-    std::string_view best;
-    std::size_t best_distance = std::numeric_limits<std::size_t>::max();
-    for (std::string_view candidate : allowed) {
-      const std::size_t d = edit_distance(key, candidate);
-      if (d < best_distance) best_distance = d, best = candidate;
-    }
-    if (best_distance <= std::max<std::size_t>(2, best.size() / 3)) message += " (did you mean \"" + std::string(best) + "\"?)";
+    const std::string message = "unknown key; allowed keys: " + list + did_you_mean(key, allowed);
     throw_invalid(where + key, '"' + key + '"', message);
   }
 }
