@@ -15,39 +15,17 @@
 
 #include "aags/planners/planner_factory.hpp"
 
+#include "cli_runner.hpp"
+
 namespace aags {
 namespace {
 
 using nlohmann::json;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-CliRun run_cli(const std::string& arguments) {
-  const std::string err_path = ::testing::TempDir() + "plan_cli_test_stderr.txt";
-  const std::string command = std::string(AAGS_CLI_PATH) + " " + arguments + " 2>" + err_path;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  std::ifstream err_file(err_path);
-  std::stringstream err;
-  err << err_file.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
-
-std::vector<json> json_lines(const std::string& text) {
-  std::vector<json> lines;
-  std::istringstream stream(text);
-  for (std::string line; std::getline(stream, line);) lines.push_back(json::parse(line));
-  return lines;
-}
+using testing_cli::CliRun;
+using testing_cli::json_lines;
+using testing_cli::run_cli;
 
 const std::string kGrid =
     "--env grid_world --env-config '{\"size\":7,\"start\":[1,3],\"goal\":[4,3],\"slip_prob\":0,\"goal_radius\":1,"

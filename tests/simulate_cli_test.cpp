@@ -15,39 +15,17 @@
 
 #include "aags/env/factory.hpp"
 
+#include "cli_runner.hpp"
+
 namespace aags {
 namespace {
 
 using nlohmann::json;
 using ::testing::HasSubstr;
 
-struct CliRun {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-CliRun run_cli(const std::string& arguments) {
-  const std::string err_path = ::testing::TempDir() + "simulate_cli_test_stderr.txt";
-  const std::string command = std::string(AAGS_CLI_PATH) + " " + arguments + " 2>" + err_path;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) out.append(buffer, n);
-  const int status = pclose(pipe);
-  std::ifstream err_file(err_path);
-  std::stringstream err;
-  err << err_file.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
-
-std::vector<json> json_lines(const std::string& text) {
-  std::vector<json> lines;
-  std::istringstream stream(text);
-  for (std::string line; std::getline(stream, line);) lines.push_back(json::parse(line));
-  return lines;
-}
+using testing_cli::CliRun;
+using testing_cli::json_lines;
+using testing_cli::run_cli;
 
 TEST(SimulateCli, SailingJsonLinesWithGivenActions) {
   const CliRun run = run_cli(
