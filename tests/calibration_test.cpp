@@ -22,6 +22,8 @@
 #include "aags/confidence.hpp"
 #include "aags/error.hpp"
 
+#include "cli_runner.hpp"
+
 namespace aags::detail {
 std::string_view calibrated_confidence_csv();
 }
@@ -355,25 +357,8 @@ TEST(TableCsv, RejectsMalformedInput) {
 
 // --- `aags calibrate` --------------------------------------------------------------------------------
 
-struct CliResult {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-CliResult run_cli(const std::string& arguments) {
-  const std::string err_path = ::testing::TempDir() + "calibration_test_stderr.txt";
-  const std::string command = std::string(AAGS_CLI_PATH) + " " + arguments + " 2>" + err_path;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t read = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, read);
-  const int status = pclose(pipe);
-  std::ifstream err_file(err_path);
-  std::stringstream err;
-  err << err_file.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
+using CliResult = testing_cli::CliRun;
+using testing_cli::run_cli;
 
 std::string read_file(const std::string& path) {
   std::ifstream file(path, std::ios::binary);

@@ -19,6 +19,8 @@
 
 #include "aags/error.hpp"
 
+#include "cli_runner.hpp"
+
 namespace aags {
 namespace {
 
@@ -289,25 +291,8 @@ TEST(ConfidenceArguments, NamesRoundTrip) {
 
 // --- The command line ---------------------------------------------------------------------------
 
-struct CliResult {
-  int exit_code;
-  std::string out;
-  std::string err;
-};
-
-CliResult run_cli(const std::string& arguments) {
-  const std::string err_path = ::testing::TempDir() + "confidence_test_stderr.txt";
-  const std::string command = std::string(AAGS_CLI_PATH) + " " + arguments + " 2>" + err_path;
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string out;
-  char buffer[4096];
-  while (std::size_t read = std::fread(buffer, 1, sizeof buffer, pipe)) out.append(buffer, read);
-  const int status = pclose(pipe);
-  std::ifstream err_file(err_path);
-  std::stringstream err;
-  err << err_file.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
-}
+using CliResult = testing_cli::CliRun;
+using testing_cli::run_cli;
 
 TEST(ConfidenceCli, SamplesJsonShape) {
   const CliResult result = run_cli("confidence --model logistic --epsilon 0.2 --samples 5 --json");
