@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "aags/error.hpp"
 #include "test_models.hpp"
@@ -120,13 +121,30 @@ AagsConfig small_config(double alpha, std::uint64_t budget, int horizon) {
   return c;
 }
 
-// The oracle's value iteration on the planner's own final graph.
+// The oracle's value iteration on the planner's own final graph, with the planner's rule for
+// a* (the first action whose H is within the planner's tolerance of the greatest).
 template <class Planner>
 testing::OracleResult oracle_for(const Planner& planner) {
   const AagsConfig& c = planner.config();
   Dist2Belief d2b(c.dist2belief_options(), ConfidenceModel::from_name(c.confidence_model));
   const testing::OracleMdp mdp = testing::graph_to_oracle_mdp(planner.graph());
-  return testing::hurwicz_value_iteration(mdp, d2b, c.alpha, c.gamma, planner.v_min(), planner.v_max());
+  return testing::hurwicz_value_iteration(mdp, d2b, c.alpha, c.gamma, planner.v_min(), planner.v_max(), 1e-13,
+                                          200000, planner.tolerance());
+}
+
+// A ring of `size` states, two actions: action a moves 1 + a or 2 + a cells on (probability
+// 1/2 each), reward `reward`, reward bounds [0, 1], nothing terminal (python/bench_overhead.py's
+// model). With reward 1/2 and α = 1/2, L + U = V_min + V_max holds at every fixed point by
+// symmetry, so H = (V_min + V_max)/2 for every action: all actions tie in exact arithmetic.
+TabularModel make_ring(int size, double reward) {
+  std::vector<std::vector<std::vector<testing::TabularOutcome>>> table(static_cast<std::size_t>(size));
+  for (int s = 0; s < size; ++s) {
+    for (int a = 0; a < 2; ++a) {
+      table[static_cast<std::size_t>(s)].push_back(
+          {{0.5, (s + 1 + a) % size, reward, false}, {0.5, (s + 2 + a) % size, reward, false}});
+    }
+  }
+  return TabularModel(std::move(table), {0.0, 1.0});
 }
 
 // Checks every node and every edge of the final graph against the oracle. With the drift
@@ -360,6 +378,35 @@ TEST(Aags, TerminatesOnACyclicGridOnceEverythingIsKnown) {
   EXPECT_LE(d.nodes, 16u);
   EXPECT_EQ(d.action, 3);  // from (0,0) only east reaches the goal (3,0) in 3 steps
   expect_matches_oracle(planner);
+}
+
+// Actions tied up to rounding: a* must not follow the rounding. Before a* took ties within
+// the tolerance, L and U jumped between the tied actions' bounds at each recomputation and
+// every backpropagation pass ran to its cap (64·nodes + 1024 recomputations).
+TEST(Aags, ActionsTiedUpToRoundingLetThePropagationSettle) {
+  const TabularModel model = make_ring(20, 0.5);
+  AagsConfig c = small_config(0.5, 400, 20);
+  c.gamma = 0.95;
+  AagsPlanner planner(model, c);
+  const Decision d = planner.plan(0);
+  EXPECT_EQ(d.nodes, 20u);
+  EXPECT_EQ(d.samples, 400u);
+  EXPECT_EQ(planner.statistics().propagation_cutoffs, 0u);
+  // Settled passes stop long before the cap: a few recomputations per node and trajectory.
+  EXPECT_LT(planner.statistics().recomputations, 20 * d.trajectories * d.nodes);
+  const auto oracle = oracle_for(planner);
+  ASSERT_TRUE(oracle.converged);
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Interval q = planner.edge_bounds(planner.graph().edge_id(0, a));
+    EXPECT_NEAR(hurwicz(q, 0.5), 0.5 * (planner.v_min() + planner.v_max()), 1e-9);  // the tie
+  }
+  expect_matches_oracle(planner);
+  // With the reward off the midpoint the H values differ and nothing changes.
+  const TabularModel off_midpoint = make_ring(20, 0.3);
+  AagsPlanner off(off_midpoint, c);
+  off.plan(0);
+  EXPECT_EQ(off.statistics().propagation_cutoffs, 0u);
+  expect_matches_oracle(off);
 }
 
 TEST(Aags, SameSeedGivesIdenticalDecisionsAndStatistics) {

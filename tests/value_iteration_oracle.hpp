@@ -7,7 +7,8 @@
 //       Q⁻(s,a) = Σ_C m(C)·min_{ω∈C} (r̄_ω + γ L(s'_ω))   (phantom L: V_min)
 //       Q⁺(s,a) = Σ_C m(C)·max_{ω∈C} (r̄_ω + γ U(s'_ω))   (phantom U: V_max)
 //     (terminal outcomes: L = U = 0 after the reward; unsampled actions V_min / V_max);
-//     a* = argmax_a (1-α)Q⁻ + αQ⁺ (first on ties), L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*).
+//     a* = argmax_a (1-α)Q⁻ + αQ⁺ (the first action whose H is within tie_tolerance of the
+//     greatest; 0 = first on exact ties), L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*).
 //     The expectations are computed here from the focal sets, independently of
 //     BeliefFunction's own lower/upper_expectation.
 //   kl_value_iteration (GBOP, DESIGN §7): Q± = max/min over the KL ball
@@ -96,7 +97,7 @@ inline Interval focal_expectation(const BeliefFunction& belief, const std::vecto
 
 inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& dist2belief, double alpha,
                                             double gamma, double v_min, double v_max, double tolerance = 1e-13,
-                                            int max_sweeps = 200000) {
+                                            int max_sweeps = 200000, double tie_tolerance = 0.0) {
   const std::size_t n = mdp.actions.size();
   OracleResult r;
   r.lower.assign(n, v_min);
@@ -122,7 +123,6 @@ inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& d
         lower[s] = upper[s] = 0.0;
         continue;
       }
-      std::size_t best = 0;
       for (std::size_t a = 0; a < acts.size(); ++a) {
         if (beliefs[s][a] != nullptr) {
           std::vector<double> lv, uv;
@@ -134,9 +134,12 @@ inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& d
           r.q_lower[s][a] = q.lower;
           r.q_upper[s][a] = q.upper;
         }
-        const auto h = [&](std::size_t b) { return (1 - alpha) * r.q_lower[s][b] + alpha * r.q_upper[s][b]; };
-        if (h(a) > h(best)) best = a;
       }
+      const auto h = [&](std::size_t b) { return (1 - alpha) * r.q_lower[s][b] + alpha * r.q_upper[s][b]; };
+      double best_h = -INFINITY;
+      for (std::size_t a = 0; a < acts.size(); ++a) best_h = std::max(best_h, h(a));
+      std::size_t best = 0;
+      while (h(best) < best_h - tie_tolerance) ++best;
       lower[s] = r.q_lower[s][best];
       upper[s] = r.q_upper[s][best];
     }

@@ -9,8 +9,15 @@
 // with V_min = R_min/(1-γ), V_max = R_max/(1-γ); a terminal outcome contributes L = U = 0
 // after its reward; an unsampled action has Q⁻ = V_min, Q⁺ = V_max; a node never expanded
 // has L = V_min, U = V_max.
-// Node bounds follow the attitude: a* = argmax_a H(s,a), H = (1-α)Q⁻ + αQ⁺ (Eq. 3, first
-// action on exact ties), L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*).
+// Node bounds follow the attitude: a* = argmax_a H(s,a), H = (1-α)Q⁻ + αQ⁺ (Eq. 3),
+// L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*). Ties: a* is the first action (model order) whose H is
+// within the propagation tolerance tol (below) of the greatest H. Actions tied in exact
+// arithmetic (e.g. H ≡ (V_min+V_max)/2 for every action when α = 1/2 and the rewards sit at
+// the midpoint of [R_min, R_max]) differ by rounding only; "first on exact ties" would pick
+// a* by that rounding, so L and U would jump between the tied actions' bounds at every
+// recomputation and the backpropagation would never settle (it ran to its cap on every
+// pass). Bounds are only kept to within tol of their fixed point anyway, so H values closer
+// than tol are not told apart.
 //
 // Search. Each trajectory starts at the root and, at the CURRENT node ([R] Alg. 2 writes
 // s_0), takes a = argmax_b Q⁺(s,b) (exact ties broken by the seeded RNG). If (s,a) is not
@@ -21,16 +28,19 @@
 //
 // Backpropagation (Alg. 2, "backpropagate"). The trajectory's nodes deepest first, then any
 // queued parents: recompute the node's bounds; with Δ(s) = best minus second-best H at s and
-// the threshold τ(s) = max(beta_scale·(1-γ)/γ·Δ(s), tolerance), queue the parents when L or U
+// the threshold τ(s) = max(beta_scale·(1-γ)/γ·Δ(s), tol), queue the parents when L or U
 // has moved by more than τ(s) since the node last queued them. Tracking the drift since the
 // last propagation (rather than the change of this one recomputation) keeps every node's
 // unpropagated drift below its τ, so the graph is an approximate fixed point of the Hurwicz
 // Bellman operator (see value_iteration_oracle.hpp in the tests). A pass stops after
 // 64·nodes + 1024 recomputations at the latest, so it terminates on any cyclic graph.
+// tol = max(tolerance, 1e-14·max(|V_min|, |V_max|)) (value_bounds.hpp, propagation_tolerance: the
+// relative floor keeps tol above the rounding noise of bounds of huge magnitude).
 //
 // [R] The search ends when the budget is spent, after max_idle_trajectories consecutive
 // trajectories without a model call (everything on the optimistic paths is known), or when
-// a new state would exceed max_nodes (node_limit_reached).
+// a new state would exceed max_nodes (node_limit_reached). A root without actions (terminal)
+// is not searched: no sample, no action statistics, L = U = 0.
 // Config keys beyond the paper's parameters: beta_scale (1 = the paper's β, 0 = propagate
 // every change above `tolerance`, used by the exact-oracle tests), tolerance, max_nodes,
 // reuse_graph, max_idle_trajectories.
@@ -60,6 +70,7 @@
 #include "aags/model.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/planners/search_graph.hpp"
+#include "aags/planners/value_bounds.hpp"
 #include "aags/rng.hpp"
 
 namespace aags {
@@ -110,9 +121,10 @@ class AagsPlanner {
         config_((config.validate(), std::move(config))),
         dist2belief_(config_.dist2belief_options(), ConfidenceModel::from_name(config_.confidence_model)),
         graph_(static_cast<std::size_t>(config_.max_nodes)) {
-    const RewardBounds bounds = model.reward_bounds();
-    v_min_ = bounds.min / (1.0 - config_.gamma);
-    v_max_ = bounds.max / (1.0 - config_.gamma);
+    const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
+    v_min_ = values.lower;
+    v_max_ = values.upper;
+    tolerance_ = propagation_tolerance(config_.tolerance, values);
     needed_.assign(static_cast<std::size_t>(config_.k_max) + 1, 0);
     const ConfidenceModel confidence_model = dist2belief_.model();
     for (int k = 1; k <= config_.k_max; ++k) {
@@ -143,7 +155,9 @@ class AagsPlanner {
     Decision decision;
     std::uint64_t idle = 0;
     std::vector<NodeId> path;
-    while (decision.samples < config_.budget && idle < config_.max_idle_trajectories && !decision.node_limit_reached) {
+    const bool searchable = graph_.num_actions(root_) > 0;  // a root without actions is not searched
+    while (searchable && decision.samples < config_.budget && idle < config_.max_idle_trajectories &&
+           !decision.node_limit_reached) {
       path.assign(1, root_);
       std::uint64_t calls = 0;
       NodeId node = root_;
@@ -182,10 +196,7 @@ class AagsPlanner {
     }
     stats_.stopped_idle = idle >= config_.max_idle_trajectories;
 
-    // Config keys beyond the paper's parameters: beta_scale (1 = the paper's β, 0 = propagate
-// every change above `tolerance`, used by the exact-oracle tests), tolerance, max_nodes,
-// reuse_graph, max_idle_trajectories.
-// Recommendation: argmax_a H(s_0, a), Eq. 3.
+    // Recommendation: argmax_a H(s_0, a), Eq. 3.
     const std::size_t n_root = graph_.num_actions(root_);
     scratch_h_.resize(n_root);
     for (std::size_t a = 0; a < n_root; ++a) {
@@ -212,6 +223,8 @@ class AagsPlanner {
   const AagsSearchStatistics& statistics() const noexcept { return stats_; }
   double v_min() const noexcept { return v_min_; }
   double v_max() const noexcept { return v_max_; }
+  // tol = max(config().tolerance, 1e-14·max(|V_min|, |V_max|)): the floor of τ and the tie width of a*.
+  double tolerance() const noexcept { return tolerance_; }
   // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k).
   bool known(EdgeId edge) const {
     const Edge& e = graph_.edge(edge);
@@ -247,7 +260,7 @@ class AagsPlanner {
       node_upper_.push_back(v_max_);
       propagated_lower_.push_back(v_min_);
       propagated_upper_.push_back(v_max_);
-      node_threshold_.push_back(config_.tolerance);
+      node_threshold_.push_back(tolerance_);
       chosen_.push_back(0);
       const std::size_t edges = graph_.num_edges();
       edge_lower_.resize(edges, v_min_);
@@ -290,12 +303,12 @@ class AagsPlanner {
     const std::size_t n = graph_.num_actions(node);
     if (n == 0) {  // no action: nothing more can happen, value 0
       node_lower_[node] = node_upper_[node] = 0.0;
-      node_threshold_[node] = config_.tolerance;
+      node_threshold_[node] = tolerance_;
       return;
     }
     double best_h = -INFINITY;
     double second_h = -INFINITY;
-    std::size_t best = 0;
+    scratch_node_h_.resize(n);
     for (std::size_t a = 0; a < n; ++a) {
       const EdgeId edge = graph_.edge_id(node, a);
       const Edge& e = graph_.edge(edge);
@@ -312,21 +325,22 @@ class AagsPlanner {
         edge_upper_[edge] = m.upper_expectation(scratch_upper_, v_max_);
       }
       const double h = hurwicz(edge_lower_[edge], edge_upper_[edge], config_.alpha);
+      scratch_node_h_[a] = h;
       if (h > best_h) {
         second_h = best_h;
         best_h = h;
-        best = a;
       } else if (h > second_h) {
         second_h = h;
       }
     }
+    std::size_t best = 0;  // a*: the first action within tol of the greatest H
+    while (scratch_node_h_[best] < best_h - tolerance_) ++best;
     const EdgeId chosen = graph_.edge_id(node, best);
     chosen_[node] = best;
     node_lower_[node] = edge_lower_[chosen];
     node_upper_[node] = edge_upper_[chosen];
     const double delta = n > 1 ? best_h - second_h : 0.0;
-    node_threshold_[node] =
-        std::max(config_.beta_scale * (1.0 - config_.gamma) / config_.gamma * delta, config_.tolerance);
+    node_threshold_[node] = std::max(config_.beta_scale * (1.0 - config_.gamma) / config_.gamma * delta, tolerance_);
   }
 
   void backpropagate(const std::vector<NodeId>& path) {
@@ -351,6 +365,7 @@ class AagsPlanner {
   SearchGraph<State> graph_;
   double v_min_ = 0.0;
   double v_max_ = 0.0;
+  double tolerance_ = 0.0;  // tol, see the header
   std::vector<std::uint64_t> needed_;  // N(ε, c_req, k) for k = 0..K_max (kNever: never known)
   Rng rng_;
   Rng model_rng_;
@@ -370,7 +385,7 @@ class AagsPlanner {
   std::vector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none
   // Scratch.
   std::vector<std::uint64_t> scratch_counts_;
-  std::vector<double> scratch_lower_, scratch_upper_, scratch_h_;
+  std::vector<double> scratch_lower_, scratch_upper_, scratch_h_, scratch_node_h_;
 };
 
 }  // namespace aags

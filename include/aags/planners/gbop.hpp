@@ -17,12 +17,14 @@
 // broken by the seeded RNG); every step calls the generative model (one unit of budget),
 // until a terminal transition, depth D, or the budget. After each trajectory, partial value
 // iteration: the trajectory's nodes deepest first, then the parents of every node whose L or
-// U moved by more than `tolerance` since it last queued them (at most 64·nodes + 1024
-// recomputations per pass). Since n grows with every sample, the radii of pairs off the
-// trajectory go stale; [R] when the search ends, value iteration over the whole graph with
-// the final n (Gauss–Seidel sweeps, newest nodes first, until no bound moves by more than
-// `tolerance`, at most 10 000 sweeps) makes the bounds the exact fixed point before the
-// recommendation argmax_a Q⁻(s_0, a) (exact ties broken by the seeded RNG).
+// U moved by more than tol since it last queued them (at most 64·nodes + 1024
+// recomputations per pass), tol = max(tolerance, 1e-14·max(|V_min|, |V_max|)) (value_bounds.hpp).
+// Since n grows with every sample, the radii of pairs off the trajectory go stale; [R] when
+// the search ends, value iteration over the whole graph with the final n (Gauss–Seidel
+// sweeps, newest nodes first, until no bound moves by more than tol, at most 10 000 sweeps)
+// makes the bounds the exact fixed point before the recommendation argmax_a Q⁻(s_0, a)
+// (exact ties broken by the seeded RNG). A root without actions is not searched (no sample,
+// no action statistics).
 //
 // Randomness as in AAGS: decision d reseeds from derive_seed(seed, {d, 0}) and {d, 1}.
 
@@ -42,6 +44,7 @@
 #include "aags/planners/decision.hpp"
 #include "aags/planners/kl_ball.hpp"
 #include "aags/planners/search_graph.hpp"
+#include "aags/planners/value_bounds.hpp"
 #include "aags/rng.hpp"
 
 namespace aags {
@@ -77,9 +80,10 @@ class GbopPlanner {
   // The model must outlive the planner.
   GbopPlanner(const M& model, GbopConfig config)
       : model_(&model), config_((config.validate(), config)), graph_(static_cast<std::size_t>(config_.max_nodes)) {
-    const RewardBounds bounds = model.reward_bounds();
-    v_min_ = bounds.min / (1.0 - config_.gamma);
-    v_max_ = bounds.max / (1.0 - config_.gamma);
+    const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
+    v_min_ = values.lower;
+    v_max_ = values.upper;
+    tolerance_ = propagation_tolerance(config_.tolerance, values);
   }
 
   const GbopConfig& config() const noexcept { return config_; }
@@ -99,7 +103,9 @@ class GbopPlanner {
 
     Decision decision;
     std::vector<NodeId> path;
-    while (decision.samples < config_.budget && !decision.node_limit_reached) {
+    // A root without actions (terminal) has nothing to sample: no trajectory would ever call
+    // the model, so the loop would never end.
+    while (decision.samples < config_.budget && !decision.node_limit_reached && graph_.num_actions(root_) > 0) {
       path.assign(1, root_);
       NodeId node = root_;
       for (int depth = 0; depth < config_.horizon && decision.samples < config_.budget; ++depth) {
@@ -148,6 +154,8 @@ class GbopPlanner {
   const GbopSearchStatistics& statistics() const noexcept { return stats_; }
   double v_min() const noexcept { return v_min_; }
   double v_max() const noexcept { return v_max_; }
+  // tol = max(config().tolerance, 1e-14·max(|V_min|, |V_max|)) (value_bounds.hpp).
+  double tolerance() const noexcept { return tolerance_; }
   // n, the generative samples stored in the graph (β_p = log n).
   std::uint64_t graph_samples() const noexcept { return graph_samples_; }
   // The KL radius β_p / N(s,a) of a pair with `count` samples, at the current n.
@@ -223,8 +231,8 @@ class GbopPlanner {
     for (auto it = path.rbegin(); it != path.rend(); ++it) queue_.push(*it);  // deepest first
     for (NodeId node = queue_.pop(); node != kNoNode; node = queue_.pop()) {
       recompute(node);
-      if (std::abs(node_lower_[node] - propagated_lower_[node]) > config_.tolerance ||
-          std::abs(node_upper_[node] - propagated_upper_[node]) > config_.tolerance) {
+      if (std::abs(node_lower_[node] - propagated_lower_[node]) > tolerance_ ||
+          std::abs(node_upper_[node] - propagated_upper_[node]) > tolerance_) {
         propagated_lower_[node] = node_lower_[node];
         propagated_upper_[node] = node_upper_[node];
         for (NodeId parent : graph_.parents(node)) queue_.push(parent);
@@ -241,7 +249,7 @@ class GbopPlanner {
         recompute(node);
         change = std::max({change, std::abs(node_lower_[node] - lower), std::abs(node_upper_[node] - upper)});
       }
-      if (change <= config_.tolerance) {
+      if (change <= tolerance_) {
         stats_.final_converged = true;
         break;
       }
@@ -258,6 +266,7 @@ class GbopPlanner {
   SearchGraph<State> graph_;
   double v_min_ = 0.0;
   double v_max_ = 0.0;
+  double tolerance_ = 0.0;  // tol = max(tolerance, 1e-14·max(|V_min|, |V_max|)), value_bounds.hpp
   Rng rng_;
   Rng model_rng_;
   std::uint64_t decisions_ = 0;

@@ -52,6 +52,7 @@
 
 #include "aags/model.hpp"
 #include "aags/planners/decision.hpp"
+#include "aags/planners/value_bounds.hpp"
 #include "aags/rng.hpp"
 
 namespace aags {
@@ -83,7 +84,7 @@ class UctPlanner {
   // The model must outlive the planner.
   UctPlanner(const M& model, UctConfig config)
       : model_(&model), config_((config.validate(), config)), rng_(config_.seed) {
-    v_min_ = model.reward_bounds().min / (1.0 - config_.gamma);
+    v_min_ = value_bounds(model.reward_bounds(), config_.gamma).lower;
   }
 
   const UctConfig& config() const noexcept { return config_; }
