@@ -1,6 +1,7 @@
 // `aags belief`: counts -> belief function (dist2belief, DESIGN §3) and, given outcome
 // values, its lower and upper expectation (DESIGN §2).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -48,12 +49,19 @@ std::string set_label(const std::vector<int>& members) {
 void run_belief(const BeliefArguments& args) {
   // Validate everything before printing anything.
   const std::vector<std::uint64_t> counts = parse_count_list("--counts", args.counts);
-  const std::uint64_t total = std::accumulate(counts.begin(), counts.end(), std::uint64_t{0});
+  std::uint64_t total = 0;
+  for (std::uint64_t count : counts) {
+    if (__builtin_add_overflow(total, count, &total)) {
+      throw_invalid("--counts", args.counts, "the counts must add up to at most 2^64 - 1");
+    }
+  }
   if (total == 0) throw_invalid("--counts", args.counts, "the counts must add up to more than 0");
   if (!(args.epsilon > 0.0 && args.epsilon <= 1.0)) throw_invalid("--epsilon", args.epsilon, "expected a number in (0, 1]");
   const auto& names = ConfidenceModel::names();
   if (std::find(names.begin(), names.end(), args.model) == names.end()) {
-    throw_invalid("--confidence-model", args.model, "expected one of paper, logistic, hoeffding, calibrated");
+    const std::vector<std::string_view> allowed(names.begin(), names.end());
+    throw_invalid("--confidence-model", args.model,
+                  "expected one of paper, logistic, hoeffding, calibrated" + did_you_mean(args.model, allowed));
   }
   if (args.confidence && !(*args.confidence >= 0.0 && *args.confidence <= 1.0)) {
     throw_invalid("--confidence", *args.confidence, "expected a number in [0, 1]");
@@ -66,6 +74,9 @@ void run_belief(const BeliefArguments& args) {
   std::vector<double> values;
   double v_min = 0.0;
   double v_max = 0.0;
+  for (const auto& [flag, bound] : {std::pair{"--vmin", args.vmin}, std::pair{"--vmax", args.vmax}}) {
+    if (bound && !std::isfinite(*bound)) throw_invalid(flag, *bound, "expected a finite number");
+  }
   if (!args.values.empty()) {
     values = parse_number_list("--values", args.values);
     if (values.size() != counts.size()) {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
-#include <fstream>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -16,6 +16,7 @@
 #include "aags/calibration.hpp"
 #include "aags/confidence.hpp"
 #include "aags/error.hpp"
+#include "aags/experiment/files.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
 
@@ -52,14 +53,21 @@ void run_generate(const CalibrateArguments& args) {
   calibration::TableSpec spec = calibration::default_table_spec();
   if (!args.seed.empty()) spec.seed = parse_whole("--seed", args.seed, 0);
   if (!args.trials.empty()) spec.trials = parse_whole("--trials", args.trials, 1);
-  std::ofstream file(args.out, std::ios::binary | std::ios::trunc);
-  if (!file) throw_invalid("--out", args.out, "expected a writable file path");
+  // The output's directory is checked before the long computation; the table is written
+  // whole at the end (a failed or interrupted run leaves the previous file, if any).
+  {
+    const std::filesystem::path out = args.out;
+    const std::filesystem::path parent = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
+    std::error_code error;
+    if (std::filesystem::is_directory(out, error)) throw_invalid("--out", args.out, "expected a file path, not a directory");
+    if (!std::filesystem::is_directory(parent, error)) {
+      throw_invalid("--out", args.out, "expected a file in an existing directory (" + parent.string() + " is none)");
+    }
+  }
   const auto start = std::chrono::steady_clock::now();
   const calibration::ConfidenceTable table = calibration::generate_table(spec);
   const std::string csv = calibration::table_to_csv(table);
-  file << csv;
-  file.close();
-  if (!file) throw_invalid("--out", args.out, "expected a writable file path (writing failed)");
+  experiment::write_file_atomically("--out", args.out, csv);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << "wrote " << args.out << ": k " << spec.outcomes.front() << ".." << spec.outcomes.back() << ", "
             << spec.samples.size() << " values of N (1.." << spec.samples.back() << "), " << spec.epsilons.size()

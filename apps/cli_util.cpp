@@ -3,12 +3,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
-#include <fstream>
 #include <iostream>
-#include <sstream>
 
 #include "aags/error.hpp"
+#include "aags/experiment/files.hpp"
 
 namespace aags::cli {
 namespace {
@@ -62,25 +60,18 @@ std::vector<int> parse_int_list(std::string_view field, std::string_view text) {
 }
 
 nlohmann::json parse_json_argument(std::string_view field, const std::string& text_or_path) {
-  std::string text = text_or_path;
-  std::string source = "inline JSON";
-  const auto first = text.find_first_not_of(" \t\r\n");
+  const auto first = text_or_path.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) throw_invalid(field, "\"\"", "expected a JSON object or the path of a file holding one");
-  if (text[first] != '{' && text[first] != '[') {
-    std::ifstream file(text_or_path);
-    if (!file) throw_invalid(field, text_or_path, "expected a JSON object or the path of a readable file holding one");
-    std::ostringstream content;
-    content << file.rdbuf();
-    text = content.str();
-    source = "file " + text_or_path;
+  if (text_or_path[first] == '{' || text_or_path[first] == '[') {
+    return experiment::parse_json_text(field, "inline JSON", text_or_path);
   }
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& error) {
-    throw_invalid(field, source, std::string("expected valid JSON: ") + error.what());
-  }
+  const std::string text = experiment::read_text_file(field, text_or_path);
+  return experiment::parse_json_text(field, "file " + text_or_path, text);
 }
 
-void print_json_line(const nlohmann::json& value) { std::cout << value.dump() << '\n'; }
+void print_json_line(const nlohmann::json& value) {
+  // Invalid UTF-8 in a user's string (e.g. a path) is replaced rather than thrown.
+  std::cout << value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+}
 
 }  // namespace aags::cli

@@ -15,7 +15,9 @@ std::vector<std::uint64_t> parse_count_list(std::string_view field, std::string_
 std::vector<double> parse_number_list(std::string_view field, std::string_view text);
 std::vector<int> parse_int_list(std::string_view field, std::string_view text);
 
-// A JSON object given inline ('{"size": 20}') or as the path of a file holding one.
+// A JSON object given inline ('{"size": 20}') or as the path of a file holding one. A
+// missing or unreadable file and malformed JSON (with its line and column) are
+// InvalidArgument naming `field` (aags/experiment/files.hpp).
 nlohmann::json parse_json_argument(std::string_view field, const std::string& text_or_path);
 
 // Prints one JSON value on one line of stdout.

@@ -43,7 +43,10 @@ void run_confidence(const ConfidenceArguments& args, bool have_samples, bool hav
     try {
       return ConfidenceModel::from_name(args.model);
     } catch (const InvalidArgument&) {
-      throw_invalid("--model", args.model, "expected one of paper, logistic, hoeffding, calibrated");
+      const auto& names = ConfidenceModel::names();
+      const std::vector<std::string_view> allowed(names.begin(), names.end());
+      throw_invalid("--model", args.model,
+                    "expected one of paper, logistic, hoeffding, calibrated" + did_you_mean(args.model, allowed));
     }
   }();
   const double epsilon = parse_real("--epsilon", args.epsilon, "expected a number in (0, 1]");

@@ -33,8 +33,7 @@ void run_experiment(const ExperimentArguments& args) {
   const experiment::StudyConfig config = experiment::StudyConfig::from_json(input);
   experiment::RunOptions options;
   options.out_dir = args.out;
-  if (args.threads < 0) throw_invalid("--threads", args.threads, "expected a positive number (0 = all cores)");
-  options.threads = args.threads;
+  options.threads = args.threads;  // checked by run_study before anything is written
   options.resume = args.resume;
   std::tie(options.shard_index, options.shard_count) = experiment::parse_shard(args.shard);
   options.record_episodes = args.record_episodes;

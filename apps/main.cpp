@@ -1,5 +1,17 @@
 // The `aags` command-line tool. Each subcommand is in apps/<name>_command.cpp.
+// Exit codes: 0 success; 2 a user error (a bad argument or config, an unreadable input, an
+// unwritable output, a full disk, standard output that cannot be written), one line
+// "aags: error: ..." on stderr; 3 an internal error. Never killed by SIGPIPE (a closed pipe
+// on stdout is reported as a write error).
+#include <unistd.h>
+
+#include <csignal>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <new>
 
 #include <CLI/CLI.hpp>
 
@@ -21,6 +33,7 @@ int main(int argc, char** argv) {
   aags::cli::add_run_command(app);
   // Further subcommands register here.
 
+  std::signal(SIGPIPE, SIG_IGN);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -35,9 +48,33 @@ int main(int argc, char** argv) {
   } catch (const aags::InvalidArgument& e) {
     std::cerr << "aags: error: " << e.what() << '\n';
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    std::cerr << "aags: error: " << e.what() << '\n';  // a path the user gave
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "aags: error: out of memory\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "aags: internal error: " << e.what() << '\n';
     return 3;
+  } catch (...) {
+    std::cerr << "aags: internal error: unknown exception\n";
+    return 3;
+  }
+  // The output is only good once it has reached standard output (e.g. not /dev/full).
+  errno = 0;
+  std::cout.flush();  // flushes stdout's buffer too (cout is synchronised with stdio)
+  int flush_error = errno;
+  if (std::fflush(stdout) != 0) flush_error = errno;
+  if (flush_error == 0 && (std::ferror(stdout) || !std::cout)) {
+    // An earlier write failed and its errno is gone: one more byte on the broken output
+    // tells why (EPIPE, ENOSPC, ...).
+    if (::write(STDOUT_FILENO, "\n", 1) < 0) flush_error = errno;
+  }
+  if (flush_error != 0 || std::ferror(stdout) || !std::cout) {
+    std::cerr << "aags: error: cannot write to standard output"
+              << (flush_error != 0 ? std::string(": ") + std::strerror(flush_error) : std::string()) << '\n';
+    return 2;
   }
   return 0;
 }

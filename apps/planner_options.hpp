@@ -13,10 +13,12 @@
 // --horizon D -> "horizon". A planner without such a key rejects it (its from_json lists the
 // keys it accepts).
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <string>
 #include <system_error>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -77,7 +79,10 @@ inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64
 // The planner config of episode seed E: the --planner-config object, the flags over it, and
 // the derived seed unless one is given. Checked by the planner's from_json.
 inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uint64_t episode_seed) {
-  check_planner_name(args.planner);
+  const std::vector<std::string_view> names = planner_names();
+  if (std::find(names.begin(), names.end(), args.planner) == names.end()) {
+    throw_invalid("--planner", args.planner, "expected one of aags, gbop, uct" + did_you_mean(args.planner, names));
+  }
   nlohmann::json config = args.planner_config.empty()
                               ? nlohmann::json::object()
                               : parse_json_argument("--planner-config", args.planner_config);
@@ -86,7 +91,9 @@ inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uin
     double alpha = 0.0;
     const char* end = args.alpha.data() + args.alpha.size();
     const auto [ptr, error] = std::from_chars(args.alpha.data(), end, alpha);
-    if (error != std::errc() || ptr != end) throw_invalid("--alpha", args.alpha, "expected a number in [0, 1]");
+    if (error != std::errc() || ptr != end || !(alpha >= 0.0 && alpha <= 1.0)) {
+      throw_invalid("--alpha", args.alpha, "expected a number in [0, 1]");
+    }
     config["alpha"] = alpha;
   }
   for (const auto& [flag, key, text] : {std::tuple{"--budget", "budget", &args.budget},

@@ -2,12 +2,12 @@
 // (issue 5): per entry mean and 95% bootstrap CI of total reward and reef steps, and the
 // paired difference to the baseline (the first UCT entry by default).
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <optional>
 #include <string>
 
 #include "aags/error.hpp"
+#include "aags/experiment/files.hpp"
 #include "aags/experiment/report.hpp"
 #include "aags/experiment/runner.hpp"
 #include "cli_util.hpp"
@@ -39,9 +39,7 @@ void add_report_command(CLI::App& app) {
     const auto records = experiment::read_trials(dir);
     const experiment::StudyReport report = experiment::summarize(config, records, args->baseline);
     if (args->csv) {
-      std::ofstream file(dir / "summary.csv", std::ios::trunc);
-      if (!file) throw_invalid("--csv", (dir / "summary.csv").string(), "expected a writable file");
-      file << experiment::format_csv(report);
+      experiment::write_file_atomically("--csv", dir / "summary.csv", experiment::format_csv(report));
     }
     if (args->json) {
       nlohmann::json entries = nlohmann::json::array();

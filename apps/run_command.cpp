@@ -11,6 +11,7 @@
 // E_i = derive_seed(S, {i}) (apps/planner_options.hpp).
 #include <unistd.h>
 
+#include <cstdio>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -21,6 +22,8 @@
 
 namespace aags::cli {
 namespace {
+
+constexpr std::uint64_t kMaxEpisodes = 100'000'000;
 
 struct RunArguments {
   PlannerArguments planner;
@@ -46,7 +49,9 @@ void run_episodes(const RunArguments& args) {
   // planner config are built first, and every later one differs only by its seed.
   const std::uint64_t master = parse_seed(args.planner.seed);
   const std::uint64_t count = parse_whole("--episodes", args.episodes, "expected a whole number >= 1");
-  if (count < 1) throw_invalid("--episodes", args.episodes, "expected a whole number >= 1");
+  if (count < 1 || count > kMaxEpisodes) {
+    throw_invalid("--episodes", args.episodes, "expected a whole number in 1.." + std::to_string(kMaxEpisodes));
+  }
   make_episode_env(args.planner, derive_seed(master, {0}));
   make_planner_config(args.planner, derive_seed(master, {0}));
 
@@ -60,6 +65,7 @@ void run_episodes(const RunArguments& args) {
     if (progress) std::cerr << "\r\033[K" << std::flush;
     if (!args.planner.json) {
       print_readable(i, count, seed, episode);
+      if (!std::cout || std::ferror(stdout)) return;
       continue;
     }
     nlohmann::ordered_json line = {{"episode", i},
@@ -75,6 +81,8 @@ void run_episodes(const RunArguments& args) {
     const nlohmann::ordered_json planning = planning_summary(episode);
     for (const auto& [key, value] : planning.items()) line[key] = value;
     std::cout << line.dump() << '\n' << std::flush;
+    // Stop at the first line that cannot be written (e.g. a full disk): main() reports it.
+    if (!std::cout || std::ferror(stdout)) return;
   }
 }
 

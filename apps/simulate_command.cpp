@@ -47,12 +47,14 @@ std::uint64_t parse_seed(const std::string& text) {
   return value;
 }
 
+constexpr int kMaxSteps = 1'000'000;
+
 int parse_steps(const std::string& text) {
   int value = 0;
   const char* end = text.data() + text.size();
   const auto [ptr, error] = std::from_chars(text.data(), end, value);
-  if (text.empty() || error != std::errc() || ptr != end || value < 1) {
-    throw_invalid("--steps", text, "expected a whole number >= 1");
+  if (text.empty() || error != std::errc() || ptr != end || value < 1 || value > kMaxSteps) {
+    throw_invalid("--steps", text, "expected a whole number in 1.." + std::to_string(kMaxSteps));
   }
   return value;
 }

@@ -43,6 +43,43 @@ inline CliRun run_cli(const std::string& arguments) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out, err.str()};
 }
 
+// Runs the binary with `args` (no shell) in a child process: stdout and stderr go to files
+// of their own, then `in_child` runs (e.g. to set a resource limit or replace stdout), then
+// the binary is exec'ed. exit_code is -1 when the child was killed by a signal.
+template <class InChild>
+CliRun run_cli_argv(const std::vector<std::string>& args, InChild in_child) {
+  std::string out_path = ::testing::TempDir() + "aags_cli_stdout_XXXXXX";
+  std::string err_path = ::testing::TempDir() + "aags_cli_stderr_XXXXXX";
+  const int out_fd = mkstemp(out_path.data());
+  const int err_fd = mkstemp(err_path.data());
+  if (out_fd < 0 || err_fd < 0) return {-1, "", "mkstemp failed"};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(out_fd, 1);
+    dup2(err_fd, 2);
+    in_child();
+    std::vector<std::string> copy = args;
+    std::string program = AAGS_CLI_PATH;
+    std::vector<char*> argv = {program.data()};
+    for (std::string& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  close(out_fd);
+  close(err_fd);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  auto slurp = [](const std::string& path) {
+    std::ifstream file(path);
+    std::stringstream text;
+    text << file.rdbuf();
+    std::remove(path.c_str());
+    return text.str();
+  };
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out_path), slurp(err_path)};
+}
+
 // One JSON value per line of `text`.
 inline std::vector<nlohmann::json> json_lines(const std::string& text) {
   std::vector<nlohmann::json> lines;

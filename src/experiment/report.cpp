@@ -42,7 +42,28 @@ Interval bootstrap_mean(std::span<const double> values, std::uint64_t seed, int 
   return interval;
 }
 
+namespace {
+
+StudyReport summarize_checked(const json& config, const std::vector<json>& records,
+                              const std::optional<std::string>& baseline);
+
+}  // namespace
+
 StudyReport summarize(const json& config, const std::vector<json>& records, const std::optional<std::string>& baseline) {
+  // config.json and trials.jsonl are written by `aags experiment`; a hand-edited file with a
+  // missing field or a wrong type is reported, not an internal error.
+  try {
+    return summarize_checked(config, records, baseline);
+  } catch (const json::exception& error) {
+    throw_invalid("study", "config.json / trials.jsonl",
+                  std::string("expected the files written by aags experiment: ") + error.what());
+  }
+}
+
+namespace {
+
+StudyReport summarize_checked(const json& config, const std::vector<json>& records,
+                              const std::optional<std::string>& baseline) {
   StudyReport report;
   report.expected_trials = config.at("trials").get<std::size_t>();
   std::vector<std::pair<std::string, std::string>> entries;  // label, planner
@@ -53,8 +74,9 @@ StudyReport summarize(const json& config, const std::vector<json>& records, cons
     const bool known = std::any_of(entries.begin(), entries.end(), [&](const auto& e) { return e.first == *baseline; });
     if (!known) {
       std::string list;
-      for (const auto& e : entries) list += (list.empty() ? "\"" : ", \"") + e.first + "\"";
-      throw_invalid("--baseline", *baseline, "expected the label of an entry: " + list);
+      std::vector<std::string_view> labels;
+      for (const auto& e : entries) list += (list.empty() ? "\"" : ", \"") + e.first + "\"", labels.push_back(e.first);
+      throw_invalid("--baseline", *baseline, "expected the label of an entry: " + list + did_you_mean(*baseline, labels));
     }
     report.baseline = baseline;
   } else {
@@ -114,6 +136,8 @@ StudyReport summarize(const json& config, const std::vector<json>& records, cons
   }
   return report;
 }
+
+}  // namespace
 
 namespace {
 

@@ -2,6 +2,7 @@
 #include "aags/experiment/runner.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -23,6 +24,7 @@
 #include "aags/env/factory.hpp"
 #include "aags/error.hpp"
 #include "aags/experiment/episode_runner.hpp"
+#include "aags/experiment/files.hpp"
 
 namespace aags::experiment {
 namespace fs = std::filesystem;
@@ -37,32 +39,22 @@ double median_of(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
-std::string read_text(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  if (!file) throw_invalid("file", path.string(), "expected a readable file");
-  std::ostringstream content;
-  content << file.rdbuf();
-  return content.str();
-}
-
-// Writes `text` to `path` via a temporary file and a rename (never half-visible).
-void write_file_atomically(const fs::path& path, const std::string& text) {
-  const fs::path temporary = path.string() + ".tmp";
-  {
-    std::ofstream file(temporary, std::ios::binary | std::ios::trunc);
-    if (!file) throw std::runtime_error("cannot write " + temporary.string());
-    file << text;
-    if (!file.flush()) throw std::runtime_error("cannot write " + temporary.string());
+// A file of a study directory: a regular file (a device such as /dev/full never ends).
+std::string read_study_file(const fs::path& path) {
+  std::error_code error;
+  if (!fs::is_regular_file(path, error)) {
+    throw_invalid("study file", path.string(), "expected a regular file (written by aags experiment)");
   }
-  fs::rename(temporary, path);
+  return read_text_file("study file", path);
 }
 
-// Appends whole lines to a file with one write(2) per line (O_APPEND).
+// Appends whole lines to DIR/trials.jsonl with one write(2) per line (O_APPEND). Every
+// failure (no space, file too large, I/O error) throws InvalidArgument naming --out.
 class LineAppender {
  public:
-  explicit LineAppender(const fs::path& path) {
+  LineAppender(const fs::path& path, const fs::path& dir) : path_(path), dir_(dir) {
     fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot open " + path.string() + ": " + std::strerror(errno));
+    if (fd_ < 0) throw_invalid("--out", dir_.string(), system_error_text("cannot open", path_, errno));
   }
   ~LineAppender() {
     if (fd_ >= 0) ::close(fd_);
@@ -74,26 +66,65 @@ class LineAppender {
     const std::lock_guard lock(mutex_);
     const char* data = line.data();
     std::size_t left = line.size();
-    while (left > 0) {  // a regular file takes the whole buffer at once; loop only on EINTR-like short writes
+    while (left > 0) {  // a regular file takes the whole buffer at once unless it is full
       const ssize_t written = ::write(fd_, data, left);
       if (written < 0) {
         if (errno == EINTR) continue;
-        throw std::runtime_error(std::string("cannot append to trials.jsonl: ") + std::strerror(errno));
+        throw_invalid("--out", dir_.string(), system_error_text("cannot append to", path_, errno));
       }
       data += written;
       left -= static_cast<std::size_t>(written);
     }
   }
 
+  // Flushes the records to the disk (fdatasync) and closes the file; throws on failure.
+  void close() {
+    const std::lock_guard lock(mutex_);
+    const int fd = std::exchange(fd_, -1);
+    if (::fdatasync(fd) != 0 && errno != EINVAL) {
+      const int error_number = errno;
+      ::close(fd);
+      throw_invalid("--out", dir_.string(), system_error_text("cannot write", path_, error_number));
+    }
+    if (::close(fd) != 0) throw_invalid("--out", dir_.string(), system_error_text("cannot write", path_, errno));
+  }
+
  private:
+  fs::path path_;
+  fs::path dir_;
   int fd_ = -1;
   std::mutex mutex_;
+};
+
+// An exclusive lock on the output directory for the lifetime of a run: two runs appending
+// to one trials.jsonl would duplicate records. The kernel drops the lock when the process
+// dies, however it dies.
+class DirectoryLock {
+ public:
+  explicit DirectoryLock(const fs::path& dir) {
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0) throw_invalid("--out", dir.string(), system_error_text("cannot open", dir, errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int error_number = errno;
+      ::close(fd_);
+      if (error_number == EWOULDBLOCK) {
+        throw_invalid("--out", dir.string(), "another aags experiment is running in this directory");
+      }
+      throw_invalid("--out", dir.string(), system_error_text("cannot lock", dir, error_number));
+    }
+  }
+  ~DirectoryLock() { ::close(fd_); }
+  DirectoryLock(const DirectoryLock&) = delete;
+  DirectoryLock& operator=(const DirectoryLock&) = delete;
+
+ private:
+  int fd_ = -1;
 };
 
 // Cuts a trailing partial line (a crash mid-write) off trials.jsonl.
 void drop_partial_last_line(const fs::path& path) {
   if (!fs::exists(path)) return;
-  const std::string text = read_text(path);
+  const std::string text = read_study_file(path);
   if (text.empty() || text.back() == '\n') return;
   const std::size_t last_newline = text.rfind('\n');
   fs::resize_file(path, last_newline == std::string::npos ? 0 : last_newline + 1);
@@ -184,19 +215,19 @@ std::pair<int, int> parse_shard(const std::string& text) {
 
 json read_config_file(const fs::path& dir) {
   const fs::path path = dir / "config.json";
-  if (!fs::exists(path)) throw_invalid("directory", dir.string(), "expected a study directory holding config.json");
-  try {
-    return json::parse(read_text(path));
-  } catch (const json::parse_error& error) {
-    throw_invalid("config.json", path.string(), std::string("expected valid JSON: ") + error.what());
-  }
+  std::error_code error;
+  if (!fs::exists(path, error)) throw_invalid("directory", dir.string(), "expected a study directory holding config.json");
+  const json config = parse_json_text("config.json", path.string(), read_study_file(path));
+  if (!config.is_object()) throw_invalid("config.json", path.string(), "expected a JSON object (a study config)");
+  return config;
 }
 
 std::vector<json> read_trials(const fs::path& dir) {
   const fs::path path = dir / "trials.jsonl";
   std::vector<json> records;
-  if (!fs::exists(path)) return records;
-  const std::string text = read_text(path);
+  std::error_code error;
+  if (!fs::exists(path, error)) return records;
+  const std::string text = read_study_file(path);
   std::size_t begin = 0;
   int line_number = 0;
   while (begin < text.size()) {
@@ -266,30 +297,39 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
     throw_invalid("--shard", std::to_string(options.shard_index) + "/" + std::to_string(options.shard_count),
                   "expected I/N with 0 <= I < N");
   }
-  if (options.threads < 0) throw_invalid("--threads", options.threads, "expected a positive number (0 = all cores)");
+  if (options.threads < 0 || options.threads > kMaxThreads) {
+    throw_invalid("--threads", options.threads, "expected a number of threads in 1.." + std::to_string(kMaxThreads) + " (0 = all cores)");
+  }
   const auto start_time = std::chrono::steady_clock::now();
   const fs::path dir = options.out_dir;
   const json resolved = config.to_json();
   const fs::path config_path = dir / "config.json";
   const fs::path trials_path = dir / "trials.jsonl";
 
+  // Nothing is written until the directory, its lock and any existing study in it check out.
+  if (dir.empty()) throw_invalid("--out", "\"\"", "expected a directory path");
   std::error_code error;
   fs::create_directories(dir, error);
-  if (error || !fs::is_directory(dir)) throw_invalid("--out", dir.string(), "expected a directory that can be created");
-  if (fs::exists(config_path) || fs::exists(trials_path)) {
+  if (error || !fs::is_directory(dir)) {
+    throw_invalid("--out", dir.string(),
+                  "expected a directory that can be created" + (error ? " (" + error.message() + ")" : std::string()));
+  }
+  const DirectoryLock lock(dir);
+  const bool have_config = fs::exists(fs::symlink_status(config_path, error));
+  const bool have_trials = fs::exists(fs::symlink_status(trials_path, error));
+  if (have_config || have_trials) {
     if (!options.resume) {
       throw_invalid("--out", dir.string(), "already holds a study (config.json / trials.jsonl): use --resume or another directory");
     }
-    if (fs::exists(config_path) && read_config_file(dir) != resolved) {
+    if (have_config && read_config_file(dir) != resolved) {
       throw_invalid("--resume", dir.string(),
                     "config.json in this directory differs from the given config (and --trials); refusing to mix studies");
     }
   }
-  if (!fs::exists(config_path)) write_file_atomically(config_path, resolved.dump(2) + "\n");
-  drop_partial_last_line(trials_path);
-
   std::set<std::pair<int, std::string>> done;
-  for (const json& record : read_trials(dir)) done.insert(record_key(record));
+  for (const json& record : read_trials(dir)) done.insert(record_key(record));  // checks every complete line
+  if (!have_config) write_file_atomically("--out", config_path, resolved.dump(2) + "\n");
+  drop_partial_last_line(trials_path);
 
   std::vector<std::pair<int, std::size_t>> jobs;
   RunSummary summary;
@@ -303,9 +343,12 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
       }
     }
   }
-  if (options.record_episodes) fs::create_directories(dir / "episodes");
+  if (options.record_episodes) {
+    fs::create_directories(dir / "episodes", error);
+    if (error) throw_invalid("--out", dir.string(), system_error_text("cannot create", dir / "episodes", error.value()));
+  }
 
-  LineAppender appender(trials_path);
+  LineAppender appender(trials_path, dir);
   Progress progress(jobs.size(), options.progress);
   std::atomic<std::size_t> next{0};
   std::atomic<std::size_t> finished{0};
@@ -323,7 +366,7 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
         const json record = run_job(config, trial, entry, options.record_episodes, &trace);
         if (options.record_episodes) {
           const std::string name = "trial-" + std::to_string(trial) + "_" + label_slug(config.entries[entry].label) + ".json";
-          write_file_atomically(dir / "episodes" / name, trace.dump() + "\n");
+          write_file_atomically("--out", dir / "episodes" / name, trace.dump() + "\n");
         }
         appender.append(record.dump() + "\n");
         const std::size_t count = finished.fetch_add(1) + 1;
@@ -344,6 +387,7 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
   worker();
   for (std::thread& thread : pool) thread.join();
   if (first_error) std::rethrow_exception(first_error);
+  appender.close();
   progress.update(finished.load(), true);
 
   summary.jobs_run = finished.load();
@@ -355,7 +399,16 @@ std::size_t merge_studies(const fs::path& out_dir, const std::vector<fs::path>& 
   if (dirs.empty()) throw_invalid("DIR", "(none)", "expected at least one study directory to merge");
   const json config = read_config_file(dirs.front());
   std::map<std::string, std::size_t> entry_order;
-  for (const json& entry : config.at("planners")) entry_order.emplace(entry.at("label").get<std::string>(), entry_order.size());
+  const auto planners = config.find("planners");
+  if (planners == config.end() || !planners->is_array()) {
+    throw_invalid("config.json", (dirs.front() / "config.json").string(), "expected a study config with a \"planners\" list");
+  }
+  for (const json& entry : *planners) {
+    if (!entry.is_object() || !entry.contains("label") || !entry["label"].is_string()) {
+      throw_invalid("config.json", (dirs.front() / "config.json").string(), "expected planner entries with a \"label\"");
+    }
+    entry_order.emplace(entry["label"].get<std::string>(), entry_order.size());
+  }
 
   std::map<std::pair<int, std::size_t>, json> merged;
   for (const fs::path& dir : dirs) {
@@ -373,23 +426,38 @@ std::size_t merge_studies(const fs::path& out_dir, const std::vector<fs::path>& 
     }
   }
 
+  if (out_dir.empty()) throw_invalid("OUT", "\"\"", "expected a directory path");
   std::error_code error;
   fs::create_directories(out_dir, error);
-  if (error || !fs::is_directory(out_dir)) throw_invalid("OUT", out_dir.string(), "expected a directory that can be created");
-  if (fs::exists(out_dir / "trials.jsonl") || fs::exists(out_dir / "config.json")) {
+  if (error || !fs::is_directory(out_dir)) {
+    throw_invalid("OUT", out_dir.string(),
+                  "expected a directory that can be created" + (error ? " (" + error.message() + ")" : std::string()));
+  }
+  if (fs::exists(fs::symlink_status(out_dir / "trials.jsonl", error)) ||
+      fs::exists(fs::symlink_status(out_dir / "config.json", error))) {
     throw_invalid("OUT", out_dir.string(), "already holds a study; merge into a new directory");
   }
-  for (const fs::path& dir : dirs) {
-    if (!fs::is_directory(dir / "episodes")) continue;
-    fs::create_directories(out_dir / "episodes");
-    for (const auto& file : fs::directory_iterator(dir / "episodes")) {
-      fs::copy_file(file.path(), out_dir / "episodes" / file.path().filename(), fs::copy_options::overwrite_existing);
+  // config.json comes last: until it exists, OUT is not a study (a failure leaves none).
+  try {
+    for (const fs::path& dir : dirs) {
+      if (!fs::is_directory(dir / "episodes")) continue;
+      fs::create_directories(out_dir / "episodes");
+      for (const auto& file : fs::directory_iterator(dir / "episodes")) {
+        if (!file.is_regular_file()) continue;
+        write_file_atomically("OUT", out_dir / "episodes" / file.path().filename(), read_text_file("DIR", file.path()));
+      }
     }
+    std::string lines;
+    for (const auto& [key, record] : merged) lines += record.dump() + "\n";
+    write_file_atomically("OUT", out_dir / "trials.jsonl", lines);
+    write_file_atomically("OUT", out_dir / "config.json", config.dump(2) + "\n");
+  } catch (const fs::filesystem_error& failure) {
+    fs::remove(out_dir / "trials.jsonl", error);
+    throw_invalid("OUT", out_dir.string(), failure.what());
+  } catch (const InvalidArgument&) {
+    fs::remove(out_dir / "trials.jsonl", error);
+    throw;
   }
-  std::string lines;
-  for (const auto& [key, record] : merged) lines += record.dump() + "\n";
-  write_file_atomically(out_dir / "config.json", config.dump(2) + "\n");
-  write_file_atomically(out_dir / "trials.jsonl", lines);
   return merged.size();
 }
 

@@ -3,11 +3,13 @@
 
 #include <algorithm>
 #include <limits>
+#include <map>
 #include <set>
 #include <string_view>
 #include <variant>
 
 #include "aags/env/factory.hpp"
+#include "aags/experiment/runner.hpp"
 #include "aags/error.hpp"
 #include "aags/rng.hpp"
 
@@ -62,7 +64,8 @@ std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
   if (std::find(names.begin(), names.end(), base.planner) == names.end()) {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    throw_invalid(where + "planner", '"' + base.planner + '"', "expected one of: " + list);
+    const std::vector<std::string_view> views(names.begin(), names.end());
+    throw_invalid(where + "planner", '"' + base.planner + '"', "expected one of: " + list + did_you_mean(base.planner, views));
   }
   base.label = item.contains("label") ? read_string(item["label"], where + "label") : base.planner;
   base.params = item.value("params", json::object());
@@ -84,6 +87,10 @@ std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
       if (key == "seed") throw_invalid(where + "sweep.seed", values.dump(), "not allowed: seeds are derived");
       if (base.params.contains(key)) {
         throw_invalid(where + "sweep." + key, values.dump(), "this key is also given in params; give it in one place");
+      }
+      if (expanded.size() * values.size() > kMaxEntries) {
+        throw_invalid(where + "sweep", sweep->dump().substr(0, 80),
+                      "expands into more than " + std::to_string(kMaxEntries) + " entries");
       }
       std::vector<PlannerEntry> next;
       for (const PlannerEntry& partial : expanded) {
@@ -161,11 +168,22 @@ StudyConfig StudyConfig::from_json(const json& input) {
   const json& planners = require(input, "", "planners");
   if (!planners.is_array() || planners.empty()) throw_invalid("planners", planners.dump().substr(0, 80), "expected a non-empty array of planner entries");
   std::set<std::string> labels;
+  std::map<std::string, std::string> slugs;  // label_slug -> label: the episode file names
   for (std::size_t i = 0; i < planners.size(); ++i) {
     for (PlannerEntry& entry : expand_entry(planners[i], i)) {
+      const std::string field = "planners[" + std::to_string(i) + "].label";
       if (!labels.insert(entry.label).second) {
-        throw_invalid("planners[" + std::to_string(i) + "].label", '"' + entry.label + '"',
-                      "labels must be distinct across all (expanded) entries");
+        throw_invalid(field, '"' + entry.label + '"', "labels must be distinct across all (expanded) entries");
+      }
+      const auto [other, fresh] = slugs.emplace(label_slug(entry.label), entry.label);
+      if (!fresh) {
+        throw_invalid(field, '"' + entry.label + '"',
+                      "labels must differ in their letters, digits, '.' or '-' (file name " + other->first +
+                          " of the episode traces is also that of \"" + other->second + "\")");
+      }
+      if (config.entries.size() >= kMaxEntries) {
+        throw_invalid("planners", "(" + std::to_string(kMaxEntries + 1) + " or more entries)",
+                      "expected at most " + std::to_string(kMaxEntries) + " entries after sweep expansion");
       }
       config.entries.push_back(std::move(entry));
     }

@@ -1,7 +1,8 @@
 #pragma once
 // Reading planner configs from JSON (private to src/planners): a JSON object whose keys
 // override a config's defaults. Unknown keys and values of the wrong type are user errors:
-// InvalidArgument naming the key, the value and what is allowed.
+// InvalidArgument naming the key, the value and what is allowed (an unknown key gets the
+// list of allowed keys and a "did you mean" for a near miss, as every other JSON reader).
 
 #include <cmath>
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -26,10 +28,13 @@ class JsonConfigReader {
       list += key;
     }
     if (!json.is_object()) throw_invalid(what, json.dump(), "expected a JSON object with keys among: " + list);
+    const std::vector<std::string_view> keys(allowed);
     for (const auto& [key, value] : json.items()) {
       bool known = false;
       for (std::string_view k : allowed) known = known || k == key;
-      if (!known) throw_invalid(std::string(what) + " key", '"' + key + '"', "unknown key; allowed keys: " + list);
+      if (!known) {
+        throw_invalid(std::string(what) + " key", '"' + key + '"', "unknown key; allowed keys: " + list + did_you_mean(key, keys));
+      }
     }
   }
 

@@ -7,7 +7,7 @@
 //   trials.jsonl   one record per finished (trial, entry), in completion order; each line is
 //                  written whole by one write(2) on an O_APPEND descriptor, so a killed run
 //                  leaves complete lines and at most one partial last line, which --resume
-//                  drops;
+//                  drops; the file is fdatasync'ed before a run reports success;
 //   episodes/      with record_episodes: one per-step trace per job,
 //                  trial-<i>_<label slug>.json (written to a temporary name, then renamed).
 // A record: label, planner, params (the resolved planner config, seed included), trial,
@@ -16,7 +16,11 @@
 // per_decision_max}. Everything but decision_seconds is a function of the config alone.
 //
 // Resume: the jobs whose key (trial, label) is already in trials.jsonl are skipped; a
-// config.json that differs from the given config is refused. Shard I/N: only trials i with
+// config.json that differs from the given config is refused. A run holds an exclusive
+// flock on DIR, so a second run into the same directory is refused instead of duplicating
+// records. Nothing is written before the directory and any study already in it check out;
+// every write is checked (a full disk or an unwritable DIR is an InvalidArgument naming
+// --out, and the CLI exits 2). Shard I/N: only trials i with
 // i mod N = I. Any thread count and any shard split give the same records (seeds: study.hpp).
 
 #include <cstdint>
@@ -32,9 +36,11 @@
 
 namespace aags::experiment {
 
+inline constexpr int kMaxThreads = 1024;
+
 struct RunOptions {
   std::filesystem::path out_dir;
-  int threads = 0;  // 0: std::thread::hardware_concurrency()
+  int threads = 0;  // 0: std::thread::hardware_concurrency(); at most kMaxThreads
   bool resume = false;
   int shard_index = 0;
   int shard_count = 1;
@@ -66,7 +72,8 @@ std::vector<nlohmann::json> read_trials(const std::filesystem::path& dir);
 
 // Merges the shard directories into out_dir: same config.json in all (InvalidArgument
 // otherwise), no (trial, label) twice; writes out_dir/config.json and out_dir/trials.jsonl
-// sorted by (trial, entry order), and copies episodes/. Returns the number of records.
+// sorted by (trial, entry order), and copies episodes/. config.json is written last, so a
+// failed merge leaves no study in out_dir. Returns the number of records.
 std::size_t merge_studies(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& dirs);
 
 // File-name-safe form of a label ("AAGS alpha=0.5" -> "AAGS_alpha_0.5").

@@ -17,7 +17,8 @@
 // A sweep entry expands into one entry per combination of values; its label gets every
 // "{key}" replaced by the value (a string as is, any other value as JSON text, e.g. 0.05),
 // or " key=value" appended for keys
-// the label does not mention. Labels of the expanded list must be distinct. Planner params
+// the label does not mention. Labels of the expanded list must be distinct, also in their
+// file-name form (label_slug, runner.hpp: the episode trace files), and at most kMaxEntries. Planner params
 // are checked by the planner's own from_json at load time, "seed" excluded (set per trial).
 //
 // Seeds (the paired design of §9: every planner meets the same problem):
@@ -35,6 +36,8 @@
 #include <nlohmann/json.hpp>
 
 namespace aags::experiment {
+
+inline constexpr std::size_t kMaxEntries = 10000;  // planner entries after sweep expansion
 
 struct PlannerEntry {
   std::string label;
