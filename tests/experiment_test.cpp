@@ -1,6 +1,8 @@
 // The experiment runner end to end through the `aags` binary (issue 5): smoke study,
-// thread-count invariance, kill + resume, shards + merge, config validation.
+// thread-count invariance, repeated SIGKILL + resume (issue 7: nothing lost), the directory
+// lock, shards + merge, config validation.
 #include <fcntl.h>
+#include <sys/file.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -11,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -174,48 +177,97 @@ TEST_F(ExperimentTest, RecordsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(a, b);
 }
 
-TEST_F(ExperimentTest, KilledRunResumedEqualsAnUninterruptedRun) {
-  // Longer episodes so that the kill lands in the middle of the run.
+// Starts `aags experiment ...` in the background (stdout and stderr to /dev/null).
+pid_t start_cli(const std::vector<std::string>& args) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_WRONLY);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    std::vector<std::string> copy = args;
+    std::string program = AAGS_CLI_PATH;
+    std::vector<char*> argv = {program.data()};
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+// Checks what a killed run left in trials.jsonl: complete lines that parse as records, no
+// (trial, label) twice, at most one partial line and only at the end. Returns the number
+// of complete records.
+std::size_t check_killed_records(const fs::path& dir) {
+  const std::string text = read_file(dir / "trials.jsonl");
+  std::set<std::pair<int, std::string>> keys;
+  std::size_t begin = 0, complete = 0;
+  while (begin < text.size()) {
+    const std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) break;  // the partial last line of a job in flight
+    const json record = json::parse(text.substr(begin, end - begin));
+    EXPECT_TRUE(keys.insert({record.at("trial").get<int>(), record.at("label").get<std::string>()}).second)
+        << "duplicate record " << record.dump();
+    ++complete;
+    begin = end + 1;
+  }
+  return complete;
+}
+
+// Nothing lost (issue 7): a study killed with SIGKILL at random moments, again and again,
+// and resumed each time ends with exactly the records of an uninterrupted run.
+TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
+  // 10 trials x 3 entries of 40 steps: long enough for a kill to land mid-run.
   json config = json::parse(read_file(smoke_));
   config["trials"] = 10;
   config["steps"] = 40;
   for (json& entry : config["planners"]) entry["params"]["budget"] = 150;
   const fs::path path = write_config("kill.json", config);
   const fs::path whole = scratch_ / "whole", killed = scratch_ / "killed";
+  const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(aags({"experiment", path.string(), "--out", whole.string(), "--threads", "2", "--quiet"}).exit_code, 0);
+  const double whole_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  ASSERT_EQ(record_set(whole).size(), 30u);
 
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    ::execl(AAGS_CLI_PATH, AAGS_CLI_PATH, "experiment", path.c_str(), "--out", killed.c_str(), "--threads", "2", nullptr);
-    _exit(127);
+  // Kill moments: uniform in [0, 0.15] of an uninterrupted run's wall time (fixed seed), so
+  // each run gets through at most ~15% of the jobs and at least six kills land mid-run.
+  aags::Rng rng(20231214);
+  int kills = 0, cycles = 0;
+  std::size_t records = 0;
+  bool finished = false;
+  while (!finished && cycles < 40) {
+    ++cycles;
+    const pid_t pid = start_cli({"experiment", path.string(), "--out", killed.string(), "--threads", "2", "--resume"});
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.15 * whole_seconds * rng.uniform()));
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    if (WIFSIGNALED(status)) {
+      ++kills;
+    } else {
+      ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "cycle " << cycles;
+      finished = true;
+    }
+    if (!fs::exists(killed / "trials.jsonl")) continue;  // killed before its first write
+    const std::size_t now = check_killed_records(killed);
+    EXPECT_GE(now, records) << "records were lost in cycle " << cycles;
+    records = now;
+    // A crash in the middle of a write leaves a partial last line: simulate one.
+    if (kills == 1 && !finished) {
+      std::ofstream(killed / "trials.jsonl", std::ios::app) << R"({"label": "UCT", "trial": 9, "total_rew)";
+    }
   }
-  // Wait for a few records, then SIGKILL: no chance to clean up.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  std::size_t lines_before_kill = 0;
-  while (std::chrono::steady_clock::now() < deadline) {
-    const std::string text = read_file(killed / "trials.jsonl");
-    lines_before_kill = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-    if (lines_before_kill >= 3) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
-  const std::size_t after_kill = aags::experiment::read_trials(killed).size();
-  ASSERT_GE(after_kill, 3u);
-  ASSERT_LT(after_kill, 30u);
-  // A crash in the middle of a write leaves a partial last line: simulate it.
-  std::ofstream(killed / "trials.jsonl", std::ios::app) << R"({"label": "UCT", "trial": 9, "total_rew)";
+  EXPECT_GE(kills, 5) << "too few kills landed mid-run (" << cycles << " cycles)";
+  std::cerr << kills << " kills in " << cycles << " cycles\n";
 
   const Result resumed = aags({"experiment", path.string(), "--out", killed.string(), "--threads", "2", "--resume"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  const json summary = json::parse(resumed.out);
-  EXPECT_EQ(summary["skipped"].get<std::size_t>(), after_kill);
-  EXPECT_EQ(summary["run"].get<std::size_t>(), 30u - after_kill);
+  if (finished) EXPECT_EQ(json::parse(resumed.out)["run"], 0);  // the last cycle had finished the study
+  const std::string text = read_file(killed / "trials.jsonl");
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n');
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 30);
+  EXPECT_EQ(check_killed_records(killed), 30u);
   EXPECT_EQ(record_set(killed), record_set(whole));
 
   // Resuming with a different config is refused.
@@ -225,6 +277,22 @@ TEST_F(ExperimentTest, KilledRunResumedEqualsAnUninterruptedRun) {
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.err, HasSubstr("differs"));
   EXPECT_TRUE(refused.out.empty());
+}
+
+// A second run into a directory that a run is writing would append the same jobs twice:
+// it is refused while the first holds the directory's lock.
+TEST_F(ExperimentTest, ASecondRunIntoABusyDirectoryIsRefused) {
+  const fs::path dir = scratch_ / "busy";
+  fs::create_directories(dir);
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);  // what a running `aags experiment` holds
+  const Result r = aags({"experiment", smoke_, "--out", dir.string(), "--resume", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("another aags experiment is running in this directory"));
+  EXPECT_FALSE(fs::exists(dir / "config.json"));
+  ::close(fd);
+  EXPECT_EQ(aags({"experiment", smoke_, "--out", dir.string(), "--resume", "--quiet"}).exit_code, 0);
 }
 
 TEST_F(ExperimentTest, ShardsMergedEqualTheWholeStudy) {
