@@ -308,21 +308,31 @@ class AagsPlanner {
     }
     double best_h = -INFINITY;
     double second_h = -INFINITY;
-    scratch_node_h_.resize(n);
+    if (scratch_node_h_.size() < n) scratch_node_h_.resize(n);  // scratch only grows
     for (std::size_t a = 0; a < n; ++a) {
       const EdgeId edge = graph_.edge_id(node, a);
       const Edge& e = graph_.edge(edge);
       if (e.count > 0) {
         const BeliefFunction& m = belief(edge);
-        scratch_lower_.resize(e.successors.size());
-        scratch_upper_.resize(e.successors.size());
-        for (std::size_t i = 0; i < e.successors.size(); ++i) {
+        const std::size_t k = e.successors.size();
+        if (scratch_lower_.size() < k) {
+          scratch_lower_.resize(k);
+          scratch_upper_.resize(k);
+        }
+        for (std::size_t i = 0; i < k; ++i) {
           const Successor& o = e.successors[i];
           scratch_lower_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_lower_[o.node]);
           scratch_upper_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_upper_[o.node]);
         }
-        edge_lower_[edge] = m.lower_expectation(scratch_lower_, v_min_);
-        edge_upper_[edge] = m.upper_expectation(scratch_upper_, v_max_);
+        const std::span<const double> lower(scratch_lower_.data(), k), upper(scratch_upper_.data(), k);
+        if (!m.merged()) {  // cells are outcomes: both expectations in one pass over the focal sets
+          const Interval q = m.mass().expectation(lower, upper, v_min_, v_max_);
+          edge_lower_[edge] = q.lower;
+          edge_upper_[edge] = q.upper;
+        } else {
+          edge_lower_[edge] = m.lower_expectation(lower, v_min_);
+          edge_upper_[edge] = m.upper_expectation(upper, v_max_);
+        }
       }
       const double h = hurwicz(edge_lower_[edge], edge_upper_[edge], config_.alpha);
       scratch_node_h_[a] = h;
