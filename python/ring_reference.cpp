@@ -2,7 +2,10 @@
 // 1 + action + coin cells, reward 0.5) written as a C++ model, so that the planners' own
 // cost on it can be told apart from the binding's (docs/PYTHON.md, "Speed"). It draws the
 // coin as uniform() < 0.5, like the Python model's rng.random() < 0.5, so the searches are
-// the same. Prints the median CPU time per sample at budget 500 over 31 repeats.
+// the same. Prints the median CPU time per sample at budget 500 over 31 repeats, and AAGS's
+// bound recomputations per sample and backpropagation passes stopped by their cap (on this
+// model every action ties in exact arithmetic, see aags.hpp: before a* took ties within the
+// tolerance, every pass ran to its cap, ~70 recomputations per sample instead of ~10).
 //   cmake --build build --target aags_ring_reference && build/python/aags_ring_reference
 #include <algorithm>
 #include <array>
@@ -58,6 +61,14 @@ int main() {
   gbop_config.seed = 1;
   std::printf("C++ ring model, budget 500, median CPU µs/sample\n");
   measure("AAGS", aags::AagsPlanner<Ring>(ring, aags_config));
+  {
+    aags::AagsPlanner<Ring> planner(ring, aags_config);
+    const aags::Decision d = planner.plan(0);
+    std::printf("       AAGS: %.1f recomputations per sample, %llu of %llu passes cut off\n",
+                static_cast<double>(planner.statistics().recomputations) / static_cast<double>(d.samples),
+                static_cast<unsigned long long>(planner.statistics().propagation_cutoffs),
+                static_cast<unsigned long long>(d.trajectories));
+  }
   measure("UCT", aags::UctPlanner<Ring>(ring, uct_config));
   measure("GBOP", aags::GbopPlanner<Ring>(ring, gbop_config));
 }
