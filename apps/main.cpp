@@ -18,6 +18,30 @@
 #include "aags/error.hpp"
 #include "commands.hpp"
 
+namespace {
+
+// The output is only good once it has reached standard output (e.g. not /dev/full): 0, or
+// 2 with a message when it could not be written.
+int finish_output() {
+  errno = 0;
+  std::cout.flush();  // flushes stdout's buffer too (cout is synchronised with stdio)
+  int flush_error = std::cout ? 0 : errno;
+  if (std::fflush(stdout) != 0) flush_error = errno;
+  if (flush_error == 0 && (std::ferror(stdout) || !std::cout)) {
+    // An earlier write failed and its errno is gone: one more byte on the broken output
+    // tells why (EPIPE, ENOSPC, ...).
+    if (::write(STDOUT_FILENO, "\n", 1) < 0) flush_error = errno;
+  }
+  if (flush_error != 0 || std::ferror(stdout) || !std::cout) {
+    std::cerr << "aags: error: cannot write to standard output"
+              << (flush_error != 0 ? std::string(": ") + std::strerror(flush_error) : std::string()) << '\n';
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"aags: ambiguity-aware online planning (AAGS, GBOP, UCT)"};
   app.require_subcommand(1);
@@ -37,11 +61,14 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
+    app.exit(e);
+    return finish_output();
   } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
+    app.exit(e);
+    return finish_output();
   } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
+    app.exit(e);
+    return finish_output();
   } catch (const CLI::ParseError& e) {
     std::cerr << "aags: error: " << e.what() << " (see aags --help)\n";
     return 2;
@@ -61,20 +88,5 @@ int main(int argc, char** argv) {
     std::cerr << "aags: internal error: unknown exception\n";
     return 3;
   }
-  // The output is only good once it has reached standard output (e.g. not /dev/full).
-  errno = 0;
-  std::cout.flush();  // flushes stdout's buffer too (cout is synchronised with stdio)
-  int flush_error = errno;
-  if (std::fflush(stdout) != 0) flush_error = errno;
-  if (flush_error == 0 && (std::ferror(stdout) || !std::cout)) {
-    // An earlier write failed and its errno is gone: one more byte on the broken output
-    // tells why (EPIPE, ENOSPC, ...).
-    if (::write(STDOUT_FILENO, "\n", 1) < 0) flush_error = errno;
-  }
-  if (flush_error != 0 || std::ferror(stdout) || !std::cout) {
-    std::cerr << "aags: error: cannot write to standard output"
-              << (flush_error != 0 ? std::string(": ") + std::strerror(flush_error) : std::string()) << '\n';
-    return 2;
-  }
-  return 0;
+  return finish_output();
 }

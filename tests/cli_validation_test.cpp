@@ -132,6 +132,8 @@ std::vector<Case> validation_cases() {
       {"", 2, {"A subcommand is required"}},
       {"belief --counts 1,2 --bogus", 2, {"--bogus"}},
       {"bogus", 2, {"A subcommand is required"}},
+      {"--help > /dev/full", 2, {"cannot write to standard output"}},
+      {"simulate --help > /dev/full", 2, {"cannot write to standard output"}},
       // --- aags belief ---
       {"belief", 2, {"--counts", "required"}},
       {"belief --counts 1,x", 2, {"--counts = 1,x", "bad element \"x\""}},
