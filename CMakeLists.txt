@@ -12,6 +12,8 @@ endif()
 option(AAGS_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(AAGS_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(AAGS_BUILD_PYTHON "Build the Python extension module (pybind11, for /usr/bin/python3)" ON)
+option(AAGS_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer (docs/HARDENING.md)" OFF)
+option(AAGS_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; implies AAGS_SANITIZE)" OFF)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -22,6 +24,24 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+
+# --- Hardening builds (docs/HARDENING.md): scripts/test.sh configures build-sanitize/ with
+# clang-14, -DAAGS_SANITIZE=ON -DAAGS_FUZZ=ON. Every target, the library included, is
+# instrumented; any ASan or UBSan report aborts the program (-fno-sanitize-recover=all).
+if(AAGS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "AAGS_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  set(AAGS_SANITIZE ON CACHE BOOL "" FORCE)
+  # Coverage instrumentation for libFuzzer in every object; only the harnesses link the
+  # fuzzer's main (fuzz/CMakeLists.txt).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(AAGS_SANITIZE)
+  set(AAGS_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${AAGS_SANITIZER_FLAGS} -O1 -gline-tables-only)
+  add_link_options(${AAGS_SANITIZER_FLAGS})
+endif()
 
 # --- The library: aags::aags ------------------------------------------------------------
 file(GLOB_RECURSE AAGS_LIBRARY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -47,6 +67,13 @@ target_include_directories(aags_core PUBLIC
 target_compile_features(aags_core PUBLIC cxx_std_20)
 target_link_libraries(aags_core PUBLIC nlohmann_json::nlohmann_json PRIVATE Eigen3::Eigen)
 
+# Sanitizer builds: every executable defined from here on (the CLI, tests, fuzz harnesses)
+# links the default sanitizer run-time options (halt on the first report, leak checks).
+if(AAGS_SANITIZE)
+  add_library(aags_sanitizer_options OBJECT cmake/sanitizer_options.cpp)
+  link_libraries(aags_sanitizer_options)
+endif()
+
 # --- The command-line tool: build/aags ----------------------------------------------------
 file(GLOB AAGS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(aags_cli ${AAGS_CLI_SOURCES})
@@ -60,6 +87,9 @@ if(AAGS_BUILD_TESTS)
 endif()
 if(AAGS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(AAGS_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(AAGS_BUILD_PYTHON AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
   add_subdirectory(python)

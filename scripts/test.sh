@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # The project's test command (README, .ci/run): installs missing packages, builds Release
-# into build/ and runs the whole suite through ctest.
+# into build/ and runs the whole suite through ctest; then the hardening pass
+# (docs/HARDENING.md): every C++ test again, built with clang-14 under AddressSanitizer and
+# UndefinedBehaviorSanitizer in build-sanitize/ (the CLI tests run the sanitized `aags`),
+# the libFuzzer harnesses replaying their committed corpora, and a short fixed-seed fuzz
+# run of each. AAGS_TEST_SANITIZE=0 skips the hardening pass (quick local runs only).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -8,3 +12,8 @@ scripts/setup.sh --deps-only
 [ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
 cmake --build build
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
+
+[ "${AAGS_TEST_SANITIZE:-1}" = 0 ] && exit 0
+scripts/configure_sanitize.sh
+cmake --build build-sanitize
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" --timeout 900

@@ -11,10 +11,14 @@ foreach(source ${AAGS_TEST_SOURCES})
     AAGS_CLI_PATH="$<TARGET_FILE:aags_cli>"
     AAGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} aags_cli)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  # (sanitizer builds list the tests more slowly)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
 endforeach()
 
-# The installed package builds a consumer project through find_package(aags).
-add_test(NAME install.find_package
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
+# The installed package builds a consumer project through find_package(aags); not in the
+# sanitizer build (it checks packaging, not memory safety, and the consumer is not sanitized).
+if(NOT AAGS_SANITIZE)
+  add_test(NAME install.find_package
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
+endif()

@@ -360,6 +360,10 @@ TEST(KlBall, RejectsBadInput) {
   EXPECT_THROW(kl_ball_max(p_hat, std::vector<double>{1.0}, 0.1), InvalidArgument);
   EXPECT_THROW(kl_ball_max(std::vector<double>{}, std::vector<double>{}, 0.1), InvalidArgument);
   EXPECT_THROW(kl_ball_max(p_hat, std::vector<double>{1.0, kInf}, 0.1), InvalidArgument);
+  // Found by fuzz/kl_ball_fuzz (fuzz/corpus/kl_ball_fuzz/raw_values_near_double_max): each
+  // value is finite but max - min overflows, which used to return NaN.
+  EXPECT_THROW(kl_ball_max(p_hat, std::vector<double>{-1e308, 1e308}, 0.1), InvalidArgument);
+  EXPECT_DOUBLE_EQ(kl_ball_max(p_hat, std::vector<double>{0.0, 1e308}, 0.0), 0.5e308);
 }
 
 }  // namespace

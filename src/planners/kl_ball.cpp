@@ -36,6 +36,12 @@ void validate(std::span<const double> p_hat, std::span<const double> values, dou
     total += p_hat[i];
   }
   if (std::abs(total - 1.0) > 1e-9) throw_invalid("kl_ball p_hat sum", total, "expected 1 (within 1e-9)");
+  // The solver works in units of max − min; a range beyond the double range (values near
+  // ±1.8e308) would turn every normalised offset into NaN.
+  const auto [lowest, highest] = std::minmax_element(values.begin(), values.end());
+  if (!std::isfinite(*highest - *lowest)) {
+    throw_invalid("kl_ball values range", *highest - *lowest, "expected max - min to be a finite double");
+  }
   if (!(radius >= 0.0)) throw_invalid("kl_ball radius", radius, "expected >= 0 (may be infinite)");
 }
 

@@ -29,8 +29,8 @@
 // small radii are accurate. Edge cases: ε = 0 gives the mean under p̂; ε = +∞ gives the
 // largest value among all outcomes (seen or not); equal values give that value.
 //
-// Inputs: p̂ non-negative and summing to 1 (within 1e-9), values finite, same length ≥ 1,
-// radius ≥ 0 (may be +∞); otherwise InvalidArgument.
+// Inputs: p̂ non-negative and summing to 1 (within 1e-9), values finite with a finite range
+// max − min, same length ≥ 1, radius ≥ 0 (may be +∞); otherwise InvalidArgument.
 
 #include <span>
 #include <vector>

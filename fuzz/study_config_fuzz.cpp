@@ -1,0 +1,78 @@
+// libFuzzer harness: the config readers a user reaches with a JSON file (issue 7).
+//
+// The input is the bytes of a config file. They are parsed as JSON the way the CLI does
+// (nlohmann::json::parse; a parse_error is what `aags experiment` turns into exit 2 with the
+// line and column), then handed to
+//   * aags::experiment::StudyConfig::from_json (the study reader of `aags experiment`, which
+//     also runs make_env on env_config and each planner's from_json on its params);
+//   * aags::make_env for every environment name, with the whole document as its config
+//     (the readers behind --env-config);
+//   * aags::resolved_planner_config for every planner name (the readers behind
+//     --planner-config).
+// Each call must return or throw aags::InvalidArgument: any other exception, a crash, a
+// sanitizer report or a hang (libFuzzer -timeout) is a finding. What parses must be
+// stable: StudyConfig::from_json(config.to_json()) gives the same resolved config
+// (study.hpp), and a resolved planner config resolves to itself.
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <string>
+#include <string_view>
+
+#include <nlohmann/json.hpp>
+
+#include "aags/env/factory.hpp"
+#include "aags/error.hpp"
+#include "aags/experiment/study.hpp"
+#include "aags/planners/planner_factory.hpp"
+#include "fuzz_input.hpp"
+
+namespace {
+
+using aags::fuzz::require;
+constexpr const char* kHarness = "study_config_fuzz";
+
+// Runs fn; InvalidArgument is an accepted outcome, any other exception aborts.
+template <class Fn>
+void expect_ok_or_invalid(const char* what, Fn&& fn) {
+  try {
+    fn();
+  } catch (const aags::InvalidArgument&) {
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s: %s threw something other than aags::InvalidArgument: %s\n", kHarness, what,
+                 error.what());
+    std::abort();
+  }
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(std::string_view(reinterpret_cast<const char*>(data), size));
+  } catch (const nlohmann::json::parse_error&) {
+    return 0;  // malformed JSON: the CLI reports it with line and column (exit 2)
+  }
+
+  expect_ok_or_invalid("StudyConfig::from_json", [&] {
+    const auto config = aags::experiment::StudyConfig::from_json(document);
+    const nlohmann::json resolved = config.to_json();
+    const nlohmann::json again = aags::experiment::StudyConfig::from_json(resolved).to_json();
+    require(again == resolved, kHarness, "from_json(to_json()) reproduces the resolved study config");
+  });
+
+  if (!document.is_object()) return 0;
+  for (std::string_view env : aags::environment_names()) {
+    expect_ok_or_invalid("make_env", [&] { (void)aags::make_env(env, document); });
+  }
+  for (std::string_view planner : aags::planner_names()) {
+    expect_ok_or_invalid("resolved_planner_config", [&] {
+      const nlohmann::json resolved = aags::resolved_planner_config(planner, document);
+      require(aags::resolved_planner_config(planner, resolved) == resolved, kHarness,
+              "a resolved planner config resolves to itself");
+    });
+  }
+  return 0;
+}
