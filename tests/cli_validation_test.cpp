@@ -86,6 +86,12 @@ class CliValidation : public testing::Test {
     fs::create_directories(s / "malformed_record");
     fs::copy_file(s / "study" / "config.json", s / "malformed_record" / "config.json");
     write_file(s / "malformed_record" / "trials.jsonl", "{\"trial\": 0, \"label\": \"UCT\"}\n{\"trial\": 1,\n");
+    fs::create_directories(s / "duplicate_record");
+    fs::copy_file(s / "study" / "config.json", s / "duplicate_record" / "config.json");
+    {
+      const std::string records = read_file(s / "study" / "trials.jsonl");
+      write_file(s / "duplicate_record" / "trials.jsonl", records + records.substr(0, records.find('\n') + 1));
+    }
     fs::create_directories(s / "records_on_device");
     fs::copy_file(s / "study" / "config.json", s / "records_on_device" / "config.json");
     fs::create_symlink("/dev/full", s / "records_on_device" / "trials.jsonl");
@@ -295,6 +301,7 @@ std::vector<Case> validation_cases() {
       {"report $S/record_without_fields", 2, {"expected the files written by aags experiment", "total_reward"}},
       {"report $S/malformed_record", 2, {"trials.jsonl line 2", "expected a trial record"}},
       {"report $S/records_on_device", 2, {"trials.jsonl", "regular file"}},
+      {"report $S/duplicate_record", 2, {"record = trial", "appears twice in trials.jsonl"}},
       {"report $S/study --baseline UTC", 2, {"--baseline = UTC", "did you mean \"UCT\""}},
       {"report $S/csv_on_full_disk --csv", 2, {"--csv = $S/csv_on_full_disk/summary.csv", "No space left on device"}},
       {"report $S/study --json > /dev/full", 2, {"cannot write to standard output"}},

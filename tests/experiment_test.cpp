@@ -217,9 +217,9 @@ std::size_t check_killed_records(const fs::path& dir) {
 // Nothing lost (issue 7): a study killed with SIGKILL at random moments, again and again,
 // and resumed each time ends with exactly the records of an uninterrupted run.
 TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
-  // 10 trials x 3 entries of 40 steps: long enough for a kill to land mid-run.
+  // 20 trials x 3 entries of 40 steps: long enough for kills to land mid-run.
   json config = json::parse(read_file(smoke_));
-  config["trials"] = 10;
+  config["trials"] = 20;
   config["steps"] = 40;
   for (json& entry : config["planners"]) entry["params"]["budget"] = 150;
   const fs::path path = write_config("kill.json", config);
@@ -227,18 +227,18 @@ TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRu
   const auto started = std::chrono::steady_clock::now();
   ASSERT_EQ(aags({"experiment", path.string(), "--out", whole.string(), "--threads", "2", "--quiet"}).exit_code, 0);
   const double whole_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  ASSERT_EQ(record_set(whole).size(), 30u);
+  ASSERT_EQ(record_set(whole).size(), 60u);
 
-  // Kill moments: uniform in [0, 0.15] of an uninterrupted run's wall time (fixed seed), so
-  // each run gets through at most ~15% of the jobs and at least six kills land mid-run.
+  // Kill moments: uniform in [0, 0.2] of an uninterrupted run's wall time (fixed seed), so
+  // each run gets through at most ~20% of the jobs and at least five kills land mid-run.
   aags::Rng rng(20231214);
   int kills = 0, cycles = 0;
   std::size_t records = 0;
   bool finished = false;
-  while (!finished && cycles < 40) {
+  while (!finished && cycles < 60) {
     ++cycles;
     const pid_t pid = start_cli({"experiment", path.string(), "--out", killed.string(), "--threads", "2", "--resume"});
-    std::this_thread::sleep_for(std::chrono::duration<double>(0.15 * whole_seconds * rng.uniform()));
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.2 * whole_seconds * rng.uniform()));
     ::kill(pid, SIGKILL);
     int status = 0;
     ::waitpid(pid, &status, 0);
@@ -258,7 +258,7 @@ TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRu
     }
   }
   EXPECT_GE(kills, 5) << "too few kills landed mid-run (" << cycles << " cycles)";
-  std::cerr << kills << " kills in " << cycles << " cycles\n";
+  std::cerr << kills << " kills in " << cycles << " cycles, " << records << " of 60 records before the last resume\n";
 
   const Result resumed = aags({"experiment", path.string(), "--out", killed.string(), "--threads", "2", "--resume"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
@@ -266,8 +266,8 @@ TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRu
   const std::string text = read_file(killed / "trials.jsonl");
   ASSERT_FALSE(text.empty());
   EXPECT_EQ(text.back(), '\n');
-  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 30);
-  EXPECT_EQ(check_killed_records(killed), 30u);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 60);
+  EXPECT_EQ(check_killed_records(killed), 60u);
   EXPECT_EQ(record_set(killed), record_set(whole));
 
   // Resuming with a different config is refused.

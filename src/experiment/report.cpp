@@ -90,7 +90,14 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
 
   // label -> trial -> record
   std::map<std::string, std::map<int, const json*>> by_label;
-  for (const json& record : records) by_label[record.at("label").get<std::string>()][record.at("trial").get<int>()] = &record;
+  for (const json& record : records) {
+    const std::string label = record.at("label").get<std::string>();
+    const int trial = record.at("trial").get<int>();
+    if (!by_label[label].emplace(trial, &record).second) {
+      throw_invalid("record", "trial " + std::to_string(trial) + " label \"" + label + "\"",
+                    "appears twice in trials.jsonl (a study directory written by two runs at once?)");
+    }
+  }
 
   auto metric = [](const json& record, const char* key) { return record.at(key).get<double>(); };
   for (std::size_t j = 0; j < entries.size(); ++j) {

@@ -56,7 +56,8 @@ struct StudyReport {
 };
 
 // `config` is DIR/config.json; `baseline` a label, or none for the first "uct" entry (no
-// differences if there is none). Throws InvalidArgument for an unknown baseline label.
+// differences if there is none). Throws InvalidArgument for an unknown baseline label, a
+// (trial, label) recorded twice, or files that lack a field aags experiment writes.
 StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::json>& records,
                       const std::optional<std::string>& baseline);
 
