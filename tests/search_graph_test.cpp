@@ -117,6 +117,32 @@ TEST(PropagationQueue, FifoWithoutDuplicatesAndAPopCap) {
   EXPECT_TRUE(q.cutoff());
 }
 
+TEST(GraphBounds, NewNodesStartAtTheValueRangeAndDriftIsMeasuredFromTheLastPropagation) {
+  GraphBounds b;
+  b.add_node(-2.0, 5.0, 3);  // a node with 3 edges
+  b.add_node(-2.0, 5.0, 4);  // one more edge
+  ASSERT_EQ(b.node_lower.size(), 2u);
+  ASSERT_EQ(b.edge_lower.size(), 4u);
+  for (EdgeId e = 0; e < 4; ++e) {
+    EXPECT_EQ(b.edge(e).lower, -2.0);
+    EXPECT_EQ(b.edge(e).upper, 5.0);
+  }
+  EXPECT_EQ(b.node(1).lower, -2.0);
+  EXPECT_EQ(b.node(1).upper, 5.0);
+  EXPECT_FALSE(b.take_drift(0, 0.1));  // nothing moved
+  b.node_upper[0] = 4.95;
+  EXPECT_FALSE(b.take_drift(0, 0.1));  // 0.05 <= τ: not propagated, and not forgotten:
+  b.node_upper[0] = 4.85;
+  EXPECT_TRUE(b.take_drift(0, 0.1));   // the drift since the last propagation is 0.15
+  EXPECT_EQ(b.propagated_upper[0], 4.85);
+  EXPECT_FALSE(b.take_drift(0, 0.1));
+  b.node_lower[1] = -1.0;
+  b.mark_propagated();
+  EXPECT_FALSE(b.take_drift(1, 0.0));
+  b.clear();
+  EXPECT_TRUE(b.node_lower.empty() && b.edge_upper.empty() && b.propagated_lower.empty());
+}
+
 TEST(ArgmaxRandomTie, PicksTheMaximumAndSplitsTiesUniformly) {
   Rng rng(123);
   const std::vector<double> distinct = {0.1, 0.7, 0.3};

@@ -201,8 +201,8 @@ class AagsPlanner {
     scratch_h_.resize(n_root);
     for (std::size_t a = 0; a < n_root; ++a) {
       const EdgeId e = graph_.edge_id(root_, a);
-      scratch_h_[a] = hurwicz(edge_lower_[e], edge_upper_[e], config_.alpha);
-      decision.actions.push_back({graph_.actions(root_)[a], edge_lower_[e], edge_upper_[e], scratch_h_[a],
+      scratch_h_[a] = hurwicz(bounds_.edge_lower[e], bounds_.edge_upper[e], config_.alpha);
+      decision.actions.push_back({graph_.actions(root_)[a], bounds_.edge_lower[e], bounds_.edge_upper[e], scratch_h_[a],
                                   graph_.edge(e).count});
     }
     if (n_root > 0) decision.action = graph_.actions(root_)[argmax_random_tie(scratch_h_, rng_)];
@@ -214,8 +214,8 @@ class AagsPlanner {
   // ---- Read-only views of the last search (tests, diagnostics) --------------------------
   const SearchGraph<State>& graph() const noexcept { return graph_; }
   NodeId root() const noexcept { return root_; }
-  Interval node_bounds(NodeId node) const { return {node_lower_[node], node_upper_[node]}; }
-  Interval edge_bounds(EdgeId edge) const { return {edge_lower_[edge], edge_upper_[edge]}; }
+  Interval node_bounds(NodeId node) const { return bounds_.node(node); }
+  Interval edge_bounds(EdgeId edge) const { return bounds_.edge(edge); }
   // τ(s) used at the node's last recomputation.
   double node_threshold(NodeId node) const { return node_threshold_[node]; }
   // Index (into graph().actions(node)) of the Hurwicz-chosen action a* at the last recomputation.
@@ -239,14 +239,9 @@ class AagsPlanner {
 
   void clear_graph() {
     graph_.clear();
-    node_lower_.clear();
-    node_upper_.clear();
-    propagated_lower_.clear();
-    propagated_upper_.clear();
+    bounds_.clear();
     node_threshold_.clear();
     chosen_.clear();
-    edge_lower_.clear();
-    edge_upper_.clear();
     edge_belief_.clear();
     edge_belief_count_.clear();
   }
@@ -256,15 +251,10 @@ class AagsPlanner {
     bool inserted = false;
     const NodeId node = graph_.insert(state, model_->actions(state), &inserted);
     if (inserted) {
-      node_lower_.push_back(v_min_);
-      node_upper_.push_back(v_max_);
-      propagated_lower_.push_back(v_min_);
-      propagated_upper_.push_back(v_max_);
+      const std::size_t edges = graph_.num_edges();
+      bounds_.add_node(v_min_, v_max_, edges);
       node_threshold_.push_back(tolerance_);
       chosen_.push_back(0);
-      const std::size_t edges = graph_.num_edges();
-      edge_lower_.resize(edges, v_min_);
-      edge_upper_.resize(edges, v_max_);
       edge_belief_.resize(edges, nullptr);
       edge_belief_count_.resize(edges, 0);
     }
@@ -274,7 +264,7 @@ class AagsPlanner {
   std::size_t optimistic_action(NodeId node) {
     const std::size_t n = graph_.num_actions(node);
     const EdgeId first = graph_.first_edge(node);
-    return argmax_random_tie(std::span<const double>(edge_upper_.data() + first, n), rng_);
+    return argmax_random_tie(std::span<const double>(bounds_.edge_upper.data() + first, n), rng_);
   }
 
   const Successor& sample_empirical(const Edge& e) {
@@ -302,7 +292,7 @@ class AagsPlanner {
     ++stats_.recomputations;
     const std::size_t n = graph_.num_actions(node);
     if (n == 0) {  // no action: nothing more can happen, value 0
-      node_lower_[node] = node_upper_[node] = 0.0;
+      bounds_.node_lower[node] = bounds_.node_upper[node] = 0.0;
       node_threshold_[node] = tolerance_;
       return;
     }
@@ -321,20 +311,20 @@ class AagsPlanner {
         }
         for (std::size_t i = 0; i < k; ++i) {
           const Successor& o = e.successors[i];
-          scratch_lower_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_lower_[o.node]);
-          scratch_upper_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_upper_[o.node]);
+          scratch_lower_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_lower[o.node]);
+          scratch_upper_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_upper[o.node]);
         }
         const std::span<const double> lower(scratch_lower_.data(), k), upper(scratch_upper_.data(), k);
         if (!m.merged()) {  // cells are outcomes: both expectations in one pass over the focal sets
           const Interval q = m.mass().expectation(lower, upper, v_min_, v_max_);
-          edge_lower_[edge] = q.lower;
-          edge_upper_[edge] = q.upper;
+          bounds_.edge_lower[edge] = q.lower;
+          bounds_.edge_upper[edge] = q.upper;
         } else {
-          edge_lower_[edge] = m.lower_expectation(lower, v_min_);
-          edge_upper_[edge] = m.upper_expectation(upper, v_max_);
+          bounds_.edge_lower[edge] = m.lower_expectation(lower, v_min_);
+          bounds_.edge_upper[edge] = m.upper_expectation(upper, v_max_);
         }
       }
-      const double h = hurwicz(edge_lower_[edge], edge_upper_[edge], config_.alpha);
+      const double h = hurwicz(bounds_.edge_lower[edge], bounds_.edge_upper[edge], config_.alpha);
       scratch_node_h_[a] = h;
       if (h > best_h) {
         second_h = best_h;
@@ -347,8 +337,8 @@ class AagsPlanner {
     while (scratch_node_h_[best] < best_h - tolerance_) ++best;
     const EdgeId chosen = graph_.edge_id(node, best);
     chosen_[node] = best;
-    node_lower_[node] = edge_lower_[chosen];
-    node_upper_[node] = edge_upper_[chosen];
+    bounds_.node_lower[node] = bounds_.edge_lower[chosen];
+    bounds_.node_upper[node] = bounds_.edge_upper[chosen];
     const double delta = n > 1 ? best_h - second_h : 0.0;
     node_threshold_[node] = std::max(config_.beta_scale * (1.0 - config_.gamma) / config_.gamma * delta, tolerance_);
   }
@@ -358,11 +348,7 @@ class AagsPlanner {
     for (auto it = path.rbegin(); it != path.rend(); ++it) queue_.push(*it);  // deepest first
     for (NodeId node = queue_.pop(); node != kNoNode; node = queue_.pop()) {
       recompute(node);
-      const double tau = node_threshold_[node];
-      if (std::abs(node_lower_[node] - propagated_lower_[node]) > tau ||
-          std::abs(node_upper_[node] - propagated_upper_[node]) > tau) {
-        propagated_lower_[node] = node_lower_[node];
-        propagated_upper_[node] = node_upper_[node];
+      if (bounds_.take_drift(node, node_threshold_[node])) {
         for (NodeId parent : graph_.parents(node)) queue_.push(parent);
       }
     }
@@ -384,13 +370,11 @@ class AagsPlanner {
   AagsSearchStatistics stats_;
   PropagationQueue queue_;
 
+  GraphBounds bounds_;  // L, U per node, Q⁻, Q⁺ per edge
   // Per node.
-  std::vector<double> node_lower_, node_upper_;
-  std::vector<double> propagated_lower_, propagated_upper_;  // values when parents were last queued
   std::vector<double> node_threshold_;
   std::vector<std::size_t> chosen_;
   // Per edge.
-  std::vector<double> edge_lower_, edge_upper_;
   std::vector<const BeliefFunction*> edge_belief_;  // into dist2belief_'s memo
   std::vector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none
   // Scratch.

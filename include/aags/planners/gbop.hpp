@@ -112,7 +112,7 @@ class GbopPlanner {
         const std::size_t n_actions = graph_.num_actions(node);
         if (n_actions == 0) break;
         const std::size_t a = argmax_random_tie(
-            std::span<const double>(edge_upper_.data() + graph_.first_edge(node), n_actions), rng_);
+            std::span<const double>(bounds_.edge_upper.data() + graph_.first_edge(node), n_actions), rng_);
         Transition<State> t = model_->step(graph_.state(node), graph_.actions(node)[a], model_rng_);
         ++decision.samples;
         const NodeId next = add_node(t.next);
@@ -136,8 +136,8 @@ class GbopPlanner {
     std::vector<double> lower(n_root);
     for (std::size_t a = 0; a < n_root; ++a) {
       const EdgeId e = graph_.edge_id(root_, a);
-      lower[a] = edge_lower_[e];
-      decision.actions.push_back({graph_.actions(root_)[a], edge_lower_[e], edge_upper_[e], edge_lower_[e],
+      lower[a] = bounds_.edge_lower[e];
+      decision.actions.push_back({graph_.actions(root_)[a], bounds_.edge_lower[e], bounds_.edge_upper[e], bounds_.edge_lower[e],
                                   graph_.edge(e).count});
     }
     if (n_root > 0) decision.action = graph_.actions(root_)[argmax_random_tie(lower, rng_)];
@@ -149,8 +149,8 @@ class GbopPlanner {
   // ---- Read-only views of the last search (tests, diagnostics) --------------------------
   const SearchGraph<State>& graph() const noexcept { return graph_; }
   NodeId root() const noexcept { return root_; }
-  Interval node_bounds(NodeId node) const { return {node_lower_[node], node_upper_[node]}; }
-  Interval edge_bounds(EdgeId edge) const { return {edge_lower_[edge], edge_upper_[edge]}; }
+  Interval node_bounds(NodeId node) const { return bounds_.node(node); }
+  Interval edge_bounds(EdgeId edge) const { return bounds_.edge(edge); }
   const GbopSearchStatistics& statistics() const noexcept { return stats_; }
   double v_min() const noexcept { return v_min_; }
   double v_max() const noexcept { return v_max_; }
@@ -167,25 +167,13 @@ class GbopPlanner {
   void clear_graph() {
     graph_.clear();
     graph_samples_ = 0;
-    node_lower_.clear();
-    node_upper_.clear();
-    propagated_lower_.clear();
-    propagated_upper_.clear();
-    edge_lower_.clear();
-    edge_upper_.clear();
+    bounds_.clear();
   }
 
   NodeId add_node(const State& state) {
     bool inserted = false;
     const NodeId node = graph_.insert(state, model_->actions(state), &inserted);
-    if (inserted) {
-      node_lower_.push_back(v_min_);
-      node_upper_.push_back(v_max_);
-      propagated_lower_.push_back(v_min_);
-      propagated_upper_.push_back(v_max_);
-      edge_lower_.resize(graph_.num_edges(), v_min_);
-      edge_upper_.resize(graph_.num_edges(), v_max_);
-    }
+    if (inserted) bounds_.add_node(v_min_, v_max_, graph_.num_edges());
     return node;
   }
 
@@ -194,7 +182,7 @@ class GbopPlanner {
     ++stats_.recomputations;
     const std::size_t n = graph_.num_actions(node);
     if (n == 0) {
-      node_lower_[node] = node_upper_[node] = 0.0;
+      bounds_.node_lower[node] = bounds_.node_upper[node] = 0.0;
       return;
     }
     double lower = -INFINITY, upper = -INFINITY;
@@ -209,21 +197,21 @@ class GbopPlanner {
         for (std::size_t i = 0; i < k; ++i) {
           const Successor& o = e.successors[i];
           p_hat_[i] = static_cast<double>(o.count) / static_cast<double>(e.count);
-          values_lower_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_lower_[o.node]);
-          values_upper_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * node_upper_[o.node]);
+          values_lower_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_lower[o.node]);
+          values_upper_[i] = o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_upper[o.node]);
         }
         p_hat_[k] = 0.0;  // the placeholder for unseen successors
         values_lower_[k] = v_min_;
         values_upper_[k] = v_max_;
         const double r = radius(e.count);
-        edge_lower_[edge] = kl_ball_min(p_hat_, values_lower_, r);
-        edge_upper_[edge] = kl_ball_max(p_hat_, values_upper_, r);
+        bounds_.edge_lower[edge] = kl_ball_min(p_hat_, values_lower_, r);
+        bounds_.edge_upper[edge] = kl_ball_max(p_hat_, values_upper_, r);
       }
-      lower = std::max(lower, edge_lower_[edge]);
-      upper = std::max(upper, edge_upper_[edge]);
+      lower = std::max(lower, bounds_.edge_lower[edge]);
+      upper = std::max(upper, bounds_.edge_upper[edge]);
     }
-    node_lower_[node] = lower;
-    node_upper_[node] = upper;
+    bounds_.node_lower[node] = lower;
+    bounds_.node_upper[node] = upper;
   }
 
   void partial_value_iteration(const std::vector<NodeId>& path) {
@@ -231,10 +219,7 @@ class GbopPlanner {
     for (auto it = path.rbegin(); it != path.rend(); ++it) queue_.push(*it);  // deepest first
     for (NodeId node = queue_.pop(); node != kNoNode; node = queue_.pop()) {
       recompute(node);
-      if (std::abs(node_lower_[node] - propagated_lower_[node]) > tolerance_ ||
-          std::abs(node_upper_[node] - propagated_upper_[node]) > tolerance_) {
-        propagated_lower_[node] = node_lower_[node];
-        propagated_upper_[node] = node_upper_[node];
+      if (bounds_.take_drift(node, tolerance_)) {
         for (NodeId parent : graph_.parents(node)) queue_.push(parent);
       }
     }
@@ -245,17 +230,16 @@ class GbopPlanner {
     for (stats_.final_sweeps = 1; stats_.final_sweeps <= kMaxFinalSweeps; ++stats_.final_sweeps) {
       double change = 0.0;
       for (NodeId node = static_cast<NodeId>(graph_.size()); node-- > 0;) {
-        const double lower = node_lower_[node], upper = node_upper_[node];
+        const double lower = bounds_.node_lower[node], upper = bounds_.node_upper[node];
         recompute(node);
-        change = std::max({change, std::abs(node_lower_[node] - lower), std::abs(node_upper_[node] - upper)});
+        change = std::max({change, std::abs(bounds_.node_lower[node] - lower), std::abs(bounds_.node_upper[node] - upper)});
       }
       if (change <= tolerance_) {
         stats_.final_converged = true;
         break;
       }
     }
-    std::copy(node_lower_.begin(), node_lower_.end(), propagated_lower_.begin());
-    std::copy(node_upper_.begin(), node_upper_.end(), propagated_upper_.begin());
+    bounds_.mark_propagated();
   }
 
   static constexpr std::uint64_t kMaxFinalSweeps = 10000;
@@ -275,9 +259,7 @@ class GbopPlanner {
   GbopSearchStatistics stats_;
   PropagationQueue queue_;
 
-  std::vector<double> node_lower_, node_upper_;
-  std::vector<double> propagated_lower_, propagated_upper_;
-  std::vector<double> edge_lower_, edge_upper_;
+  GraphBounds bounds_;  // L, U per node, Q⁻, Q⁺ per edge
   std::vector<double> p_hat_, values_lower_, values_upper_;  // scratch
 };
 

@@ -14,11 +14,13 @@
 //   An outcome is keyed by the successor node and the terminal flag.
 // * Parents of each node (distinct nodes with an edge into it) for backpropagation.
 //   Cycles and self-loops are allowed.
-// * The graph stores no bounds: each planner keeps its own arrays indexed by NodeId / EdgeId.
+// * The graph stores no bounds: the planners keep them in a GraphBounds (below), indexed by
+//   NodeId / EdgeId, next to their own per-node / per-edge extras.
 // * max_nodes caps the number of nodes: insert() returns kNoNode when the graph is full.
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -28,6 +30,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "aags/mass_function.hpp"  // Interval
 #include "aags/model.hpp"
 #include "aags/rng.hpp"
 
@@ -166,6 +169,56 @@ class SearchGraph {
   std::vector<Action> actions_;           // per edge: the action
   std::vector<Edge> edges_;
   std::vector<std::vector<NodeId>> parents_;
+};
+
+// The bounds AAGS and GBOP keep for a SearchGraph, in flat arrays indexed like it: per node
+// L(s), U(s) and the values at which the node last queued its parents (the drift of the
+// thresholded backpropagation is measured from them); per edge Q⁻(s,a), Q⁺(s,a). A new node
+// and its edges start at [V_min, V_max] (DESIGN §6: never expanded / never sampled).
+struct GraphBounds {
+  std::vector<double> node_lower, node_upper;
+  std::vector<double> propagated_lower, propagated_upper;
+  std::vector<double> edge_lower, edge_upper;
+
+  void clear() {
+    node_lower.clear();
+    node_upper.clear();
+    propagated_lower.clear();
+    propagated_upper.clear();
+    edge_lower.clear();
+    edge_upper.clear();
+  }
+
+  // Bounds for a node just added to the graph, and for the graph's edges up to num_edges.
+  void add_node(double v_min, double v_max, std::size_t num_edges) {
+    node_lower.push_back(v_min);
+    node_upper.push_back(v_max);
+    propagated_lower.push_back(v_min);
+    propagated_upper.push_back(v_max);
+    edge_lower.resize(num_edges, v_min);
+    edge_upper.resize(num_edges, v_max);
+  }
+
+  // Whether L or U of `node` moved by more than tau since it last queued its parents; if so,
+  // its current values become the propagated ones (the caller queues the parents).
+  bool take_drift(NodeId node, double tau) {
+    if (std::abs(node_lower[node] - propagated_lower[node]) <= tau &&
+        std::abs(node_upper[node] - propagated_upper[node]) <= tau) {
+      return false;
+    }
+    propagated_lower[node] = node_lower[node];
+    propagated_upper[node] = node_upper[node];
+    return true;
+  }
+
+  // Every node's current values become its propagated ones (after a full value iteration).
+  void mark_propagated() {
+    propagated_lower = node_lower;
+    propagated_upper = node_upper;
+  }
+
+  Interval node(NodeId n) const { return {node_lower[n], node_upper[n]}; }
+  Interval edge(EdgeId e) const { return {edge_lower[e], edge_upper[e]}; }
 };
 
 // The work list of a thresholded backpropagation (DESIGN §6: "visited nodes deepest
