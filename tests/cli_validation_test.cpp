@@ -244,6 +244,8 @@ std::vector<Case> validation_cases() {
       {"experiment " + inline_study(small, kUct, ", \"description\": 5") + out, 2, {"description = 5", "string"}},
       {"experiment " + inline_study(small, kUct, ", \"steps\": 0") + out, 2, {"steps = 0", "1..100000000"}},
       {"experiment " + inline_study(small, kUct, ", \"steps\": 1.5") + out, 2, {"steps = 1.5", "integer"}},
+      {"experiment " + inline_study(R"({"size": 8, "time_limit": 200000000})", kUct) + out, 2,
+       {"steps = (missing: the environment's time_limit 200000000)", "give \"steps\""}},
       {"experiment '{\"env\": \"sailing\", \"trials\": 2, \"master_seed\": -1, \"planners\": " + kUct + "}'" + out, 2,
        {"master_seed = -1", "non-negative"}},
       {"experiment '{\"env\": \"sailng\", \"trials\": 2, \"master_seed\": 1, \"planners\": " + kUct + "}'" + out, 2,

@@ -104,13 +104,11 @@ class DirectoryLock {
   explicit DirectoryLock(const fs::path& dir) {
     fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (fd_ < 0) throw_invalid("--out", dir.string(), system_error_text("cannot open", dir, errno));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      const int error_number = errno;
+    // A file system without flock (ENOLCK, ENOSYS, EOPNOTSUPP on some cluster file systems)
+    // runs unguarded rather than not at all; only a lock held by another run refuses.
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
       ::close(fd_);
-      if (error_number == EWOULDBLOCK) {
-        throw_invalid("--out", dir.string(), "another aags experiment is running in this directory");
-      }
-      throw_invalid("--out", dir.string(), system_error_text("cannot lock", dir, error_number));
+      throw_invalid("--out", dir.string(), "another aags experiment is running in this directory");
     }
   }
   ~DirectoryLock() { ::close(fd_); }

@@ -164,6 +164,10 @@ StudyConfig StudyConfig::from_json(const json& input) {
   const AnyEnvironment env = make_env(config.env, env_config);
   const int time_limit = std::visit([](const auto& e) { return e.time_limit(); }, env);
   config.steps = input.contains("steps") ? read_positive_int(input["steps"], "steps") : time_limit;
+  if (config.steps > 100'000'000) {
+    throw_invalid("steps", "(missing: the environment's time_limit " + std::to_string(time_limit) + ")",
+                  "expected an integer in 1..100000000: give \"steps\"");
+  }
 
   const json& planners = require(input, "", "planners");
   if (!planners.is_array() || planners.empty()) throw_invalid("planners", planners.dump().substr(0, 80), "expected a non-empty array of planner entries");
