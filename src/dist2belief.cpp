@@ -31,16 +31,16 @@ using DualVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxDual, 1>;
 // Per-thread buffers over the 2^k subset masks: allocated once per thread (they only grow),
 // so a solve does not allocate.
 struct Workspace {
-  std::vector<double> t;  // t_θ = λ_0 + Σ_{i∈θ} λ_i
+  std::vector<double> t;  // t_θ = λ_0 + Σ_{i∈θ} λ_i (pseudo-inverse option)
   std::vector<double> x;  // x_θ (zero for |θ| < 2)
-  std::vector<double> fold;  // scratch of cover_residual, 2^(k-1) entries
+  std::vector<double> x_trial;  // x of the line search's trial point
   // A x: cover[0] = Σ_θ x_θ, cover[i] = Σ_{θ ∋ i} x_θ.
   std::array<double, kMaxDual> cover{};
   void ensure(std::size_t masks) {
     if (t.size() >= masks) return;
     t.resize(masks);
     x.resize(masks);
-    fold.resize(masks / 2 + 1);
+    x_trial.resize(masks);
   }
 };
 thread_local Workspace workspace;
@@ -58,134 +58,245 @@ void fill_dual_sums(const double* lambda, int k, double* t) noexcept {
   }
 }
 
-// From t: x = max(0, t) on |θ| >= 2. Returns ½||x||², the quadratic part of the dual
-// g(λ) = Bᵀλ - ½||x(λ)||². The loop is branch-free with four partial sums so that it
-// pipelines (a single running sum would serialise the 2^k additions).
-double fill_primal(int k, const double* lambda, Workspace& w) noexcept {
-  const std::size_t masks = std::size_t{1} << k;
+// ---- the dual of the non-negative minimum-norm problem ------------------------------------
+//
+// g(λ) = Bᵀλ - ½ Σ_θ max(0, t_θ)², t_θ = λ_0 + Σ_{i∈θ} λ_i over |θ| >= 2. Its gradient is
+// B - A x(λ) with x = max(0, t), its generalised Hessian -A_S A_Sᵀ over the active sets
+// S = {θ : t_θ >= 0}. evaluate_dual gets all three without visiting the 2^k sets one by one:
+//
+// Split θ into its L = clamp(k/2, 2, 6) low elements (position j < 2^L) and the rest (block h):
+// t_θ = t_high[h] + t_low[j] with t_high[h] = λ_0 + Σ_{e ∈ h} λ_e. With t_low sorted
+// decreasingly (once per λ, by merging), the active positions of a block are a prefix of
+// the sorted order, found by a binary search: its length m_h (t >= -zero, for the Hessian)
+// and m_x <= m_h (t > zero, x > 0). Then
+//   * the block's high elements collect the block's Σ x = m_x·t_high + Σ_{i<m_x} t_low(i) and
+//     its counts (prefix counts of the positions holding each low element);
+//   * the low elements see, at sorted index i, the sum of x over the blocks whose prefix
+//     covers i (from histograms of m_x, m_h: suffix sums of the count, Σ t_high and
+//     Σ t_high² of those blocks), stored by position; sums over the positions holding a
+//     (and b) are then one superset-sum transform over the 2^L positions.
+// Cost O(2^(k-L)·k² + 2^L·L) per evaluation instead of O(2^k·k) (plus 2^k stores when x is
+// wanted). The empty set and the
+// singletons, which are not unknowns of Eq. 6, are counted like the rest and then taken out.
+//
+// A t_θ within the rounding error of its sum λ_0 + Σ λ_i is indistinguishable from 0: x_θ
+// is then 0 (so that rounding does not create focal sets of mass ~1e-20, e.g. the triples of
+// the unclipped solution, whose t is exactly 0), while θ still counts in the Hessian (a
+// valid element of the generalised Hessian at the kink, and it keeps the Hessian of the
+// unclipped start, pairs and the triples at 0, non-singular).
+constexpr int kMaxLow = 6;  // L <= 6: prefix counts up to 64 fit a byte
+
+struct DualPoint {
+  double value = 0.0;     // g(λ)
+  double residual = 0.0;  // max_i |(B - A x)_i|
+  std::array<double, kMaxDual> gradient{};  // B - A x(λ)
+  std::array<double, kMaxDual> cover{};     // A x(λ)
+  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> counts;  // A_S A_Sᵀ, upper triangle
+};
+
+// kByteOfBit[j]: bit a of j moved to byte a (j < 64).
+constexpr std::array<std::uint64_t, 64> kByteOfBit = [] {
+  std::array<std::uint64_t, 64> table{};
+  for (std::size_t j = 0; j < 64; ++j) {
+    for (std::size_t a = 0; a < 6; ++a) table[j] |= static_cast<std::uint64_t>((j >> a) & 1u) << (8 * a);
+  }
+  return table;
+}();
+
+// t_low sorted decreasingly, with prefix sums and prefix counts of the positions holding
+// each low element (entry m: over the first m).
+template <int L>
+struct SortedLow {
+  static constexpr int kSize = 1 << L;
+  std::array<double, kSize> value;
+  std::array<std::uint8_t, kSize> position;
+  std::array<double, kSize + 1> sum;
+  // Prefix counts of the positions holding low element a, in byte a (at most 64 each).
+  std::array<std::uint64_t, kSize + 1> with;
+
+  explicit SortedLow(const double* lambda) noexcept {
+    // Sorted subset sums by merging: those of elements 0..b-1, and the same plus λ_b.
+    std::array<double, kSize> merged_value;
+    std::array<std::uint8_t, kSize> merged_position;
+    value[0] = 0.0;
+    position[0] = 0;
+    for (int b = 0; b < L; ++b) {
+      const int half = 1 << b;
+      const double add = lambda[b + 1];
+      int left = 0;
+      int right = 0;
+      for (int out = 0; out < 2 * half; ++out) {
+        const bool take_left =
+            right == half || (left < half && value[static_cast<std::size_t>(left)] >= value[static_cast<std::size_t>(right)] + add);
+        const int from = take_left ? left++ : right++;
+        merged_value[static_cast<std::size_t>(out)] = value[static_cast<std::size_t>(from)] + (take_left ? 0.0 : add);
+        merged_position[static_cast<std::size_t>(out)] =
+            static_cast<std::uint8_t>(position[static_cast<std::size_t>(from)] | (take_left ? 0 : half));
+      }
+      std::copy_n(merged_value.begin(), 2 * half, value.begin());
+      std::copy_n(merged_position.begin(), 2 * half, position.begin());
+    }
+    sum[0] = 0.0;
+    with[0] = 0;
+    for (std::size_t m = 0; m < static_cast<std::size_t>(kSize); ++m) {
+      sum[m + 1] = sum[m] + value[m];
+      with[m + 1] = with[m] + kByteOfBit[position[m]];
+    }
+  }
+  // The number of sorted values >= threshold.
+  int count_at_least(double threshold) const noexcept {
+    int m = 0;
+    for (int step = kSize; step >= 1; step >>= 1) {
+      if (m + step <= kSize && value[static_cast<std::size_t>(m + step - 1)] >= threshold) m += step;
+    }
+    return m;
+  }
+};
+
+// F[s] <- Σ_{j ⊇ s} F[j] over the 2^L positions (bit b: add each upper half onto its lower).
+template <int L, class T>
+void superset_sums(std::array<T, std::size_t{1} << L>& f) noexcept {
+  for (std::size_t half = 1; half < f.size(); half <<= 1) {
+    for (std::size_t base = 0; base < f.size(); base += 2 * half) {
+      for (std::size_t j = 0; j < half; ++j) f[base + j] += f[base + half + j];
+    }
+  }
+}
+
+template <int L>
+void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& point, double* x_out) noexcept {
+  constexpr int kSize = 1 << L;
   const int n = k + 1;
-  // A t_θ within the rounding error of its sum λ_0 + Σ λ_i is indistinguishable from 0 and
-  // is treated as 0, so that rounding does not create focal sets of mass ~1e-20 (e.g. the
-  // triples of the unclipped solution, whose t is exactly 0).
+  const int high_bits = k - L;
+  const std::size_t blocks = std::size_t{1} << high_bits;
   double magnitude = 0.0;
   for (int i = 0; i < n; ++i) magnitude += std::abs(lambda[i]);
   const double zero = 4.0 * std::numeric_limits<double>::epsilon() * magnitude;
-  const double* t = w.t.data();
-  double* x = w.x.data();
-  std::array<double, 4> sum{};
-  for (std::size_t m = 0; m < masks; m += 4) {  // masks >= 16 (k >= 4)
-    for (std::size_t j = 0; j < 4; ++j) {
-      const double v = t[m + j] > zero ? t[m + j] : 0.0;
-      x[m + j] = v;
-      sum[j] += v * v;
-    }
-  }
-  // The empty set and the singletons are not unknowns of Eq. 6.
-  double removed = x[0] * x[0];
-  x[0] = 0.0;
-  for (int i = 0; i < k; ++i) {
-    double& v = x[std::size_t{1} << i];
-    removed += v * v;
-    v = 0.0;
-  }
-  return 0.5 * (((sum[0] + sum[1]) + (sum[2] + sum[3])) - removed);
-}
 
-// A x and the residual max_i |(A x - B)_i|; writes the gradient of the dual, B - A x.
-// cover[b+1] = Σ_{θ ∋ b} x_θ by folding the top bit: the masks with bit b are the upper
-// half of the current array, whose sum is cover[b+1], and adding the upper half onto the
-// lower half leaves the same problem for bits 0..b-1 (2·2^k additions in all, contiguous).
-// After the last fold one entry is left: Σ_θ x_θ = cover[0].
-double cover_residual(int k, const double* rhs, Workspace& w, double* gradient) noexcept {
-  const int n = k + 1;
-  const double* source = w.x.data();
-  double* folded = w.fold.data();
-  for (int b = k - 1; b >= 0; --b) {
+  const SortedLow<L> low(lambda);
+  std::array<double, (std::size_t{1} << (kMaxSolveOutcomes - 4))> t_high;  // blocks <= 2^(16-L)
+  t_high[0] = lambda[0];
+  for (int b = 0; b < high_bits; ++b) {
     const std::size_t half = std::size_t{1} << b;
-    std::array<double, 4> sum{};
-    if (half >= 4) {
-      for (std::size_t j = 0; j < half; j += 4) {
-        for (std::size_t l = 0; l < 4; ++l) {
-          const double upper = source[half + j + l];
-          sum[l] += upper;
-          folded[j + l] = source[j + l] + upper;
-        }
-      }
-    } else {
-      for (std::size_t j = 0; j < half; ++j) {
-        sum[0] += source[half + j];
-        folded[j] = source[j] + source[half + j];
+    for (std::size_t j = 0; j < half; ++j) t_high[half + j] = t_high[j] + lambda[L + b + 1];
+  }
+
+  auto& c = point.counts;
+  for (int i = 0; i < n; ++i) std::fill_n(c[static_cast<std::size_t>(i)].begin() + i, n - i, 0u);
+  std::array<double, kMaxDual> cover{};
+  // Histograms over the prefix lengths: blocks with m_h = m; blocks with m_x = m, their
+  // Σ t_high and Σ t_high².
+  std::array<std::uint32_t, kSize + 1> hessian_blocks{};
+  std::array<double, kSize + 1> x_blocks{};
+  std::array<double, kSize + 1> x_offset{};
+  std::array<double, kSize + 1> x_offset_square{};
+  for (std::size_t block = 0; block < blocks; ++block) {
+    const double offset = t_high[block];
+    double* x_block = x_out != nullptr ? x_out + (block << L) : nullptr;
+    const int in_hessian = low.count_at_least(-zero - offset);
+    if (in_hessian == 0) {
+      if (x_block != nullptr) std::fill_n(x_block, kSize, 0.0);
+      continue;
+    }
+    int positive = in_hessian;
+    while (positive > 0 && !(low.value[static_cast<std::size_t>(positive) - 1] > zero - offset)) --positive;
+    const auto mh = static_cast<std::size_t>(in_hessian);
+    const auto mx = static_cast<std::size_t>(positive);
+    ++hessian_blocks[mh];
+    x_blocks[mx] += 1.0;
+    x_offset[mx] += offset;
+    x_offset_square[mx] += offset * offset;
+    const double total = static_cast<double>(positive) * offset + low.sum[mx];
+    const auto sets = static_cast<std::uint32_t>(in_hessian);
+    for (std::size_t high = block; high != 0; high &= high - 1) {
+      const auto e = static_cast<std::size_t>(std::countr_zero(high)) + L + 1;  // dual index
+      cover[e] += total;
+      c[0][e] += sets;
+      c[e][e] += sets;
+      const std::uint64_t with = low.with[mh];
+      for (std::size_t a = 0; a < static_cast<std::size_t>(L); ++a) c[a + 1][e] += (with >> (8 * a)) & 0xFFu;
+      for (std::size_t other = high & (high - 1); other != 0; other &= other - 1) {
+        c[e][static_cast<std::size_t>(std::countr_zero(other)) + L + 1] += sets;
       }
     }
-    w.cover[static_cast<std::size_t>(b) + 1] = (sum[0] + sum[1]) + (sum[2] + sum[3]);
-    source = folded;
+    if (x_block != nullptr) {
+      for (std::size_t m = 0; m < static_cast<std::size_t>(kSize); ++m) {
+        x_block[low.position[m]] = m < mx ? offset + low.value[m] : 0.0;
+      }
+    }
   }
-  w.cover[0] = source[0];
+
+  // Per low position: the blocks in which it is active (suffix sums of the histograms).
+  std::array<std::uint32_t, kSize> hessian_at{};  // by position
+  std::array<double, kSize> x_at{};               // Σ x over blocks, by position
+  double square = 0.0;
+  std::uint32_t hessian_running = 0;
+  double count_running = 0.0;
+  double offset_running = 0.0;
+  double offset_square_running = 0.0;
+  for (int i = kSize - 1; i >= 0; --i) {
+    const auto index = static_cast<std::size_t>(i);
+    hessian_running += hessian_blocks[index + 1];
+    count_running += x_blocks[index + 1];
+    offset_running += x_offset[index + 1];
+    offset_square_running += x_offset_square[index + 1];
+    const double v = low.value[index];
+    hessian_at[low.position[index]] = hessian_running;
+    x_at[low.position[index]] = count_running * v + offset_running;
+    square += count_running * v * v + 2.0 * v * offset_running + offset_square_running;
+  }
+  superset_sums<L>(hessian_at);
+  superset_sums<L>(x_at);
+  cover[0] = x_at[0];
+  c[0][0] = hessian_at[0];
+  for (std::size_t a = 0; a < static_cast<std::size_t>(L); ++a) {
+    cover[a + 1] = x_at[std::size_t{1} << a];
+    c[0][a + 1] = c[a + 1][a + 1] = hessian_at[std::size_t{1} << a];
+    for (std::size_t b = a + 1; b < static_cast<std::size_t>(L); ++b) {
+      c[a + 1][b + 1] = hessian_at[(std::size_t{1} << a) | (std::size_t{1} << b)];
+    }
+  }
+  // (x_at[0] and hessian_at[0] sum over every block and position: Σ x and |S|.)
+
+  // Take out the empty set and the singletons (dual index i, 0 for the empty set), deciding
+  // their activity by the same comparisons as the blocks.
+  for (int i = 0; i <= k; ++i) {
+    const std::size_t mask = i == 0 ? 0 : std::size_t{1} << (i - 1);
+    const double offset = t_high[mask >> L];
+    const double t_low = i >= 1 && i <= L ? lambda[i] : 0.0;
+    if (!(t_low >= -zero - offset)) continue;
+    const double x = t_low > zero - offset ? offset + t_low : 0.0;
+    square -= x * x;
+    cover[0] -= x;
+    c[0][0] -= 1;
+    if (i > 0) {
+      cover[static_cast<std::size_t>(i)] -= x;
+      c[0][static_cast<std::size_t>(i)] -= 1;
+      c[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)] -= 1;
+    }
+    if (x_out != nullptr) x_out[mask] = 0.0;
+  }
+
+  double value = -0.5 * square;
   double residual = 0.0;
   for (int i = 0; i < n; ++i) {
-    gradient[i] = rhs[i] - w.cover[static_cast<std::size_t>(i)];
-    residual = std::max(residual, std::abs(gradient[i]));
+    value += rhs[i] * lambda[i];
+    point.gradient[static_cast<std::size_t>(i)] = rhs[i] - cover[static_cast<std::size_t>(i)];
+    residual = std::max(residual, std::abs(point.gradient[static_cast<std::size_t>(i)]));
   }
-  return residual;
+  point.cover = cover;
+  point.value = value;
+  point.residual = residual;
 }
 
-// Bit count without relying on a popcnt instruction (the build does not assume one).
-inline std::uint32_t popcount64(std::uint64_t v) noexcept {
-  v = v - ((v >> 1) & 0x5555555555555555ULL);
-  v = (v & 0x3333333333333333ULL) + ((v >> 2) & 0x3333333333333333ULL);
-  v = (v + (v >> 4)) & 0x0F0F0F0F0F0F0F0FULL;
-  return static_cast<std::uint32_t>((v * 0x0101010101010101ULL) >> 56);
-}
-
-// The generalised Hessian of -g, A_S A_Sᵀ over the active sets S: entry (i, j) counts the
-// active sets holding i and j (index 0 standing for the row of ones). Counted with popcounts
-// over a bitset of S instead of per set and pair: within a 64-mask word the elements 1..6 are
-// bits 0..5 of the position, so the sets of a word holding element a are those under the
-// fixed pattern kPosition[a]; the elements 7..k are bits of the word index, shared by all
-// sets of the word. Per word that is at most 1 + 6 + 15 popcounts, O(2^k / 64 · k²) in all.
-void build_hessian(int k, const Workspace& w, DualMatrix& hessian) noexcept {
-  constexpr std::array<std::uint64_t, 6> kPosition{0xAAAAAAAAAAAAAAAAULL, 0xCCCCCCCCCCCCCCCCULL,
-                                                  0xF0F0F0F0F0F0F0F0ULL, 0xFF00FF00FF00FF00ULL,
-                                                  0xFFFF0000FFFF0000ULL, 0xFFFFFFFF00000000ULL};
-  const int n = k + 1;
-  const int low = std::min(k, 6);
-  std::array<std::array<std::uint32_t, kMaxDual>, kMaxDual> count;  // upper triangle i <= j < n
-  for (int i = 0; i < n; ++i) std::fill_n(count[static_cast<std::size_t>(i)].begin(), n, 0u);
-  const std::size_t masks = std::size_t{1} << k;
-  for (std::size_t base = 0; base < masks; base += 64) {
-    // The active sets S = {θ : x_θ > 0} of this word as a bitset.
-    const std::size_t size = std::min<std::size_t>(64, masks);
-    std::uint64_t s = 0;
-    for (std::size_t j = 0; j < size; ++j) s |= std::uint64_t{w.x[base + j] > 0.0} << j;
-    if (s == 0) continue;
-    const std::size_t word = base / 64;
-    const auto all = popcount64(s);
-    std::array<std::uint32_t, 6> with{};  // with[a]: sets of the word holding element a + 1
-    count[0][0] += all;
-    for (int a = 0; a < low; ++a) {
-      const std::uint64_t sa = s & kPosition[static_cast<std::size_t>(a)];
-      with[static_cast<std::size_t>(a)] = popcount64(sa);
-      count[0][static_cast<std::size_t>(a) + 1] += with[static_cast<std::size_t>(a)];
-      count[static_cast<std::size_t>(a) + 1][static_cast<std::size_t>(a) + 1] += with[static_cast<std::size_t>(a)];
-      for (int b = a + 1; b < low; ++b) {
-        count[static_cast<std::size_t>(a) + 1][static_cast<std::size_t>(b) + 1] +=
-            popcount64(sa & kPosition[static_cast<std::size_t>(b)]);
-      }
-    }
-    // Elements from the word index: every set of the word holds them.
-    for (std::size_t high = word; high != 0; high &= high - 1) {
-      const std::size_t e = static_cast<std::size_t>(std::countr_zero(high)) + 7;  // dual index
-      count[0][e] += all;
-      for (int a = 0; a < low; ++a) count[static_cast<std::size_t>(a) + 1][e] += with[static_cast<std::size_t>(a)];
-      for (std::size_t other = high; other != 0; other &= other - 1) {
-        count[e][static_cast<std::size_t>(std::countr_zero(other)) + 7] += all;
-      }
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    for (int j = i; j < n; ++j) {
-      hessian(i, j) = hessian(j, i) = static_cast<double>(count[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]);
-    }
+// Evaluates the dual at λ (k >= 4); with x_out, also writes x(λ) by mask (2^k entries).
+void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& point, double* x_out) noexcept {
+  switch (std::clamp(k / 2, 2, kMaxLow)) {  // L ≈ k/2 balances the 2^L table and the 2^(k-L) blocks
+    case 2: evaluate_dual<2>(k, lambda, rhs, point, x_out); break;
+    case 3: evaluate_dual<3>(k, lambda, rhs, point, x_out); break;
+    case 4: evaluate_dual<4>(k, lambda, rhs, point, x_out); break;
+    case 5: evaluate_dual<5>(k, lambda, rhs, point, x_out); break;
+    default: evaluate_dual<6>(k, lambda, rhs, point, x_out); break;
   }
 }
 
@@ -210,109 +321,130 @@ struct SolveStats {
   int iterations = 0;
 };
 
-// H s = g for the regularised (positive definite) Hessian, n = k + 1 <= 17: a hand-written
-// Cholesky H = L Lᵀ with the two triangular solves (for these tiny systems the generic
-// library kernels cost more than the arithmetic); LDLT as a fallback should rounding make
-// H numerically indefinite (tiny μ on a singular active-set Hessian).
-DualVector solve_positive_definite(const DualMatrix& hessian, const DualVector& gradient) {
-  const int n = static_cast<int>(hessian.rows());
-  std::array<std::array<double, kMaxDual>, kMaxDual> lower;  // lower[i][j] = L_ij, j <= i (only these are set)
+using SmallMatrix = std::array<std::array<double, kMaxDual>, kMaxDual>;
+
+// H s = g for the symmetric n × n H (n = k + 1 <= 17) by a hand-written Cholesky H = L Lᵀ
+// and the two triangular solves (for these tiny systems the generic library kernels cost
+// more than the arithmetic). Returns false, leaving `step` undefined, when a pivot falls to
+// 1e-9 of its diagonal entry or below: H is then singular to working precision (an active
+// set whose rows A_S are dependent, e.g. pairs only) and needs regularising.
+bool solve_cholesky(int n, const SmallMatrix& h, const double* g, double* step) noexcept {
+  SmallMatrix lower;  // lower[i][j] = L_ij, j <= i (only these are set)
   for (int j = 0; j < n; ++j) {
     auto& row_j = lower[static_cast<std::size_t>(j)];
-    double diagonal = hessian(j, j);
+    double diagonal = h[static_cast<std::size_t>(j)][static_cast<std::size_t>(j)];
     for (int p = 0; p < j; ++p) diagonal -= row_j[static_cast<std::size_t>(p)] * row_j[static_cast<std::size_t>(p)];
-    if (!(diagonal > 0.0)) return hessian.ldlt().solve(gradient);
+    if (!(diagonal > 1e-9 * h[static_cast<std::size_t>(j)][static_cast<std::size_t>(j)])) return false;
     const double pivot = std::sqrt(diagonal);
     row_j[static_cast<std::size_t>(j)] = pivot;
     for (int i = j + 1; i < n; ++i) {
       auto& row_i = lower[static_cast<std::size_t>(i)];
-      double v = hessian(i, j);
+      double v = h[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
       for (int p = 0; p < j; ++p) v -= row_i[static_cast<std::size_t>(p)] * row_j[static_cast<std::size_t>(p)];
       row_i[static_cast<std::size_t>(j)] = v / pivot;
     }
   }
-  DualVector step(n);
   for (int i = 0; i < n; ++i) {  // L y = g
     const auto& row_i = lower[static_cast<std::size_t>(i)];
-    double v = gradient(i);
-    for (int p = 0; p < i; ++p) v -= row_i[static_cast<std::size_t>(p)] * step(p);
-    step(i) = v / row_i[static_cast<std::size_t>(i)];
+    double v = g[i];
+    for (int p = 0; p < i; ++p) v -= row_i[static_cast<std::size_t>(p)] * step[p];
+    step[i] = v / row_i[static_cast<std::size_t>(i)];
   }
   for (int i = n - 1; i >= 0; --i) {  // Lᵀ s = y
-    double v = step(i);
-    for (int p = i + 1; p < n; ++p) v -= lower[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)] * step(p);
-    step(i) = v / lower[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)];
+    double v = step[i];
+    for (int p = i + 1; p < n; ++p) v -= lower[static_cast<std::size_t>(p)][static_cast<std::size_t>(i)] * step[p];
+    step[i] = v / lower[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)];
   }
-  return step;
+  return true;
 }
 
-// Semismooth Newton on the dual of min ½||x||² s.t. A x = B, x >= 0 (see the header).
-// Leaves x in w.x and λ in lambda[0..k].
+// The Newton direction at `point`: H s = ∇g with H = A_S A_Sᵀ. A singular H (dependent
+// active rows) is regularised, Levenberg style, by μ = 1e-12 (1 + H_00) + residual, which
+// vanishes with the residual; Eigen's LDLT is the last resort should rounding leave even
+// that numerically indefinite.
+void newton_direction(int n, const DualPoint& point, double* step) {
+  SmallMatrix h;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i; j < n; ++j) {
+      h[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = h[static_cast<std::size_t>(j)][static_cast<std::size_t>(i)] =
+          static_cast<double>(point.counts[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)]);
+    }
+  }
+  if (solve_cholesky(n, h, point.gradient.data(), step)) return;
+  const double mu = 1e-12 * (1.0 + h[0][0]) + point.residual;
+  for (int i = 0; i < n; ++i) h[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)] += mu;
+  if (solve_cholesky(n, h, point.gradient.data(), step)) return;
+  DualMatrix matrix(n, n);
+  DualVector gradient(n);
+  for (int i = 0; i < n; ++i) {
+    gradient(i) = point.gradient[static_cast<std::size_t>(i)];
+    for (int j = 0; j < n; ++j) matrix(i, j) = h[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  }
+  const DualVector solution = matrix.ldlt().solve(gradient);
+  for (int i = 0; i < n; ++i) step[i] = solution(i);
+}
+
+const DualMatrix& gram_pseudo_inverse(int k);
+
+// Semismooth Newton on the dual of min ½||x||² s.t. A x = B, x >= 0 (see the header), with
+// the full Newton step whenever it is an Armijo ascent step or halves the residual, else
+// backtracking. On a fixed active set the dual is quadratic, so once the active set of the
+// solution is reached one step lands on it (the Hessian is not regularised unless
+// singular). Leaves x in w.x, A x in w.cover and λ in lambda[0..k].
 SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lambda) {
   const int n = k + 1;
-  // Start from the dual of the unclipped solution, x_pair = c, x_|θ|>2 = 0 (DESIGN §3):
-  // λ_0 = 3c, λ_i = -c gives t_pair = c, t_triple = 0, t_larger < 0. With no clipping this
-  // is the exact solution for c = 2 r / (k (k-1)).
-  const double pairs = 0.5 * k * (k - 1);
-  const double c = rhs[0] / pairs;
-  lambda[0] = 3.0 * c;
-  for (int i = 1; i <= k; ++i) lambda[i] = -c;
-
-  std::array<double, kMaxDual> gradient{};
-  std::array<double, kMaxDual> trial{};
-  std::array<double, kMaxDual> trial_gradient{};
-  fill_dual_sums(lambda, k, w.t.data());
-  double dual_value = -fill_primal(k, lambda, w);
-  double residual = cover_residual(k, rhs, w, gradient.data());
-  for (int i = 0; i < n; ++i) dual_value += rhs[i] * lambda[i];
-
-  SolveStats stats;
-  DualMatrix hessian(n, n);
-  DualVector step(n);
-  DualVector grad(n);
-  for (; stats.iterations < kMaxNewtonIterations && residual > kNewtonTarget; ++stats.iterations) {
-    // Generalised Hessian of -g, A_S A_Sᵀ, from the active sets of the current λ.
-    build_hessian(k, w, hessian);
-    // Levenberg regularisation: singular active sets (e.g. only pairs, rank k) stay
-    // solvable, and it vanishes with the residual so the local convergence stays fast.
-    const double mu = 1e-12 * (1.0 + hessian(0, 0)) + residual;
+  // Start. Without clipping (Σ_i d_i = 2r for the intervals of DESIGN §3 step 1, k >= 3:
+  // every feasible x lives on pairs) the solution is x_pair = c = 2r / (k (k-1)), whose dual
+  // λ_0 = 3c, λ_i = -c gives t_pair = c, t_triple = 0, t_larger < 0: exact at once. Otherwise
+  // the dual of the minimum-norm solution without the sign constraint, (A Aᵀ)⁺ B, which is
+  // exact whenever that solution has no negative mass (often so for small k when clipped).
+  double demand = 0.0;
+  for (int i = 1; i <= k; ++i) demand += rhs[i];
+  if (std::abs(demand - 2.0 * rhs[0]) <= 1e-14) {
+    const double c = rhs[0] / (0.5 * k * (k - 1));
+    lambda[0] = 3.0 * c;
+    for (int i = 1; i <= k; ++i) lambda[i] = -c;
+  } else {
+    const DualMatrix& inverse = gram_pseudo_inverse(k);
     for (int i = 0; i < n; ++i) {
-      hessian(i, i) += mu;
-      grad(i) = gradient[i];
+      lambda[i] = 0.0;
+      for (int j = 0; j < n; ++j) lambda[i] += inverse(i, j) * rhs[j];
     }
-    step = solve_positive_definite(hessian, grad);
-    const double slope = grad.dot(step);  // > 0: ascent direction of g
+  }
 
+  // Two points, the current and the trial, whose x live in w.x and w.x_trial.
+  std::array<DualPoint, 2> points;
+  DualPoint* current = &points[0];
+  DualPoint* trial_point = &points[1];
+  // x is written at every evaluation for small k (2^k stores cost less than one more
+  // evaluation), else once at the end.
+  const bool track_x = k <= 7;
+  evaluate_dual(k, lambda, rhs, *current, track_x ? w.x.data() : nullptr);
+  SolveStats stats;
+  std::array<double, kMaxDual> step{};
+  std::array<double, kMaxDual> trial{};
+  for (; stats.iterations < kMaxNewtonIterations && current->residual > kNewtonTarget; ++stats.iterations) {
+    newton_direction(n, *current, step.data());
+    double slope = 0.0;  // > 0: ascent direction of g
+    for (int i = 0; i < n; ++i) slope += current->gradient[static_cast<std::size_t>(i)] * step[static_cast<std::size_t>(i)];
     bool accepted = false;
     double s = 1.0;
     for (int halving = 0; halving < kMaxLineSearchHalvings && !accepted; ++halving, s *= 0.5) {
-      for (int i = 0; i < n; ++i) trial[i] = lambda[i] + s * step(i);
-      fill_dual_sums(trial.data(), k, w.t.data());
-      double trial_value = -fill_primal(k, trial.data(), w);
-      for (int i = 0; i < n; ++i) trial_value += rhs[i] * trial[i];
-      const bool armijo = trial_value >= dual_value + 1e-4 * s * slope;
-      if (armijo || s == 1.0) {
-        // The full step is also taken when it halves the residual: near the solution the
-        // increase of g is below its rounding, while the residual still shows progress.
-        const double trial_residual = cover_residual(k, rhs, w, trial_gradient.data());
-        if (armijo || trial_residual <= 0.5 * residual) {
-          accepted = true;
-          residual = trial_residual;
-          dual_value = trial_value;
-          std::copy_n(trial.begin(), n, lambda);
-          std::copy_n(trial_gradient.begin(), n, gradient.begin());
-        }
-      }
+      for (int i = 0; i < n; ++i) trial[static_cast<std::size_t>(i)] = lambda[i] + s * step[static_cast<std::size_t>(i)];
+      evaluate_dual(k, trial.data(), rhs, *trial_point, track_x ? w.x_trial.data() : nullptr);
+      // The full step is also taken when it halves the residual: near the solution the
+      // increase of g is below its rounding, while the residual still shows progress.
+      accepted = trial_point->value >= current->value + 1e-4 * s * slope ||
+                 (s == 1.0 && trial_point->residual <= 0.5 * current->residual);
     }
-    if (!accepted) {
-      // No progress possible at this precision: restore x, cover of the current λ.
-      fill_dual_sums(lambda, k, w.t.data());
-      fill_primal(k, lambda, w);
-      residual = cover_residual(k, rhs, w, gradient.data());
-      break;
-    }
+    if (!accepted) break;  // no progress possible at this precision
+    std::copy_n(trial.begin(), n, lambda);
+    std::swap(current, trial_point);
+    w.x.swap(w.x_trial);
   }
-  stats.residual = residual;
+  if (!track_x) evaluate_dual(k, lambda, rhs, *current, w.x.data());
+  std::copy_n(current->cover.begin(), n, w.cover.begin());
+  stats.residual = current->residual;
   return stats;
 }
 
@@ -522,7 +654,7 @@ BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2Bel
   mass.reserve(focal);
   for (int i = 0; i < cells; ++i) mass.append_new(FocalSet::singleton(i), bel[static_cast<std::size_t>(i)]);
   for (std::size_t m = 0; m < masks; ++m) {
-    if (has_two_bits(m)) mass.append_new(FocalSet{m, 0}, workspace.x[m]);
+    if (workspace.x[m] != 0.0 && has_two_bits(m)) mass.append_new(FocalSet{m, 0}, workspace.x[m]);
   }
   if (stats.frame_mass > 0.0) mass.add(mass.frame(), stats.frame_mass);
 

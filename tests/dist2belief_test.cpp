@@ -11,6 +11,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -376,6 +377,137 @@ TEST(Dist2Belief, NonNegativeSolutionAgreesWithDykstraForSmallK) {
     const std::vector<double> reference = dykstra(iv, 20000);
     for (std::size_t m = 0; m < newton.size(); ++m) {
       EXPECT_NEAR(newton[m], reference[m], 1e-6) << "trial " << trial << " k " << k << " mask " << m;
+    }
+  }
+}
+
+// A plain reference for the non-negative solve: semismooth Newton on the same dual written
+// directly over the 2^k masks (t, x, A x and the Hessian A_S A_Sᵀ by explicit loops,
+// Gaussian elimination, a fixed small regularisation and Armijo backtracking from λ = 0).
+// It shares no code with the library's solver (sorted subset-sum tables, warm starts,
+// Cholesky), so agreement checks that machinery; uniqueness of the minimiser makes the
+// comparison exact up to the convergence tolerance.
+std::vector<double> reference_nonnegative(const Intervals& iv) {
+  const int k = static_cast<int>(iv.bel.size());
+  const int n = k + 1;
+  const std::size_t masks = std::size_t{1} << k;
+  const std::vector<double> b = rhs_of(iv);
+  const auto t_of = [&](const std::vector<double>& lambda, std::size_t mask) {
+    double t = lambda[0];
+    for (int i = 0; i < k; ++i) {
+      if (mask >> i & 1) t += lambda[static_cast<std::size_t>(i) + 1];
+    }
+    return t;
+  };
+  const auto residual_of = [&](const std::vector<double>& lambda) {
+    std::vector<double> gradient = b;
+    for (std::size_t m = 0; m < masks; ++m) {
+      if (std::popcount(m) < 2) continue;
+      const double x = std::max(0.0, t_of(lambda, m));
+      gradient[0] -= x;
+      for (int i = 0; i < k; ++i) {
+        if (m >> i & 1) gradient[static_cast<std::size_t>(i) + 1] -= x;
+      }
+    }
+    double residual = 0.0;
+    for (double g : gradient) residual = std::max(residual, std::abs(g));
+    return residual;
+  };
+  const auto dual_value = [&](const std::vector<double>& lambda) {
+    double g = 0.0;
+    for (int r = 0; r < n; ++r) g += b[static_cast<std::size_t>(r)] * lambda[static_cast<std::size_t>(r)];
+    for (std::size_t m = 0; m < masks; ++m) {
+      if (std::popcount(m) < 2) continue;
+      const double x = std::max(0.0, t_of(lambda, m));
+      g -= 0.5 * x * x;
+    }
+    return g;
+  };
+  std::vector<double> lambda(static_cast<std::size_t>(n), 0.0);
+  std::vector<double> x(masks, 0.0);
+  double best_residual = std::numeric_limits<double>::infinity();
+  int since_best = 0;
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    std::vector<double> gradient = b;
+    std::vector<double> h(static_cast<std::size_t>(n * n), 0.0);
+    for (std::size_t m = 0; m < masks; ++m) {
+      if (std::popcount(m) < 2) continue;
+      const double t = t_of(lambda, m);
+      x[m] = std::max(0.0, t);
+      std::vector<int> rows{0};
+      for (int i = 0; i < k; ++i) {
+        if (m >> i & 1) rows.push_back(i + 1);
+      }
+      for (int r : rows) gradient[static_cast<std::size_t>(r)] -= x[m];
+      if (t < 0.0) continue;
+      for (int r : rows) {
+        for (int c : rows) h[static_cast<std::size_t>(r * n + c)] += 1.0;
+      }
+    }
+    double residual = 0.0;
+    for (double g : gradient) residual = std::max(residual, std::abs(g));
+    // Converged, or no better residual for 8 iterations (stalled at rounding).
+    if (residual < best_residual) {
+      best_residual = residual;
+      since_best = 0;
+    }
+    if (residual < 1e-15 || ++since_best > 8) break;
+    for (int r = 0; r < n; ++r) h[static_cast<std::size_t>(r * n + r)] += 1e-13 * (1.0 + h[0]);
+    // Gaussian elimination with partial pivoting: step = H⁻¹ gradient.
+    std::vector<double> step = gradient;
+    for (int col = 0; col < n; ++col) {
+      int pivot = col;
+      for (int r = col + 1; r < n; ++r) {
+        if (std::abs(h[static_cast<std::size_t>(r * n + col)]) > std::abs(h[static_cast<std::size_t>(pivot * n + col)])) pivot = r;
+      }
+      for (int c = 0; c < n; ++c) std::swap(h[static_cast<std::size_t>(col * n + c)], h[static_cast<std::size_t>(pivot * n + c)]);
+      std::swap(step[static_cast<std::size_t>(col)], step[static_cast<std::size_t>(pivot)]);
+      for (int r = col + 1; r < n; ++r) {
+        const double f = h[static_cast<std::size_t>(r * n + col)] / h[static_cast<std::size_t>(col * n + col)];
+        for (int c = col; c < n; ++c) h[static_cast<std::size_t>(r * n + c)] -= f * h[static_cast<std::size_t>(col * n + c)];
+        step[static_cast<std::size_t>(r)] -= f * step[static_cast<std::size_t>(col)];
+      }
+    }
+    for (int r = n - 1; r >= 0; --r) {
+      for (int c = r + 1; c < n; ++c) step[static_cast<std::size_t>(r)] -= h[static_cast<std::size_t>(r * n + c)] * step[static_cast<std::size_t>(c)];
+      step[static_cast<std::size_t>(r)] /= h[static_cast<std::size_t>(r * n + r)];
+    }
+    double slope = 0.0;
+    for (int r = 0; r < n; ++r) slope += gradient[static_cast<std::size_t>(r)] * step[static_cast<std::size_t>(r)];
+    const double current = dual_value(lambda);
+    std::vector<double> trial(static_cast<std::size_t>(n));
+    double s = 1.0;
+    for (int halving = 0; halving < 80; ++halving, s *= 0.5) {
+      for (int r = 0; r < n; ++r) trial[static_cast<std::size_t>(r)] = lambda[static_cast<std::size_t>(r)] + s * step[static_cast<std::size_t>(r)];
+      if (dual_value(trial) >= current + 1e-4 * s * slope) break;
+      // Near the solution the gain in g is below its rounding: take the full step if it
+      // reduces the residual.
+      if (s == 1.0 && residual_of(trial) < residual) break;
+    }
+    lambda = trial;
+  }
+  for (std::size_t m = 0; m < masks; ++m) x[m] = std::popcount(m) < 2 ? 0.0 : std::max(0.0, t_of(lambda, m));
+  return x;
+}
+
+TEST(Dist2Belief, NonNegativeSolutionAgreesWithAPlainReferenceSolver) {
+  Rng rng(4242);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const int k = 1 + static_cast<int>(rng.integer(12));  // 1..12
+    const Counts counts = random_counts(rng, k, trial % 4 == 0 ? 2000 : 60);
+    const double epsilon = random_epsilon(rng);
+    const Intervals iv = intervals_of(counts, epsilon);
+    const auto solution = solve_ambiguous_masses_report(iv.bel, iv.pl, Dist2BeliefMethod::kNonNegative);
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", k " + std::to_string(k));
+    ASSERT_EQ(solution.masses.size(), std::size_t{1} << k);
+    if (k == 1) {  // no unknowns: everything but Bel_1 goes to the frame
+      EXPECT_EQ(solution.masses[0] + solution.masses[1], 0.0);
+      EXPECT_NEAR(solution.frame_mass, 1.0 - iv.bel[0], 1e-15);
+      continue;
+    }
+    const std::vector<double> reference = reference_nonnegative(iv);
+    for (std::size_t m = 0; m < reference.size(); ++m) {
+      ASSERT_NEAR(solution.masses[m], reference[m], 1e-12) << "mask " << m;
     }
   }
 }

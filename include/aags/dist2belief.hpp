@@ -82,9 +82,12 @@ std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::spa
 //
 // kNonNegative: min ||x||² s.t. A x = B, x >= 0, through its dual in k+1 variables λ:
 //   x_θ = max(0, λ_0 + Σ_{i∈θ} λ_i), maximise g(λ) = Bᵀλ - ½||x(λ)||² (concave), i.e. solve
-//   A·max(0, Aᵀλ) = B, by semismooth Newton with an Armijo line search on g, the
-//   generalised Hessian A_S A_Sᵀ over the active sets S = {θ : x_θ > 0} regularised and
-//   factorised by Eigen. x, λ satisfying x = max(0, Aᵀλ) and A x = B are the KKT
+//   A·max(0, Aᵀλ) = B, by semismooth Newton (full steps, Armijo backtracking on g as the
+//   safeguard) with the generalised Hessian A_S A_Sᵀ over the active sets S = {θ : t_θ >= 0},
+//   regularised only when singular. Start: the exact dual of the unclipped solution when
+//   no interval is clipped, else that of the unconstrained minimum-norm solution (A Aᵀ)⁺B.
+//   g, its gradient and Hessian come from sorted subset-sum tables in O(2^(k/2)·k²), not
+//   O(2^k) (src/dist2belief.cpp). x, λ satisfying x = max(0, Aᵀλ) and A x = B are the KKT
 //   conditions, so they certify optimality. For k <= 3 A has full column rank, Eq. 6 has
 //   one solution, and it is computed in closed form (dual left empty).
 //   If the constraints are not met within kEq6Tolerance after the solve (never for
