@@ -95,7 +95,7 @@ double MassFunction::lower_expectation(std::span<const double> values, double v_
     for (OutcomeMask bits = sets_[i].outcomes; bits != 0; bits &= bits - 1) {
       low = std::min(low, values[static_cast<std::size_t>(std::countr_zero(bits))]);
     }
-    assert(low != kInfinity);  // {U} alone has no lower value without V_max
+    assert(low != kInfinity);  // {U} alone: its value V_max is not given (use the three-argument form)
     sum += masses_[i] * low;
   }
   return sum;
@@ -109,10 +109,18 @@ double MassFunction::upper_expectation(std::span<const double> values, double v_
     for (OutcomeMask bits = sets_[i].outcomes; bits != 0; bits &= bits - 1) {
       high = std::max(high, values[static_cast<std::size_t>(std::countr_zero(bits))]);
     }
-    assert(high != -kInfinity);  // {L} alone has no upper value without V_min
+    assert(high != -kInfinity);  // {L} alone: its value V_min is not given (use the three-argument form)
     sum += masses_[i] * high;
   }
   return sum;
+}
+
+double MassFunction::lower_expectation(std::span<const double> values, double v_min, double v_max) const noexcept {
+  return expectation(values, v_min, v_max).lower;
+}
+
+double MassFunction::upper_expectation(std::span<const double> values, double v_min, double v_max) const noexcept {
+  return expectation(values, v_min, v_max).upper;
 }
 
 Interval MassFunction::expectation(std::span<const double> values, double v_min, double v_max) const noexcept {

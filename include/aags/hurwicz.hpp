@@ -4,6 +4,7 @@
 // α = 0 is robust (the lower bound decides), α = 1 optimistic (the upper bound decides).
 // [R] Alg. 2's last line swaps α and 1 - α; Eq. 3 and the text win.
 
+#include <algorithm>
 #include <cstddef>
 #include <span>
 
@@ -11,8 +12,11 @@
 
 namespace aags {
 
+// The two rounded products can leave [lower, upper] by an ulp (lower = upper = c giving
+// c ± ulp) or overflow near ±DBL_MAX: the result is clamped into [lower, upper].
 constexpr double hurwicz(double lower, double upper, double alpha) noexcept {
-  return (1.0 - alpha) * lower + alpha * upper;
+  const double h = (1.0 - alpha) * lower + alpha * upper;
+  return lower <= upper ? std::clamp(h, lower, upper) : h;
 }
 constexpr double hurwicz(Interval bounds, double alpha) noexcept { return hurwicz(bounds.lower, bounds.upper, alpha); }
 

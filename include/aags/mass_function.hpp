@@ -84,9 +84,15 @@ class MassFunction {
 
   // Lower and upper expectation of outcome values (values.size() == num_outcomes()).
   // The lower treats U as no lower than any outcome (a focal set must not be {U} alone),
-  // the upper treats L as no higher than any outcome (a focal set must not be {L} alone).
+  // the upper treats L as no higher than any outcome (a focal set must not be {L} alone);
+  // these two-bound forms are what dist2belief's mass functions need (every focal set there
+  // holds an outcome). The three-argument forms are defined for every mass function: a
+  // focal set of phantoms only has the value of its phantoms, {U} alone V_max, {L} alone
+  // V_min, {L, U} V_min in the lower and V_max in the upper.
   double lower_expectation(std::span<const double> values, double v_min) const noexcept;
   double upper_expectation(std::span<const double> values, double v_max) const noexcept;
+  double lower_expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
+  double upper_expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
   // Both in one pass: {lower, upper}.
   Interval expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
   // Both in one pass with separate values for the lower and the upper (used for merged
