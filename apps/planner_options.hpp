@@ -13,7 +13,6 @@
 // --horizon D -> "horizon". A planner without such a key rejects it (its from_json lists the
 // keys it accepts).
 
-#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <string>
@@ -79,10 +78,7 @@ inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64
 // The planner config of episode seed E: the --planner-config object, the flags over it, and
 // the derived seed unless one is given. Checked by the planner's from_json.
 inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uint64_t episode_seed) {
-  const std::vector<std::string_view> names = planner_names();
-  if (std::find(names.begin(), names.end(), args.planner) == names.end()) {
-    throw_invalid("--planner", args.planner, "expected one of aags, gbop, uct" + did_you_mean(args.planner, names));
-  }
+  check_planner_name(args.planner, "--planner");
   nlohmann::json config = args.planner_config.empty()
                               ? nlohmann::json::object()
                               : parse_json_argument("--planner-config", args.planner_config);

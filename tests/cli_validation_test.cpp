@@ -199,7 +199,7 @@ std::vector<Case> validation_cases() {
       {"simulate --env grid_world --steps 5 --json > /dev/full", 2, {"cannot write to standard output"}},
       // --- aags plan / run (planner configs) ---
       {"plan --env grid_world", 2, {"--planner", "required"}},
-      {"plan --env grid_world --planner uctt", 2, {"--planner = uctt", "did you mean \"uct\""}},
+      {"plan --env grid_world --planner uctt", 2, {"--planner = \"uctt\"", "did you mean \"uct\""}},
       {"plan --env grid_world --planner uct --planner-config '{\"rolout\": 5}'", 2,
        {"uct config key = \"rolout\"", "allowed keys", "did you mean \"rollout\""}},
       {"plan --env grid_world --planner aags --planner-config '{\"alpah\": 0.5}'", 2, {"did you mean \"alpha\""}},

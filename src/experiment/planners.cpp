@@ -7,12 +7,6 @@
 
 namespace aags::experiment {
 
-std::vector<std::string> planner_names() {
-  std::vector<std::string> names;
-  for (std::string_view name : aags::planner_names()) names.emplace_back(name);
-  return names;
-}
-
 nlohmann::json resolve_planner_params(const std::string& planner, const nlohmann::json& params) {
   return resolved_planner_config(planner, params);
 }

@@ -10,6 +10,7 @@
 
 #include "aags/env/factory.hpp"
 #include "aags/experiment/runner.hpp"
+#include "aags/planners/planner_factory.hpp"
 #include "aags/error.hpp"
 #include "aags/rng.hpp"
 
@@ -60,13 +61,7 @@ std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
   check_keys(where, item, {"label", "planner", "params", "sweep"});
   PlannerEntry base;
   base.planner = read_string(require(item, where, "planner"), where + "planner");
-  const auto names = planner_names();
-  if (std::find(names.begin(), names.end(), base.planner) == names.end()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    const std::vector<std::string_view> views(names.begin(), names.end());
-    throw_invalid(where + "planner", '"' + base.planner + '"', "expected one of: " + list + did_you_mean(base.planner, views));
-  }
+  check_planner_name(base.planner, where + "planner");
   base.label = item.contains("label") ? read_string(item["label"], where + "label") : base.planner;
   base.params = item.value("params", json::object());
   if (!base.params.is_object()) throw_invalid(where + "params", base.params.dump(), "expected a JSON object");

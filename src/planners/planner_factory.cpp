@@ -8,12 +8,12 @@ namespace aags {
 
 std::vector<std::string_view> planner_names() { return {"aags", "gbop", "uct"}; }
 
-void check_planner_name(std::string_view name) {
+void check_planner_name(std::string_view name, std::string_view field) {
   const auto names = planner_names();
   if (std::find(names.begin(), names.end(), name) != names.end()) return;
   std::string list;
   for (std::string_view n : names) list += (list.empty() ? "" : ", ") + std::string(n);
-  throw_invalid("planner", '"' + std::string(name) + '"', "expected one of " + list);
+  throw_invalid(field, '"' + std::string(name) + '"', "expected one of " + list + did_you_mean(name, names));
 }
 
 nlohmann::json resolved_planner_config(std::string_view name, const nlohmann::json& config) {

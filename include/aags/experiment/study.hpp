@@ -63,9 +63,6 @@ struct StudyConfig {
   nlohmann::json to_json() const;
 };
 
-// The planner names a study accepts.
-std::vector<std::string> planner_names();
-
 // Checks planner params (without "seed") by the planner's from_json and returns the fully
 // resolved planner config as JSON (every field, "seed" included as given).
 nlohmann::json resolve_planner_params(const std::string& planner, const nlohmann::json& params);

@@ -41,9 +41,10 @@ namespace aags {
 // The names visit_planner accepts, in the order of the paper's comparison: "aags", "gbop", "uct".
 std::vector<std::string_view> planner_names();
 
-// Throws InvalidArgument("planner = \"name\" is invalid: expected one of aags, gbop, uct")
-// unless `name` is one of planner_names().
-void check_planner_name(std::string_view name);
+// Throws InvalidArgument("<field> = \"name\" is invalid: expected one of aags, gbop, uct
+// (did you mean \"uct\"?)") unless `name` is one of planner_names(); `field` names the
+// input it came from (a CLI flag, a config key).
+void check_planner_name(std::string_view name, std::string_view field = "planner");
 
 // The planner's config parsed and validated, back as JSON with every key (defaults filled in).
 nlohmann::json resolved_planner_config(std::string_view name, const nlohmann::json& config);
