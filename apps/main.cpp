@@ -12,6 +12,9 @@
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -40,6 +43,21 @@ int finish_output() {
   return 0;
 }
 
+// CLI11 answers an unknown first word with "A subcommand is required", which does not name
+// the word: this names it and suggests the nearest subcommand.
+void check_subcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return;
+  std::vector<std::string> names;
+  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+  for (const std::string& name : names) {
+    if (name == argv[1]) return;
+  }
+  std::string list;
+  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
+  const std::vector<std::string_view> views(names.begin(), names.end());
+  aags::throw_invalid("subcommand", argv[1], "expected one of " + list + aags::did_you_mean(argv[1], views));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -59,6 +77,7 @@ int main(int argc, char** argv) {
 
   std::signal(SIGPIPE, SIG_IGN);
   try {
+    check_subcommand(app, argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     app.exit(e);

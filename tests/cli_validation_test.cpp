@@ -137,7 +137,8 @@ std::vector<Case> validation_cases() {
       // --- command line in general (CLI11) ---
       {"", 2, {"A subcommand is required"}},
       {"belief --counts 1,2 --bogus", 2, {"--bogus"}},
-      {"bogus", 2, {"A subcommand is required"}},
+      {"bogus", 2, {"subcommand = bogus is invalid", "expected one of belief, confidence"}},
+      {"plann --env grid_world", 2, {"subcommand = plann", "did you mean \"plan\""}},
       {"--help > /dev/full", 2, {"cannot write to standard output"}},
       {"simulate --help > /dev/full", 2, {"cannot write to standard output"}},
       // --- aags belief ---
