@@ -39,7 +39,9 @@ if(AAGS_FUZZ)
 endif()
 if(AAGS_SANITIZE)
   set(AAGS_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_compile_options(${AAGS_SANITIZER_FLAGS} -O1 -gline-tables-only)
+  # -O0: half the compile time of -O1 under ASan (16.7 s vs 30.4 s of CPU for
+  # apps/run_command.cpp), which matters more to CI's budget than the slower tests.
+  add_compile_options(${AAGS_SANITIZER_FLAGS} -O0 -gline-tables-only)
   add_link_options(${AAGS_SANITIZER_FLAGS})
 endif()
 

@@ -19,7 +19,8 @@
 //   value = Σ q*_i v_i, E_p̂[v] <= value <= max_i v_i, value >= the value of the feasible
 //   q = e^{-r} p̂ + (1 - e^{-r}) e_best (KL(p̂ ‖ q) <= r since q >= e^{-r} p̂), the value is
 //   non-decreasing in the radius, kl_ball_max agrees with kl_ball_argmax; and the mirror
-//   images for the minimiser. No NaN or inf anywhere. Tolerances scale with max |v|.
+//   images for the minimiser. No NaN or inf anywhere. Tolerances scale with max |v|
+//   (floor 1e-300 for subnormal values).
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -90,6 +91,10 @@ bool is_valid(const Case& c) {
   return std::abs(total - 1.0) <= 1e-9 && c.radius >= 0.0 && std::isfinite(*highest - *lowest);
 }
 
+// 1e-9 relative to max |v|, with an absolute floor of 1e-300: below it doubles are
+// subnormal and carry too few digits for a relative bound.
+double value_tolerance(double magnitude) { return 1e-9 * magnitude + 1e-300; }
+
 // Checks the maximiser of sign·v (sign = +1: kl_ball_argmax, -1: kl_ball_argmin).
 void check_solution(const Case& c, const aags::KlBallSolution& solution, double sign) {
   const std::size_t k = c.p_hat.size();
@@ -101,7 +106,7 @@ void check_solution(const Case& c, const aags::KlBallSolution& solution, double 
     best = std::max(best, sign * c.values[i]);
     mean += c.p_hat[i] * sign * c.values[i];
   }
-  const double tol = 1e-9 * magnitude;
+  const double tol = value_tolerance(magnitude);
   const double value = sign * solution.value;
 
   require(std::isfinite(solution.value), kHarness, "finite value", solution.value, 0.0);
@@ -160,7 +165,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
     double magnitude = 0.0;
     for (double v : c.values) magnitude = std::max(magnitude, std::abs(v));
-    const double tol = 1e-9 * magnitude;
+    const double tol = value_tolerance(magnitude);
     const double max_value = aags::kl_ball_max(c.p_hat, c.values, c.radius);
     const double min_value = aags::kl_ball_min(c.p_hat, c.values, c.radius);
     require(std::abs(max_value - upper.value) <= tol, kHarness, "kl_ball_max = kl_ball_argmax", max_value, upper.value);

@@ -1,8 +1,8 @@
 // libFuzzer harness: the config readers a user reaches with a JSON file (issue 7).
 //
 // The input is the bytes of a config file. They are parsed as JSON the way the CLI does
-// (nlohmann::json::parse; a parse_error is what `aags experiment` turns into exit 2 with the
-// line and column), then handed to
+// (aags::experiment::parse_json_text: malformed JSON is an InvalidArgument with line and
+// column, exit 2), then handed to
 //   * aags::experiment::StudyConfig::from_json (the study reader of `aags experiment`, which
 //     also runs make_env on env_config and each planner's from_json on its params);
 //   * aags::make_env for every environment name, with the whole document as its config
@@ -24,6 +24,7 @@
 
 #include "aags/env/factory.hpp"
 #include "aags/error.hpp"
+#include "aags/experiment/files.hpp"
 #include "aags/experiment/study.hpp"
 #include "aags/planners/planner_factory.hpp"
 #include "fuzz_input.hpp"
@@ -50,11 +51,13 @@ void expect_ok_or_invalid(const char* what, Fn&& fn) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   nlohmann::json document;
-  try {
-    document = nlohmann::json::parse(std::string_view(reinterpret_cast<const char*>(data), size));
-  } catch (const nlohmann::json::parse_error&) {
-    return 0;  // malformed JSON: the CLI reports it with line and column (exit 2)
-  }
+  bool parsed = false;
+  expect_ok_or_invalid("parse_json_text", [&] {
+    document = aags::experiment::parse_json_text("CONFIG", "fuzz input",
+                                                 std::string(reinterpret_cast<const char*>(data), size));
+    parsed = true;
+  });
+  if (!parsed) return 0;
 
   expect_ok_or_invalid("StudyConfig::from_json", [&] {
     const auto config = aags::experiment::StudyConfig::from_json(document);

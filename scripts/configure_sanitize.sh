@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Configures build-sanitize/ (docs/HARDENING.md) unless it is configured already: clang-14,
 # ASan + UBSan + libFuzzer coverage on every target, assertions on (the "Sanitize" build
-# type adds neither -O nor -DNDEBUG; AAGS_SANITIZE adds -O1), no benchmarks, no Python
+# type adds neither -O nor -DNDEBUG; AAGS_SANITIZE adds -O0), no benchmarks, no Python
 # module. Used by scripts/test.sh and scripts/fuzz.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."

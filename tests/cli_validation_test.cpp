@@ -190,6 +190,7 @@ std::vector<Case> validation_cases() {
       {"simulate --env sailing --env-config '{\"seed\": -1}'", 2, {"seed = -1", "non-negative"}},
       {"simulate --env sailing --env-config '[1]'", 2, {"env-config = [1]", "JSON object"}},
       {"simulate --env sailing --env-config '{\"size\": 5,}'", 2, {"inline JSON", "malformed JSON at line 1, column 12"}},
+      {"simulate --env sailing --env-config '{\"size\": 1e999}'", 2, {"inline JSON", "a JSON number is out of range"}},
       {"simulate --env sailing --env-config $S/missing.json", 2, {"--env-config = $S/missing.json", "No such file or directory"}},
       {"simulate --env sailing --env-config $S/emptydir", 2, {"--env-config", "Is a directory"}},
       {"simulate --env sailing --seed -1", 2, {"--seed = -1", "whole number"}},

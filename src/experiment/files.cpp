@@ -95,6 +95,13 @@ nlohmann::json parse_json_text(std::string_view field, std::string_view source, 
     const std::size_t colon = detail.find(": ", detail.find("parse error"));
     if (colon != std::string::npos) detail = detail.substr(colon + 2);
     throw_invalid(field, source, "malformed JSON at " + line_column(text, error.byte) + ": " + detail);
+  } catch (const nlohmann::json::out_of_range& error) {
+    // A number beyond the double range (e.g. 1e999) is error 406, not a parse_error (found
+    // by fuzz/study_config_fuzz; it used to escape as an internal error).
+    std::string detail = error.what();
+    const std::size_t bracket = detail.find("] ");
+    if (bracket != std::string::npos) detail = detail.substr(bracket + 2);
+    throw_invalid(field, source, "a JSON number is out of range: " + detail);
   }
 }
 
