@@ -45,7 +45,9 @@ void MassFunction::add(FocalSet set, double mass) {
 
 void MassFunction::append_new(FocalSet set, double mass) {
   assert(!set.empty() && set.subset_of(frame()) && std::isfinite(mass));
-  assert(find_set(sets_, set) == sets_.size());
+  // The duplicate check is a linear search: checked for small mass functions only, since
+  // over dist2belief's 2^16 sets it made assertion-enabled builds quadratic (a fuzz timeout).
+  assert(sets_.size() > 256 || find_set(sets_, set) == sets_.size());
   if (mass == 0.0) return;
   sets_.push_back(set);
   masses_.push_back(mass);
