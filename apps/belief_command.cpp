@@ -57,12 +57,7 @@ void run_belief(const BeliefArguments& args) {
   }
   if (total == 0) throw_invalid("--counts", args.counts, "the counts must add up to more than 0");
   if (!(args.epsilon > 0.0 && args.epsilon <= 1.0)) throw_invalid("--epsilon", args.epsilon, "expected a number in (0, 1]");
-  const auto& names = ConfidenceModel::names();
-  if (std::find(names.begin(), names.end(), args.model) == names.end()) {
-    const std::vector<std::string_view> allowed(names.begin(), names.end());
-    throw_invalid("--confidence-model", args.model,
-                  "expected one of paper, logistic, hoeffding, calibrated" + did_you_mean(args.model, allowed));
-  }
+  const ConfidenceModel model = ConfidenceModel::from_name(args.model, "--confidence-model");
   if (args.confidence && !(*args.confidence >= 0.0 && *args.confidence <= 1.0)) {
     throw_invalid("--confidence", *args.confidence, "expected a number in [0, 1]");
   }
@@ -99,7 +94,7 @@ void run_belief(const BeliefArguments& args) {
   options.epsilon = args.epsilon;
   options.k_max = args.k_max;
   options.method = args.method == "pinv" ? Dist2BeliefMethod::kPseudoInverse : Dist2BeliefMethod::kNonNegative;
-  Dist2Belief to_belief(options, ConfidenceModel::from_name(args.model), args.confidence);
+  Dist2Belief to_belief(options, model, args.confidence);
   const BeliefFunction& belief = to_belief(counts);
   const MassFunction& mass = belief.mass();
   const FocalSet frame = mass.frame();

@@ -39,16 +39,7 @@ void run_confidence(const ConfidenceArguments& args, bool have_samples, bool hav
     throw_invalid("--samples/--confidence", have_samples ? "both given" : "neither given",
                   "give exactly one: --samples N (confidence at N) or --confidence C (samples needed for C)");
   }
-  const ConfidenceModel model = [&] {
-    try {
-      return ConfidenceModel::from_name(args.model);
-    } catch (const InvalidArgument&) {
-      const auto& names = ConfidenceModel::names();
-      const std::vector<std::string_view> allowed(names.begin(), names.end());
-      throw_invalid("--model", args.model,
-                    "expected one of paper, logistic, hoeffding, calibrated" + did_you_mean(args.model, allowed));
-    }
-  }();
+  const ConfidenceModel model = ConfidenceModel::from_name(args.model, "--model");
   const double epsilon = parse_real("--epsilon", args.epsilon, "expected a number in (0, 1]");
   if (!(epsilon > 0.0 && epsilon <= 1.0)) throw_invalid("--epsilon", args.epsilon, "expected a number in (0, 1]");
   int outcomes = 0;

@@ -116,12 +116,14 @@ double bisect(double low, double high, Predicate reaches) {
 
 }  // namespace
 
-ConfidenceModel ConfidenceModel::from_name(std::string_view name) {
+ConfidenceModel ConfidenceModel::from_name(std::string_view name, std::string_view field) {
   const auto& all = names();
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (all[i] == name) return ConfidenceModel(static_cast<Kind>(i));
   }
-  throw_invalid("model", std::string(name), "expected one of paper, logistic, hoeffding, calibrated");
+  const std::vector<std::string_view> allowed(all.begin(), all.end());
+  throw_invalid(field, std::string(name),
+                "expected one of paper, logistic, hoeffding, calibrated" + did_you_mean(name, allowed));
 }
 
 const std::vector<std::string>& ConfidenceModel::names() {

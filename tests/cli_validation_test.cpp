@@ -205,6 +205,8 @@ std::vector<Case> validation_cases() {
       {"plan --env grid_world --planner uct --planner-config '{\"rolout\": 5}'", 2,
        {"uct config key = \"rolout\"", "allowed keys", "did you mean \"rollout\""}},
       {"plan --env grid_world --planner aags --planner-config '{\"alpah\": 0.5}'", 2, {"did you mean \"alpha\""}},
+      {"plan --env grid_world --planner aags --planner-config '{\"confidence_model\": \"papr\"}'", 2,
+       {"confidence_model = papr", "did you mean \"paper\""}},
       {"plan --env grid_world --planner gbop --planner-config '{\"budgett\": 5}'", 2, {"did you mean \"budget\""}},
       {"plan --env grid_world --planner uct --planner-config '{\"budget\": \"10\"}'", 2, {"budget = \"10\"", "integer"}},
       {"plan --env grid_world --planner uct --planner-config '{\"budget\": 10'", 2, {"malformed JSON at line 1, column 14"}},

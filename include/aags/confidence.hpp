@@ -42,8 +42,9 @@ class ConfidenceModel {
   enum class Kind { kPaper, kLogistic, kHoeffding, kCalibrated };
 
   constexpr ConfidenceModel(Kind kind = Kind::kLogistic) noexcept : kind_(kind) {}
-  // "paper", "logistic", "hoeffding" or "calibrated"; throws InvalidArgument otherwise.
-  static ConfidenceModel from_name(std::string_view name);
+  // "paper", "logistic", "hoeffding" or "calibrated"; throws InvalidArgument otherwise,
+  // naming `field` (the flag or config key the name came from) and the nearest name.
+  static ConfidenceModel from_name(std::string_view name, std::string_view field = "model");
   static const std::vector<std::string>& names();
 
   Kind kind() const noexcept { return kind_; }

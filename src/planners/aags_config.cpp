@@ -18,7 +18,7 @@ void AagsConfig::validate() const {
   if (!(confidence > 0.0 && confidence < 1.0)) throw_invalid("confidence", confidence, "must be in (0, 1)");
   if (budget < 1) throw_invalid("budget", budget, "must be >= 1");
   if (horizon < 1) throw_invalid("horizon", horizon, "must be >= 1");
-  ConfidenceModel::from_name(confidence_model);  // throws InvalidArgument naming the field
+  ConfidenceModel::from_name(confidence_model, "confidence_model");  // throws InvalidArgument naming the key
   if (k_max < 2 || k_max > 16) throw_invalid("k_max", k_max, "must be in 2..16");
   if (dist2belief != "nonneg" && dist2belief != "pinv") {
     throw_invalid("dist2belief", dist2belief, "must be \"nonneg\" or \"pinv\"");

@@ -264,7 +264,7 @@ BAD_PARAMETERS = [
     (aags.AAGS, {"epsilon": 0.0}, "epsilon = 0 is invalid: must be in (0, 1]"),
     (aags.AAGS, {"alpha": "high"}, 'alpha = "high" is invalid: expected a number'),
     (aags.AAGS, {"horizon": 2.5}, "horizon = 2.5 is invalid: expected an integer"),
-    (aags.AAGS, {"confidence_model": "bogus"}, "model = bogus is invalid: expected one of paper, logistic"),
+    (aags.AAGS, {"confidence_model": "bogus"}, "confidence_model = bogus is invalid: expected one of paper, logistic"),
     (aags.AAGS, {"alpah": 0.5}, 'aags config key = "alpah" is invalid: unknown key; allowed keys: alpha, gamma'),
     (aags.UCT, {"c": -1.0}, "c = -1 is invalid: must be finite and >= 0"),
     (aags.UCT, {"rollout": -2}, "rollout = -2 is invalid: must be >= 0"),
