@@ -5,12 +5,13 @@
 #
 # ctest gets two tests per harness:
 #   fuzz.<name>.corpus   replays every committed corpus file once (-runs=0);
-#   fuzz.<name>.bounded  fuzzes for AAGS_FUZZ_SECONDS with a fixed seed, starting from the
+#   fuzz.<name>.bounded  fuzzes AAGS_FUZZ_RUNS inputs with a fixed seed (a count, not a time,
+#                        so that the run is the same on every machine), starting from the
 #                        committed corpus; new inputs go to <build>/fuzz/work/<name>/ (emptied
 #                        first), never into the source tree, a crash to <build>/fuzz/artifacts/.
 # Long campaigns: scripts/fuzz.sh [seconds].
 
-set(AAGS_FUZZ_SECONDS 15 CACHE STRING "Seconds each harness fuzzes in its bounded ctest run")
+set(AAGS_FUZZ_RUNS 1000 CACHE STRING "Inputs each harness fuzzes in its bounded ctest run")
 
 file(GLOB AAGS_FUZZ_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_fuzz.cpp)
 foreach(source ${AAGS_FUZZ_SOURCES})
@@ -26,9 +27,8 @@ foreach(source ${AAGS_FUZZ_SOURCES})
   add_test(NAME fuzz.${name}.corpus COMMAND ${name} -runs=0 ${corpus})
   add_test(NAME fuzz.${name}.bounded
     COMMAND sh -c "rm -rf '${work}' && mkdir -p '${work}' '${artifacts}' && exec '$<TARGET_FILE:${name}>' \
--seed=1 -max_total_time=${AAGS_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+-seed=1 -runs=${AAGS_FUZZ_RUNS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
 -artifact_prefix='${artifacts}/${name}-' '${work}' '${corpus}'")
-  math(EXPR timeout "${AAGS_FUZZ_SECONDS} * 4 + 60")
   set_tests_properties(fuzz.${name}.corpus fuzz.${name}.bounded PROPERTIES LABELS fuzz)
-  set_tests_properties(fuzz.${name}.bounded PROPERTIES TIMEOUT ${timeout})
+  set_tests_properties(fuzz.${name}.bounded PROPERTIES TIMEOUT 300)
 endforeach()

@@ -16,4 +16,8 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
 [ "${AAGS_TEST_SANITIZE:-1}" = 0 ] && exit 0
 scripts/configure_sanitize.sh
 cmake --build build-sanitize
-ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" --timeout 900
+# The four heaviest randomised cases (thousands of random solves; 5 of the sanitized pass's
+# 11 CPU minutes) run in the Release pass above only; every test file keeps its other cases.
+ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" --timeout 900 \
+  -E 'Dist2Belief\.(RandomCountsGiveValidBeliefFunctionsInsideTheIntervalCredalSet|NonNegativeSolutionAgreesWithAPlainReferenceSolver|MergedCellValuesBoundEveryChoiceOfMemberValues)|NumericalEdgeBelief\.ManyOutcomesAreMergedIntoValidBeliefFunctions'
+
