@@ -139,21 +139,7 @@ void check_solution(const Case& c, const aags::KlBallSolution& solution, double 
       kl += c.p_hat[i] * std::log(c.p_hat[i] / solution.p[i]);
     }
   }
-  // Known open finding (docs/HARDENING.md, fuzz/findings/kl_ball-*): with near-ties, support
-  // values within 1e-150 · range of the best one (only reachable with subnormal values), the
-  // solver returns the t -> 0 limit at small radii too. Its value is still right (the checks
-  // below); only this check is skipped for such inputs until the solver is fixed.
-  bool near_tie = false;
-  double top = -std::numeric_limits<double>::infinity();
-  double bottom = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < k; ++i) {
-    if (c.p_hat[i] > 0.0) top = std::max(top, sign * c.values[i]), bottom = std::min(bottom, sign * c.values[i]);
-  }
-  for (std::size_t i = 0; i < k; ++i) {
-    const double gap = top - sign * c.values[i];
-    if (c.p_hat[i] > 0.0 && gap > 0.0 && gap < 1e-150 * (top - bottom)) near_tie = true;
-  }
-  require(near_tie || c.radius >= 100.0 * zeroed_mass, kHarness, "q_i = 0 on the support only for a large radius",
+  require(c.radius >= 100.0 * zeroed_mass, kHarness, "q_i = 0 on the support only for a large radius",
           zeroed_mass, c.radius);
   const double kl_tol = 1e-9 * (1.0 + (std::isfinite(c.radius) ? c.radius : 0.0));
   require(kl <= c.radius + kl_tol, kHarness, "KL(p_hat || q) <= radius", kl, c.radius);

@@ -350,6 +350,29 @@ TEST(KlBall, LargeValueScalesAreHandled) {
   EXPECT_GT(solution.p.back(), 0.0);
 }
 
+TEST(KlBall, NearTiesFarBelowDoublePrecisionKeepTheirMass) {
+  // fuzz/kl_ball_fuzz's finding: the best value is a subnormal, 1.4e-314, only ~5e-188 · range
+  // above 0, where 99.7% of p̂ lies. The solver used to return its t -> 0 limit, q = 0 on
+  // that 99.7% (KL = ∞ > radius); such offsets now count as ties.
+  const std::vector<double> p_hat{1.1335426608780422e-05, 0.0033892925560253459, 0.71676169532640366,
+                                  0.27856810891077888, 0.0012695677801834071};
+  const std::vector<double> v{-2.4980436796592892e-127, 1.3730560997166631e-314, 0.0, 0.0, 0.0};
+  double total = 0.0;
+  for (double pi : p_hat) total += pi;
+  std::vector<double> p = p_hat;
+  for (double& pi : p) pi /= total;
+  // (At these radii the exact q of the lowest outcome, p̂ = 1.1e-5, is below e^-8000 and
+  // rounds to 0, so KL over all entries is ∞ in double; the near-tied 99.7% must keep mass.)
+  for (const double radius : {0.096090623226219155, 2.0}) {
+    const auto solution = kl_ball_argmax(p, v, radius);
+    double tied = 0.0;
+    for (std::size_t i = 2; i < 5; ++i) tied += solution.p[i];
+    EXPECT_GT(tied, 0.5) << radius;
+    EXPECT_NEAR(solution.p[0] + solution.p[1] + tied, 1.0, 1e-12);
+    EXPECT_NEAR(solution.value, 0.0, 1e-126) << radius;
+  }
+}
+
 TEST(KlBall, RejectsBadInput) {
   const std::vector<double> p_hat{0.5, 0.5};
   const std::vector<double> v{1.0, 0.0};

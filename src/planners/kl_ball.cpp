@@ -56,7 +56,15 @@ struct Problem {
   double mean_offset = 0.0;  // d̄
 
   double v(std::size_t i) const { return sign * values[i]; }
-  double d(std::size_t i) const { return (top - v(i)) / range; }
+  // Offsets below kTie count as ties with the best value. Without this, offsets far below
+  // double precision (reachable with subnormal values, found by fuzz/kl_ball_fuzz) put the
+  // root of f below the solver's 1e-300 floor, and its t -> 0 limit then dropped the
+  // near-tied mass (KL = ∞). Treating them as ties moves the value by at most kTie · range.
+  static constexpr double kTie = 1e-100;
+  double d(std::size_t i) const {
+    const double offset = (top - v(i)) / range;
+    return offset < kTie ? 0.0 : offset;
+  }
 
   // f(t) in the cancellation-free form.
   double f(double t) const {
