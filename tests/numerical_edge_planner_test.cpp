@@ -143,33 +143,24 @@ void expect_graph_sane(const Planner& planner) {
   }
 }
 
+// The shared part of the three planners' configs: a fixed seed and horizon.
+template <class Config>
+Config base_config(double gamma, std::uint64_t budget) {
+  Config c;
+  c.gamma = gamma;
+  c.budget = budget;
+  c.horizon = 30;
+  c.seed = 5;
+  return c;
+}
+
 AagsConfig aags_config(double alpha, double gamma, std::uint64_t budget) {
-  AagsConfig c;
+  AagsConfig c = base_config<AagsConfig>(gamma, budget);
   c.alpha = alpha;
-  c.gamma = gamma;
-  c.budget = budget;
-  c.horizon = 30;
-  c.seed = 5;
   return c;
 }
-
-GbopConfig gbop_config(double gamma, std::uint64_t budget) {
-  GbopConfig c;
-  c.gamma = gamma;
-  c.budget = budget;
-  c.horizon = 30;
-  c.seed = 5;
-  return c;
-}
-
-UctConfig uct_config(double gamma, std::uint64_t budget) {
-  UctConfig c;
-  c.gamma = gamma;
-  c.budget = budget;
-  c.horizon = 30;
-  c.seed = 5;
-  return c;
-}
+GbopConfig gbop_config(double gamma, std::uint64_t budget) { return base_config<GbopConfig>(gamma, budget); }
+UctConfig uct_config(double gamma, std::uint64_t budget) { return base_config<UctConfig>(gamma, budget); }
 
 // Runs all three planners (AAGS at α = 0, 1/2, 1) from `root` and checks the invariants;
 // returns the decisions in the order AAGS α=0, α=1/2, α=1, GBOP, UCT.
