@@ -373,6 +373,29 @@ TEST(KlBall, NearTiesFarBelowDoublePrecisionKeepTheirMass) {
   }
 }
 
+TEST(KlBall, UnseenOutcomesFarOutsideATinySupportRange) {
+  // fuzz/kl_ball_fuzz's finding: support range 7.4e-200, an unseen outcome worth 1.6e29 and
+  // one at −4e232 (offset ∞ in units of the range; 0 · ∞ made d̄ NaN, case Z was missed and
+  // KL came out 0.118 > radius). Case Z by hand: the support keeps e^{−r} of its mass (f at
+  // t_Z underflows to 0), the best unseen outcome gets the rest.
+  const std::vector<double> p_hat{0.014369, 0.0, 0.0, 0.985631};
+  const std::vector<double> v{-7.3774315856767638e-200, 1.5842357600794396e+29, -4.037148745198702e+232,
+                              6.2746337021838311e-322};
+  const double radius = 0.1;
+  const auto solution = kl_ball_argmax(p_hat, v, radius);
+  expect_feasible(p_hat, v, radius, solution);
+  EXPECT_NEAR(solution.p[1], 1.0 - std::exp(-radius), 1e-12);
+  EXPECT_EQ(solution.p[2], 0.0);
+  EXPECT_NEAR(solution.value, (1.0 - std::exp(-radius)) * 1.5842357600794396e+29, 1e-12 * 1.6e29);
+  // The minimiser's best unseen outcome, −4e232, is ∞ range units away (t_Z = ∞: f(t_Z) was
+  // NaN): the t -> ∞ limit, q = e^{−r} p̂ + (1 − e^{−r}) e_Z.
+  const auto lowest = kl_ball_argmin(p_hat, v, radius);
+  expect_feasible(p_hat, v, radius, lowest);
+  EXPECT_NEAR(lowest.p[2], 1.0 - std::exp(-radius), 1e-12);
+  EXPECT_NEAR(lowest.p[3], std::exp(-radius) * p_hat[3], 1e-12);
+  EXPECT_NEAR(lowest.value, (1.0 - std::exp(-radius)) * -4.037148745198702e+232, 1e-12 * 4.1e232);
+}
+
 TEST(KlBall, RejectsBadInput) {
   const std::vector<double> p_hat{0.5, 0.5};
   const std::vector<double> v{1.0, 0.0};

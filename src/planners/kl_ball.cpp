@@ -214,11 +214,24 @@ double solve_ball(std::span<const double> p_hat, std::span<const double> values,
     return sign * (support_mass * top + (1.0 - support_mass) * unseen_value);
   }
 
-  for (std::size_t i = 0; i < k; ++i) problem.mean_offset += p_hat[i] * problem.d(i);
-  // (terms with p̂_i = 0 contribute nothing to d̄)
+  // Only the support: an unseen outcome far below it has d_i = ∞ (its offset overflows in
+  // units of a tiny range), and 0 · ∞ would make d̄ NaN (found by fuzz/kl_ball_fuzz).
+  for (std::size_t i = 0; i < k; ++i) {
+    if (p_hat[i] > 0.0) problem.mean_offset += p_hat[i] * problem.d(i);
+  }
 
   if (unseen_is_better) {
     const double t_unseen = (unseen_value - top) / problem.range;
+    if (std::isinf(t_unseen)) {
+      // The unseen outcome is beyond the double range in units of the support's range: the
+      // t -> ∞ limit, where f = 0 and the tilted support distribution is p̂ itself.
+      const double support_mass = std::exp(-radius);
+      if (p_out != nullptr) {
+        for (std::size_t i = 0; i < k; ++i) p_out[i] = support_mass * p_hat[i];
+        p_out[best_unseen] = 1.0 - support_mass;
+      }
+      return sign * (support_mass * mean + (1.0 - support_mass) * unseen_value);
+    }
     const double f_unseen = problem.f(t_unseen);
     if (f_unseen < radius) {  // case Z: ν* = v_Z, the rest of the mass moves to the unseen outcome
       const double support_mass = std::exp(f_unseen - radius);
