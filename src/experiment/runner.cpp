@@ -32,6 +32,19 @@ using nlohmann::json;
 
 namespace {
 
+// Creates `dir` (and its parents) or throws naming `field`: the output directory of a study
+// (run_study) or of a merge.
+void create_output_directory(std::string_view field, const fs::path& dir) {
+  if (dir.empty()) throw_invalid(field, "\"\"", "expected a directory path");
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error || !fs::is_directory(dir)) {
+    throw_invalid(field, dir.string(),
+                  "expected a directory that can be created" + (error ? " (" + error.message() + ")" : std::string()));
+  }
+}
+
+
 double median_of(std::vector<double> values) {
   if (values.empty()) return 0.0;
   std::sort(values.begin(), values.end());
@@ -305,13 +318,8 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
   const fs::path trials_path = dir / "trials.jsonl";
 
   // Nothing is written until the directory, its lock and any existing study in it check out.
-  if (dir.empty()) throw_invalid("--out", "\"\"", "expected a directory path");
+  create_output_directory("--out", dir);
   std::error_code error;
-  fs::create_directories(dir, error);
-  if (error || !fs::is_directory(dir)) {
-    throw_invalid("--out", dir.string(),
-                  "expected a directory that can be created" + (error ? " (" + error.message() + ")" : std::string()));
-  }
   const DirectoryLock lock(dir);
   const bool have_config = fs::exists(fs::symlink_status(config_path, error));
   const bool have_trials = fs::exists(fs::symlink_status(trials_path, error));
@@ -424,13 +432,8 @@ std::size_t merge_studies(const fs::path& out_dir, const std::vector<fs::path>& 
     }
   }
 
-  if (out_dir.empty()) throw_invalid("OUT", "\"\"", "expected a directory path");
+  create_output_directory("OUT", out_dir);
   std::error_code error;
-  fs::create_directories(out_dir, error);
-  if (error || !fs::is_directory(out_dir)) {
-    throw_invalid("OUT", out_dir.string(),
-                  "expected a directory that can be created" + (error ? " (" + error.message() + ")" : std::string()));
-  }
   if (fs::exists(fs::symlink_status(out_dir / "trials.jsonl", error)) ||
       fs::exists(fs::symlink_status(out_dir / "config.json", error))) {
     throw_invalid("OUT", out_dir.string(), "already holds a study; merge into a new directory");
