@@ -6,7 +6,7 @@
 
 #include "aags/confidence.hpp"
 #include "aags/error.hpp"
-#include "aags/planners/aags.hpp"
+#include "aags/planners/aags_config.hpp"
 #include "config_json.hpp"
 
 namespace aags {

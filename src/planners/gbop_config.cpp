@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "aags/error.hpp"
-#include "aags/planners/gbop.hpp"
+#include "aags/planners/gbop_config.hpp"
 #include "config_json.hpp"
 
 namespace aags {

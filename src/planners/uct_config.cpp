@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "aags/error.hpp"
-#include "aags/planners/uct.hpp"
+#include "aags/planners/uct_config.hpp"
 #include "config_json.hpp"
 
 namespace aags {

@@ -41,6 +41,7 @@
 
 #include "aags/model.hpp"
 #include "aags/mass_function.hpp"  // Interval
+#include "aags/planners/gbop_config.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/planners/kl_ball.hpp"
 #include "aags/planners/search_graph.hpp"
@@ -49,21 +50,6 @@
 
 namespace aags {
 
-struct GbopConfig {
-  double gamma = 0.95;               // discount γ ∈ (0, 1)
-  std::uint64_t budget = 500;        // generative-model calls per decision, >= 1
-  int horizon = 50;                  // trajectory depth D, >= 1
-  std::uint64_t seed = 0;
-  std::uint64_t max_nodes = 1'000'000;  // >= 1
-  bool reuse_graph = false;          // keep the graph between decisions (off, as in the paper)
-  double tolerance = 1e-9;           // value-iteration tolerance, > 0
-
-  void validate() const;  // throws InvalidArgument naming the field
-  // Defaults overridden by the keys of a JSON object; unknown keys and wrong types throw
-  // InvalidArgument (the message lists the allowed keys). The result is validated.
-  static GbopConfig from_json(const nlohmann::json& json);
-  nlohmann::json to_json() const;
-};
 
 struct GbopSearchStatistics {
   std::uint64_t recomputations = 0;       // node recomputations (partial and final value iteration)
