@@ -136,7 +136,8 @@ void check_solution(const Case& c, const aags::KlBallSolution& solution, double 
     if (solution.p[i] == 0.0) {
       zeroed_mass += c.p_hat[i];
     } else {
-      kl += c.p_hat[i] * std::log(c.p_hat[i] / solution.p[i]);
+      const double ratio = c.p_hat[i] / solution.p[i];  // overflows for a subnormal q_i
+      kl += c.p_hat[i] * (std::isfinite(ratio) ? std::log(ratio) : std::log(c.p_hat[i]) - std::log(solution.p[i]));
     }
   }
   require(c.radius >= 100.0 * zeroed_mass, kHarness, "q_i = 0 on the support only for a large radius",

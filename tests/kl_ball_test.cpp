@@ -396,6 +396,64 @@ TEST(KlBall, UnseenOutcomesFarOutsideATinySupportRange) {
   EXPECT_NEAR(lowest.value, (1.0 - std::exp(-radius)) * -4.037148745198702e+232, 1e-12 * 4.1e232);
 }
 
+TEST(KlBall, UnseenOutcomeASubnormalAmountAboveTheSupport) {
+  // fuzz/kl_ball_fuzz's finding: the best unseen outcome, 2.0062e-319, lies a subnormal gap
+  // above the support's best value 0 (t_Z = 4.4e-313 range units). The weights p̂_i/(t_Z + d_i)
+  // overflowed on the tie (p̂ = 0.99994, weight ∞) and the value was ∞ · 0 = NaN. Truth from
+  // the KKT conditions of case Z (kl_ball.hpp): ν* = v_Z, the constraint is active (KL = ε),
+  // q_i ∝ p̂_i/(v_Z − v_i) on the support, the rest of the mass on the unseen outcome; here
+  // f(v_Z) = p̂_0 log((v_Z − v_0)/v_Z) + log(p̂_3 + O(1e-312)) in closed form.
+  const std::vector<double> p_hat{6.1031431187061336e-05, 0.0, 0.0, 0.9999389685688129, 0.0};
+  const std::vector<double> v{-4.5626771216287343e-07, 2.0062e-319, 0.0, 0.0, 0.0};
+  const double radius = 0.10001756914136939;
+  const auto solution = kl_ball_argmax(p_hat, v, radius);
+  ASSERT_TRUE(std::isfinite(solution.value));
+  const double f_unseen = p_hat[0] * (std::log(-v[0]) - std::log(v[1])) + std::log(p_hat[3]);
+  ASSERT_LT(f_unseen, radius);  // so case Z holds
+  const double support_mass = std::exp(f_unseen - radius);
+  EXPECT_NEAR(solution.p[1], 1.0 - support_mass, 1e-12);
+  EXPECT_NEAR(solution.p[3], support_mass, 1e-12);
+  // Stationarity q_i (v_Z − v_i)/p̂_i equal on the support (q_0 ≈ 2.5e-317 is subnormal, so
+  // only ~23 bits: relative 1e-6).
+  EXPECT_NEAR(solution.p[0] * (v[1] - v[0]) / p_hat[0], solution.p[3] * (v[1] - v[3]) / p_hat[3], 1e-6);
+  EXPECT_NEAR(kl_divergence(p_hat, solution.p), radius, 1e-10);
+  EXPECT_NEAR(solution.value, (1.0 - support_mass) * v[1], 1e-323);
+  // Another reproducer: support values −1.1e42, −1.4e-309 and 3.2e-319 (the last two tie to
+  // double precision next to v_Z − v_i), v_Z = 3.8e-270: t_Z = 3.3e-312. The outlier's
+  // q_0 = s p̂_0 (v_Z − v̄)/(v_Z − v_0)/M ≈ 8e-317 is subnormal, so its share of the value is
+  // computed through logarithms.
+  const std::vector<double> r_hat{2.5567600736346902e-05, 0.014343424013090612, 0.0, 0.0, 0.985631008386173};
+  const std::vector<double> u{-1.1433504730317595e+42, -1.390695450738493e-309, 3.785766995747458e-270,
+                              -4.320769382259119e+43, 3.23796e-319};
+  const auto far = kl_ball_argmax(r_hat, u, radius);
+  ASSERT_TRUE(std::isfinite(far.value));
+  const double log_share = std::log(u[2]) - std::log(u[2] - u[0]);  // log (v_Z − v̄)/(v_Z − v_0)
+  const double tied = r_hat[1] + r_hat[4];
+  const double f_far = r_hat[0] * -log_share + std::log(tied);
+  ASSERT_LT(f_far, radius);
+  const double keep = std::exp(f_far - radius);
+  const double outlier_value = -std::exp(std::log(keep) + std::log(r_hat[0]) + log_share - std::log(tied) + std::log(-u[0]));
+  EXPECT_NEAR(far.p[2], 1.0 - keep, 1e-12);
+  EXPECT_NEAR(far.p[1] + far.p[4], keep, 1e-12);
+  EXPECT_NEAR(far.value, (1.0 - keep) * u[2] + outlier_value, 1e-9 * std::abs(far.value));
+  EXPECT_NEAR(kl_divergence(r_hat, far.p), radius, 1e-10);
+  // The minimisers of the other two reproducers (support's best −1.59e-309, unseen 0 above
+  // it, an outlier 2.32 below): finite, inside the ball, the constraint active.
+  const std::vector<double> w{2.3235294117647056, 1.59181514317019e-309, 2.482549403549886e-309,
+                              3.6852807001854056e-308, 0.0};
+  for (const std::vector<double>& q_hat : {std::vector<double>{1.931881846106292e-05, 0.010837857156656298,
+                                                               0.9891428240248826, 0.0, 0.0},
+                                           std::vector<double>{8.244702778464837e-05, 0.9538296644405969,
+                                                               0.04608788853161844, 0.0, 0.0}}) {
+    const auto lowest = kl_ball_argmin(q_hat, w, radius);
+    ASSERT_TRUE(std::isfinite(lowest.value));
+    EXPECT_NEAR(kl_divergence(q_hat, lowest.p), radius, 1e-10);
+    EXPECT_GT(lowest.p[4], 0.0);  // case Z: mass moves to the unseen 0
+    EXPECT_GE(lowest.value, 0.0);
+    EXPECT_LE(lowest.value, w[1]);  // below the support's smallest value
+  }
+}
+
 TEST(KlBall, RejectsBadInput) {
   const std::vector<double> p_hat{0.5, 0.5};
   const std::vector<double> v{1.0, 0.0};

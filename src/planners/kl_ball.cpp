@@ -96,24 +96,57 @@ struct Problem {
     return -spread / a;
   }
 
-  // Σ q_i v_i for q_i ∝ p̂_i/(t + d_i) on the support (t = 0: p̂ restricted to the argmax);
-  // writes s·q into p_out when given.
-  double tilted_value(double t, double scale, double* p_out) const {
+  // Near ν = v̄ (t below DBL_MIN: subnormal, or 0 after underflow) the weights p̂_i/(t + d_i)
+  // overflow (p̂_i/t > DBL_MAX on a tie, then ∞ · 0 = NaN in the value: found by
+  // fuzz/kl_ball_fuzz, an unseen outcome a subnormal amount above v̄) and t has lost its
+  // digits. There the tilt of the header, p_i ∝ p̂_i/(ν − v_i) (Filippi, Cappé & Garivier 2010,
+  // App. A), is written in value units with its weights multiplied by g = ν − v̄:
+  //     p_i ∝ p̂_i g/(g + δ_i),    f = Σ p̂_i log((g + δ_i)/g) + log Σ p̂_i g/(g + δ_i),
+  // δ_i = v̄ − v_i (the log g of the two terms of f cancel exactly since Σ p̂_i = 1). These
+  // weights are at most p̂_i, g is exact for ν = v_Z (a difference of two doubles), and at
+  // g = 0 they are the t -> 0 limit, p̂ restricted to the ties.
+  struct Tilt {
+    double t = 0.0;    // (ν − v̄)/range
+    double gap = 0.0;  // g = ν − v̄, used when t is below DBL_MIN
+  };
+  static bool near_top(double t) { return t < std::numeric_limits<double>::min(); }
+  double drop(std::size_t i) const { return d(i) == 0.0 ? 0.0 : top - v(i); }  // δ_i, 0 on the ties
+
+  double weight(std::size_t i, const Tilt& tilt) const {
+    if (!near_top(tilt.t)) return p_hat[i] / (tilt.t + d(i));
+    const double delta = drop(i);
+    return delta == 0.0 ? p_hat[i] : p_hat[i] * (tilt.gap / (tilt.gap + delta));
+  }
+
+  // f near ν = v̄ in the form above; log((g + δ_i)/g) = log δ_i − log g once δ_i/g overflows.
+  double f_near_top(double gap) const {
+    double first = 0.0;
+    double mass = 0.0;
+    for (std::size_t i = 0; i < p_hat.size(); ++i) {
+      if (p_hat[i] == 0.0) continue;
+      const double delta = drop(i);
+      const double ratio = delta / gap;
+      if (delta > 0.0) first += p_hat[i] * (std::isfinite(ratio) ? std::log1p(ratio) : std::log(delta) - std::log(gap));
+      mass += weight(i, Tilt{0.0, gap});
+    }
+    return first + std::log(mass);
+  }
+
+  double f(const Tilt& tilt) const { return near_top(tilt.t) ? f_near_top(tilt.gap) : f(tilt.t); }
+
+  // Σ q_i v_i for q_i ∝ p̂_i/(t + d_i) on the support; writes s·q into p_out when given.
+  double tilted_value(const Tilt& tilt, double scale, double* p_out) const {
     double total = 0.0;
     double weighted_offset = 0.0;
     for (std::size_t i = 0; i < p_hat.size(); ++i) {
       if (p_hat[i] == 0.0) continue;
-      const double di = d(i);
-      const double w = t > 0.0 ? p_hat[i] / (t + di) : (di == 0.0 ? p_hat[i] : 0.0);
+      const double w = weight(i, tilt);
       total += w;
-      weighted_offset += w * di;
+      weighted_offset += w * d(i);
     }
     if (p_out != nullptr) {
       for (std::size_t i = 0; i < p_hat.size(); ++i) {
-        if (p_hat[i] == 0.0) continue;
-        const double di = d(i);
-        const double w = t > 0.0 ? p_hat[i] / (t + di) : (di == 0.0 ? p_hat[i] : 0.0);
-        p_out[i] = scale * w / total;
+        if (p_hat[i] != 0.0) p_out[i] = scale * weight(i, tilt) / total;
       }
     }
     return top - range * weighted_offset / total;
@@ -232,17 +265,18 @@ double solve_ball(std::span<const double> p_hat, std::span<const double> values,
       }
       return sign * (support_mass * mean + (1.0 - support_mass) * unseen_value);
     }
-    const double f_unseen = problem.f(t_unseen);
+    const Problem::Tilt at_unseen{t_unseen, unseen_value - top};
+    const double f_unseen = problem.f(at_unseen);
     if (f_unseen < radius) {  // case Z: ν* = v_Z, the rest of the mass moves to the unseen outcome
       const double support_mass = std::exp(f_unseen - radius);
-      const double support_value = problem.tilted_value(t_unseen, support_mass, p_out);
+      const double support_value = problem.tilted_value(at_unseen, support_mass, p_out);
       if (p_out != nullptr) p_out[best_unseen] = 1.0 - support_mass;
       return sign * (support_mass * support_value + (1.0 - support_mass) * unseen_value);
     }
   }
 
-  const double t = radius == kInf ? 0.0 : problem.solve(radius);
-  return sign * problem.tilted_value(t, 1.0, p_out);
+  const double t = radius == kInf ? 0.0 : problem.solve(radius);  // t >= 1e-300 or the limit 0
+  return sign * problem.tilted_value(Problem::Tilt{t, 0.0}, 1.0, p_out);
 }
 
 }  // namespace
@@ -275,7 +309,10 @@ double kl_divergence(std::span<const double> p_hat, std::span<const double> p) {
   for (std::size_t i = 0; i < p_hat.size(); ++i) {
     if (p_hat[i] == 0.0) continue;
     if (p[i] <= 0.0) return kInf;
-    total += p_hat[i] * std::log(p_hat[i] / p[i]);
+    // p̂_i/p_i overflows for a p_i that is subnormal next to a normal p̂_i (the weights far
+    // from a ν* just above v̄); the logarithm of each is finite.
+    const double ratio = p_hat[i] / p[i];
+    total += p_hat[i] * (std::isfinite(ratio) ? std::log(ratio) : std::log(p_hat[i]) - std::log(p[i]));
   }
   return total;
 }

@@ -26,7 +26,8 @@
 //
 // The root of f(ν) = ε is found by Newton's method on t = (ν − v̄)/range, safeguarded by a
 // bisection bracket; f is evaluated in a cancellation-free form (see kl_ball.cpp) so that
-// small radii are accurate. Edge cases: ε = 0 gives the mean under p̂; ε = +∞ gives the
+// small radii are accurate, and within a subnormal distance of ν = v̄ (case Z with v_Z just
+// above v̄) in an overflow-free one. Edge cases: ε = 0 gives the mean under p̂; ε = +∞ gives the
 // largest value among all outcomes (seen or not); equal values give that value.
 //
 // Inputs: p̂ non-negative and summing to 1 (within 1e-9), values finite with a finite range
