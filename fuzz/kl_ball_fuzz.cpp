@@ -15,7 +15,7 @@
 // radius < 0 or NaN) throws
 // aags::InvalidArgument and nothing else. On valid input, for the maximiser q*:
 //   q* >= 0, Σ q* = 1 (1e-9), KL(p̂ ‖ q*) <= radius (1e-9 absolute + relative; entries
-//   that underflow to 0 at a large radius are excused, see check_solution),
+//   that underflow to 0 or a subnormal at a large radius are excused, see check_solution),
 //   value = Σ q*_i v_i, E_p̂[v] <= value <= max_i v_i, value >= the value of the feasible
 //   q = e^{-r} p̂ + (1 - e^{-r}) e_best (KL(p̂ ‖ q) <= r since q >= e^{-r} p̂), the value is
 //   non-decreasing in the radius, kl_ball_max agrees with kl_ball_argmax; and the mirror
@@ -124,20 +124,20 @@ void check_solution(const Case& c, const aags::KlBallSolution& solution, double 
   require(value >= mean - tol, kHarness, "value >= mean under p_hat", value, mean);
   require(value <= best + tol, kHarness, "value <= max value", value, best);
 
-  // KL over the entries q keeps. An entry with p̂_i > 0 may come back as exactly 0 only when
-  // the radius is large (the solver's t -> 0 limit, kl_ball.cpp: the optimal q_i is then
-  // below ~1e-296 p̂_i, not representable next to the argmax's mass); "large" is taken as
-  // radius >= 100 · (p̂ mass of such entries), which a small-radius answer with a
-  // spurious zero fails.
+  // KL over the entries q keeps. An entry with p̂_i > 0 may come back as 0, or subnormal, only
+  // when the radius is large (the solver's t -> 0 limit, or ν* within a subnormal gap of v̄,
+  // kl_ball.cpp: the optimal q_i is then below DBL_MIN, where a double carries too few digits
+  // for its term p̂_i log(p̂_i/q_i) to be checked: 1e-323 has one); "large" is taken as
+  // radius >= 100 · (p̂ mass of such entries), which a small-radius answer with a spurious
+  // zero fails.
   double kl = 0.0;
   double zeroed_mass = 0.0;
   for (std::size_t i = 0; i < k; ++i) {
     if (c.p_hat[i] == 0.0) continue;
-    if (solution.p[i] == 0.0) {
+    if (solution.p[i] < std::numeric_limits<double>::min()) {
       zeroed_mass += c.p_hat[i];
     } else {
-      const double ratio = c.p_hat[i] / solution.p[i];  // overflows for a subnormal q_i
-      kl += c.p_hat[i] * (std::isfinite(ratio) ? std::log(ratio) : std::log(c.p_hat[i]) - std::log(solution.p[i]));
+      kl += c.p_hat[i] * std::log(c.p_hat[i] / solution.p[i]);
     }
   }
   require(c.radius >= 100.0 * zeroed_mass, kHarness, "q_i = 0 on the support only for a large radius",
