@@ -1,5 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
-project(aags VERSION 0.1.0 DESCRIPTION "Ambiguity-aware online planning (AAGS, GBOP, UCT)" LANGUAGES CXX)
+# The version lives in VERSION only (pyproject.toml reads it too); licence: LICENSE (MIT).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION AAGS_VERSION LIMIT_COUNT 1)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/VERSION)
+project(aags VERSION ${AAGS_VERSION} DESCRIPTION "Ambiguity-aware online planning (AAGS, GBOP, UCT)"
+  LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -76,11 +80,17 @@ if(AAGS_SANITIZE)
   link_libraries(aags_sanitizer_options)
 endif()
 
+# aags/version.hpp (aags::kVersion), generated from VERSION, for the targets that report it
+# (a target of its own, so that a new version recompiles only them).
+configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/include/aags/version.hpp @ONLY)
+add_library(aags_version INTERFACE)
+target_include_directories(aags_version INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>)
+
 # --- The command-line tool: build/aags ----------------------------------------------------
 file(GLOB AAGS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
 add_executable(aags_cli ${AAGS_CLI_SOURCES})
 set_target_properties(aags_cli PROPERTIES OUTPUT_NAME aags RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(aags_cli PRIVATE aags::aags CLI11::CLI11)
+target_link_libraries(aags_cli PRIVATE aags::aags aags_version CLI11::CLI11)
 
 # --- Tests and benchmarks ---------------------------------------------------------------
 if(AAGS_BUILD_TESTS)
@@ -103,6 +113,8 @@ install(TARGETS aags_core EXPORT aagsTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS aags_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY include/aags DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/include/aags/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/aags)
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DATADIR}/licenses/aags)
 install(EXPORT aagsTargets NAMESPACE aags:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/aags)
 configure_package_config_file(cmake/aagsConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/aagsConfig.cmake

@@ -19,6 +19,7 @@
 #include <CLI/CLI.hpp>
 
 #include "aags/error.hpp"
+#include "aags/version.hpp"
 #include "commands.hpp"
 
 namespace {
@@ -63,7 +64,7 @@ void check_subcommand(const CLI::App& app, int argc, char** argv) {
 int main(int argc, char** argv) {
   CLI::App app{"aags: ambiguity-aware online planning (AAGS, GBOP, UCT)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "aags 0.1.0");
+  app.set_version_flag("--version", std::string("aags ") + aags::kVersion);
   aags::cli::add_belief_command(app);
   aags::cli::add_confidence_command(app);
   aags::cli::add_calibrate_command(app);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
-"""Overhead of planning on a Python simulator (issue 6, "Speed"; docs/PYTHON.md).
+"""Overhead of planning on a Python simulator (docs/PYTHON.md, "Speed").
 
-    PYTHONPATH=build/python /usr/bin/python3 python/bench_overhead.py [--budget 500] [--repeats 31]
+    PYTHONPATH=build/python /usr/bin/python3 python/bench_overhead.py [--budget 500] [--repeats 31] [--only 3]
 
 Per generative sample, AAGS (and UCT) at the given budget on a trivial Python model:
 
@@ -20,13 +20,26 @@ built-in environment's) against aags.GridWorld itself:
     binding overhead = plan(Python simulator) / samples - plan(C++ environment) / samples
                        - (cost of one Python step call)
 
+A third measurement is that of aags.GymModel on a Gymnasium-style environment (GymGrid:
+the same grid world with Gymnasium's step, a Dict observation of numpy arrays and
+np_random): per sample, beyond what planning on a Gymnasium environment has to cost anyway,
+the environment's own step and the snapshot copy (copy.deepcopy of the environment),
+
+    GymModel overhead = plan(GymModel) / samples - (copy.deepcopy + env.step), replayed
+
+and its parts: seeding the copy's np_random from the planner's rng, the default key of the
+observation, and the rest (Snapshot objects, the binding and the search).
+
 Times are CPU times of this process (time.process_time), not wall times, so that other
 jobs on a shared machine do not inflate them; --wall uses wall time instead.
 """
 import math
 import argparse
+import copy
 import statistics
 import time
+
+import numpy as np
 
 import aags
 
@@ -63,6 +76,84 @@ class PyGrid:
                 x, y = nx, ny
         d = math.sqrt((6 - x) ** 2 + (5 - y) ** 2)
         return (x, y), (1.0 - (d / 5.0) ** 2 if d < 5.0 else -0.01), (x, y) == (6, 5)
+
+
+class GymGrid:
+    """PyGrid as a Gymnasium-style environment (reset, step -> 5-tuple, Discrete, np_random)."""
+
+    class Discrete:
+        n, start = 5, 0
+
+    action_space = Discrete()
+
+    def __init__(self):
+        self.x, self.y = 1, 1
+        self.np_random = np.random.default_rng(0)
+
+    @property
+    def unwrapped(self):
+        return self
+
+    def _obs(self):
+        return {"position": np.array([self.x, self.y], dtype=np.int64)}
+
+    def reset(self, seed=None, options=None):
+        if seed is not None:
+            self.np_random = np.random.default_rng(seed)
+        self.x, self.y = 1, 1
+        return self._obs(), {}
+
+    def step(self, action):
+        if not self.np_random.random() < 0.2:
+            nx, ny = self.x + PyGrid.DX[action], self.y + PyGrid.DY[action]
+            if 0 <= nx < 9 and 0 <= ny < 9:
+                self.x, self.y = nx, ny
+        d = math.sqrt((6 - self.x) ** 2 + (5 - self.y) ** 2)
+        at_goal = (self.x, self.y) == (6, 5)
+        return self._obs(), (1.0 - (d / 5.0) ** 2 if d < 5.0 else -0.01), at_goal, False, {}
+
+
+def per_call_seconds(function, calls, repeats):
+    """Median cost of function(*call) over the recorded calls, minus the empty loop's."""
+    per_call = []
+    for _ in range(repeats):
+        start = clock()
+        for call in calls:
+            function(*call)
+        looped = clock() - start
+        start = clock()
+        for call in calls:
+            pass
+        empty = clock() - start
+        per_call.append((looped - empty) / len(calls))
+    return statistics.median(per_call)
+
+
+def gym_model_overhead(planners, repeats):
+    """Part 3: aags.GymModel beyond the environment's step and the snapshot copy."""
+    print("\n3. aags.GymModel on a Gymnasium-style 9x9 grid world: beyond deepcopy + env.step")
+    print(f"{'planner':8} {'plan µs/sample':>15} {'copy+step µs':>13} {'overhead µs':>12} "
+          f"{'of which: seed µs':>18} {'key µs':>7}")
+    for name, make in planners.items():
+        model = aags.GymModel(GymGrid(), reward_bounds=(-0.01, 1.0))
+        model.reset(seed=0)
+        calls = []
+        record = model.step
+        model.step = lambda state, action, rng: (calls.append((state, action)), record(state, action, rng))[1]
+        make(model).plan(model.snapshot())
+        del model.step  # back to the class's step
+
+        def copy_and_step(state, action):
+            copy.deepcopy(state.data).step(action)
+
+        env_cost = per_call_seconds(copy_and_step, calls, repeats)
+        rng = aags.Rng(1)
+        seed_cost = per_call_seconds(lambda s, a: np.random.Generator(np.random.PCG64(rng.bits())), calls, repeats)
+        observations = [(s.observation,) for s, _ in calls]
+        key_cost = per_call_seconds(aags.gym.hashable, observations, repeats)
+        per_sample, _ = plan_seconds_per_sample(make(model), model.snapshot(), repeats)
+        print(f"{name:8} {per_sample * 1e6:15.2f} {env_cost * 1e6:13.2f} {(per_sample - env_cost) * 1e6:12.2f} "
+              f"{seed_cost * 1e6:18.2f} {key_cost * 1e6:7.2f}")
 
 
 def recording(model_class):
@@ -115,6 +206,7 @@ def main():
     parser.add_argument("--budget", type=int, default=500)
     parser.add_argument("--repeats", type=int, default=31)
     parser.add_argument("--wall", action="store_true", help="wall time instead of CPU time")
+    parser.add_argument("--only", type=int, choices=(1, 2, 3), help="run this part only")
     args = parser.parse_args()
     global clock
     if args.wall:
@@ -128,25 +220,36 @@ def main():
         planners["GBOP"] = lambda model: aags.GBOP(model, budget=args.budget, seed=1)
 
     print(f"budget {args.budget}, {args.repeats} repeats, medians, {'wall' if args.wall else 'CPU'} time")
+    if args.only in (None, 1):
+        ring_overhead(planners, args.repeats)
+    if args.only in (None, 2):
+        binding_overhead(planners, args.repeats)
+    if args.only in (None, 3):
+        gym_model_overhead(planners, args.repeats)
+
+
+def ring_overhead(planners, repeats):
     print("\n1. Trivial Python model (50-state ring): planner + binding beyond the step call")
     print(f"{'planner':8} {'samples':>8} {'plan µs/sample':>15} {'step call µs':>13} {'overhead µs/sample':>19}")
     for name, make in planners.items():
         recorder = recording(Trivial)
         make(recorder).plan(0)
-        step_cost = step_call_seconds(Trivial(), recorder.calls, args.repeats)
-        per_sample, samples = plan_seconds_per_sample(make(Trivial()), 0, args.repeats)
+        step_cost = step_call_seconds(Trivial(), recorder.calls, repeats)
+        per_sample, samples = plan_seconds_per_sample(make(Trivial()), 0, repeats)
         print(f"{name:8} {samples:8d} {per_sample * 1e6:15.3f} {step_cost * 1e6:13.3f} "
               f"{(per_sample - step_cost) * 1e6:19.3f}")
 
+
+def binding_overhead(planners, repeats):
     print("\n2. Grid world 9x9 as a Python simulator vs aags.GridWorld: the binding alone")
     print(f"{'planner':8} {'Python µs/sample':>17} {'C++ µs/sample':>14} {'step call µs':>13} {'binding µs/sample':>18}")
     env = aags.GridWorld(size=9, slip_prob=0.2, start=[1, 1], goal=[6, 5])
     for name, make in planners.items():
         recorder = recording(PyGrid)
         make(recorder).plan((1, 1))
-        step_cost = step_call_seconds(PyGrid(), recorder.calls, args.repeats)
-        python, _ = plan_seconds_per_sample(make(PyGrid()), (1, 1), args.repeats)
-        cpp, _ = plan_seconds_per_sample(make(env), env.reset(), args.repeats)
+        step_cost = step_call_seconds(PyGrid(), recorder.calls, repeats)
+        python, _ = plan_seconds_per_sample(make(PyGrid()), (1, 1), repeats)
+        cpp, _ = plan_seconds_per_sample(make(env), env.reset(), repeats)
         print(f"{name:8} {python * 1e6:17.3f} {cpp * 1e6:14.3f} {step_cost * 1e6:13.3f} "
               f"{(python - cpp - step_cost) * 1e6:18.3f}")
 

@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev        # tests and benchmarks
   pybind11-dev python3-dev python3-numpy            # Python bindings (for /usr/bin/python3)
   python3-matplotlib python3-pytest                 # plots and Python tests
+  python3-pip python3-venv python3-setuptools python3-wheel  # pip install . (pyproject.toml)
   clang-14 libclang-rt-14-dev                       # sanitizers and libFuzzer harnesses
 )
 

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
 
+#include "aags/env/sailing.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/rng.hpp"
 
@@ -75,6 +76,10 @@ enum class PlannerKind { kAags, kGbop, kUct };
 // nullptr when `model` is not one of them. Config errors: InvalidArgument.
 std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handle model,
                                                      const nlohmann::json& config);
+
+// A state built in Python (aags.SailingState(...)) must fit the environment it is used with:
+// the position on its grid and its number of wind cells; InvalidArgument otherwise.
+void check_state(const Sailing& env, const SailingState& state);
 
 void bind_core(py::module_& m);          // core.cpp: Rng, belief functions, confidence, Hurwicz
 void bind_environments(py::module_& m);  // environments.cpp

@@ -32,6 +32,50 @@ Env make(std::string_view name, const py::kwargs& kwargs) {
 
 py::tuple cell_tuple(Cell c) { return py::make_tuple(c.x, c.y); }
 
+// ---- SailingState from Python: aags.SailingState(x, y, heading, wind) ---------------------
+// wind is the (H, W) field of directions 0..7 indexed [y][x] (as env.wind_field(state) and
+// state.to_dict()["wind"] give it), so a trace record rebuilds the state exactly.
+SailingState make_sailing_state(int x, int y, int heading, py::handle wind) {
+  const py::array_t<long long, py::array::c_style | py::array::forcecast> field =
+      py::array_t<long long, py::array::c_style | py::array::forcecast>::ensure(wind);
+  if (!field || field.ndim() != 2 || field.shape(0) < 1 || field.shape(1) < 1 ||
+      field.shape(0) * field.shape(1) > SailingState::kMaxCells) {
+    throw_invalid("SailingState wind", py::repr(wind).cast<std::string>(),
+                  "expected an (H, W) array of directions 0..7 with 1 <= W*H <= " +
+                      std::to_string(SailingState::kMaxCells));
+  }
+  const int h = static_cast<int>(field.shape(0));
+  const int w = static_cast<int>(field.shape(1));
+  if (x < 0 || x >= w) throw_invalid("SailingState x", x, "must be in [0, " + std::to_string(w - 1) + "] (wind is " + std::to_string(h) + "x" + std::to_string(w) + ")");
+  if (y < 0 || y >= h) throw_invalid("SailingState y", y, "must be in [0, " + std::to_string(h - 1) + "] (wind is " + std::to_string(h) + "x" + std::to_string(w) + ")");
+  if (heading < 0 || heading > 7) throw_invalid("SailingState heading", heading, "must be in [0, 7]");
+  SailingState state(Pose{x, y, heading}, w * h);
+  const auto view = field.unchecked<2>();
+  for (int r = 0; r < h; ++r) {
+    for (int c = 0; c < w; ++c) {
+      const long long direction = view(r, c);
+      if (direction < 0 || direction > 7) {
+        throw_invalid("SailingState wind[" + std::to_string(r) + "][" + std::to_string(c) + "]", direction,
+                      "must be in [0, 7]");
+      }
+      state.set_wind(r * w + c, static_cast<int>(direction));
+    }
+  }
+  return state;
+}
+
+// The wind field of a state as nested lists [y][x], given the grid width (the state does not
+// store it): the inverse of make_sailing_state.
+py::list wind_rows(const SailingState& state, int width, int height) {
+  py::list rows;
+  for (int r = 0; r < height; ++r) {
+    py::list row;
+    for (int c = 0; c < width; ++c) row.append(state.wind(r * width + c));
+    rows.append(row);
+  }
+  return rows;
+}
+
 template <class Env>
 void check_action(const Env& env, const typename Env::State& state, Action action) {
   const auto actions = env.actions(state);
@@ -39,6 +83,28 @@ void check_action(const Env& env, const typename Env::State& state, Action actio
   std::string allowed = "expected one of";
   for (Action a : actions) allowed += " " + std::to_string(a);
   throw_invalid("action", action, allowed);
+}
+
+}  // namespace
+
+void check_state(const Sailing& env, const SailingState& state) {
+  const SailingConfig& config = env.config();
+  const std::string grid = std::to_string(config.width) + "x" + std::to_string(config.height);
+  if (state.x() < 0 || state.x() >= config.width || state.y() < 0 || state.y() >= config.height) {
+    throw_invalid("state", "(" + std::to_string(state.x()) + ", " + std::to_string(state.y()) + ")",
+                  "the position must lie on the environment's " + grid + " grid");
+  }
+  // Same number of wind cells: a copy holding exactly the environment's cells compares equal.
+  SailingState probe(state.pose(), env.cells());
+  for (int c = 0; c < env.cells(); ++c) probe.set_wind(c, state.wind(c));
+  if (!(probe == state)) throw_invalid("state", "wind field", "must have the environment's " + grid + " cells");
+}
+
+namespace {
+
+template <class Env, class State>
+void check_env_state(const Env& env, const State& state) {
+  if constexpr (std::is_same_v<Env, Sailing>) check_state(env, state);
 }
 
 // Members every environment has (aags/env/episode.hpp, Environment concept).
@@ -57,6 +123,7 @@ void bind_environment_members(Class& cls) {
       .def(
           "step",
           [](const Env& env, const State& state, Action action, PyRng& rng) {
+            check_env_state(env, state);
             check_action(env, state, action);
             Transition<State> t = env.step(state, action, rng.get());
             return py::make_tuple(std::move(t.next), t.reward, t.terminal);
@@ -126,7 +193,23 @@ class PyEpisodeTracker {
 }  // namespace
 
 void bind_environments(py::module_& m) {
-  py::class_<SailingState>(m, "SailingState", "A sailing state: pose (x, y, heading) and the wind field.")
+  py::class_<SailingState>(m, "SailingState", R"doc(A sailing state: pose (x, y, heading) and the wind field.
+
+aags.SailingState(x, y, heading, wind) with wind the (H, W) array of directions 0..7 indexed
+[y][x] (env.wind_field(state), or state.to_dict()["wind"]), so aags.SailingState(**record)
+rebuilds a state from its to_dict() record, e.g. one of a run_episode trace.)doc")
+      .def(py::init(&make_sailing_state), py::arg("x"), py::arg("y"), py::arg("heading"), py::arg("wind"))
+      .def(
+          "to_dict",
+          [](const SailingState& s, const Sailing& env) {
+            py::dict d;
+            d["x"] = s.x();
+            d["y"] = s.y();
+            d["heading"] = s.heading();
+            d["wind"] = wind_rows(s, env.config().width, env.config().height);
+            return d;
+          },
+          py::arg("env"), "{x, y, heading, wind}: plain values (JSON-ready); aags.SailingState(**d) is this state.")
       .def_property_readonly("x", &SailingState::x)
       .def_property_readonly("y", &SailingState::y)
       .def_property_readonly("heading", &SailingState::heading)

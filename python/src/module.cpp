@@ -1,8 +1,10 @@
-// The Python module `aags` (issue 6; docs/PYTHON.md).
+// The compiled part of the Python package `aags` (docs/PYTHON.md): the extension module
+// aags._aags, re-exported by python/aags/__init__.py beside the pure-Python parts.
 #include "aags/error.hpp"
+#include "aags/version.hpp"
 #include "bindings.hpp"
 
-PYBIND11_MODULE(aags, m) {
+PYBIND11_MODULE(_aags, m) {
   m.doc() = R"doc(aags: ambiguity-aware online planning (AAGS, GBOP, UCT) from Python.
 
 Planners on built-in environments or on simulators written in Python:
@@ -29,5 +31,5 @@ with the command line's message. See docs/PYTHON.md.)doc";
   aags::python::bind_environments(m);
   aags::python::bind_planners(m);
   aags::python::bind_experiment(m);
-  m.attr("__version__") = "0.1.0";
+  m.attr("__version__") = aags::kVersion;  // the VERSION file
 }

@@ -48,6 +48,7 @@ class EnvironmentPlanner final : public AnyPlanner {
 
   Decision plan(py::handle state) override {
     const State s = state_from<State>(state);
+    if constexpr (std::is_same_v<Env, Sailing>) check_state(env_, s);
     py::gil_scoped_release release;
     return planner_->plan(s);
   }

@@ -98,7 +98,7 @@ def test_episode_tracker_by_hand():
 def test_run_episode_replays_and_reproduces(make):
     env = aags.GridWorld(size=12, slip_prob=0.1, start=[2, 2], goal=[8, 7], time_limit=30)
     result = make(env, budget=200, seed=5).run_episode(seed=9)
-    again = aags.run_episode(make(env, budget=200, seed=5), seed=9)
+    again = make(env, budget=200, seed=5).run_episode(seed=9)
     assert result == again
     assert result["steps"] == len(result["actions"]) == len(result["rewards"]) <= 30
     assert result["total_reward"] == pytest.approx(sum(result["rewards"]))

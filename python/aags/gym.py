@@ -1,0 +1,184 @@
+"""Planning on Gymnasium-style environments (docs/PYTHON.md, "Gymnasium environments").
+
+GymModel turns an environment that follows the Gymnasium API -- reset(seed=None,
+options=None) -> (obs, info), step(action) -> (obs, reward, terminated, truncated, info),
+a Discrete action space (n, start) and np_random, a numpy Generator -- into a simulator of
+the protocol aags.AAGS, aags.GBOP and aags.UCT accept: actions(state), step(state, action,
+rng) -> (next_state, reward, terminal) and reward_bounds. Only that API is used: Gymnasium
+itself is not imported.
+
+A planner state is a Snapshot: a copy of the environment (copy.deepcopy of env.unwrapped,
+or what a user-given get_state returns) with the observation it produced and that
+observation's key. The search graph identifies two snapshots when their keys are equal, so
+the key decides which states the graph merges.
+"""
+import copy
+import math
+import numbers
+
+import numpy as np
+
+__all__ = ["GymModel", "Snapshot", "hashable"]
+
+
+def hashable(value):
+    """The default key: an observation made hashable.
+
+    numpy arrays become (bytes, shape, dtype), dicts sorted (key, value) tuples, lists and
+    tuples tuples, numpy scalars Python numbers, recursively; anything else must be hashable
+    already (TypeError otherwise).
+    """
+    if isinstance(value, np.ndarray):
+        return (value.tobytes(), value.shape, value.dtype.str)
+    if isinstance(value, dict):
+        return tuple((k, hashable(value[k])) for k in sorted(value))
+    if isinstance(value, (list, tuple)):
+        return tuple(hashable(v) for v in value)
+    if isinstance(value, np.generic):
+        return value.item()
+    hash(value)  # raises TypeError for an unhashable observation part
+    return value
+
+
+class Snapshot:
+    """A planner state of a GymModel: the environment's state, its observation and its key.
+
+    Equality and hash are the key's: the search graph merges snapshots of equal keys.
+    """
+
+    __slots__ = ("key", "observation", "data", "_hash")
+
+    def __init__(self, key, observation, data):
+        self.key = key
+        self.observation = observation
+        self.data = data  # the unwrapped env copy, or what get_state returned
+        self._hash = hash(key)
+
+    def __hash__(self):
+        return self._hash
+
+    def __eq__(self, other):
+        return isinstance(other, Snapshot) and self.key == other.key
+
+    def __repr__(self):
+        return f"Snapshot(observation={self.observation!r})"
+
+
+def _reward_bounds(value):
+    message = ("GymModel: reward_bounds = {!r} is invalid: required, a pair (R_min, R_max) of finite numbers "
+               "with R_min <= R_max bounding every reward of the environment (the planners' value bounds "
+               "R/(1-gamma) rely on it)")
+    try:
+        low, high = (float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ValueError(message.format(value)) from None
+    if not (math.isfinite(low) and math.isfinite(high) and low <= high):
+        raise ValueError(message.format(value))
+    return (low, high)
+
+
+def _action_list(env, actions):
+    if actions is None:
+        space = getattr(env, "action_space", None)
+        n = getattr(space, "n", None)
+        if n is None:
+            raise TypeError(f"GymModel: the action space {space!r} is not Discrete (no n): pass actions=[...], "
+                            "the list of int actions to plan over")
+        start = int(getattr(space, "start", 0))
+        return list(range(start, start + int(n)))
+    result = []
+    for a in actions:
+        if not isinstance(a, numbers.Integral) or isinstance(a, bool):
+            raise ValueError(f"GymModel: actions = {actions!r} is invalid: must be a non-empty list of distinct ints")
+        result.append(int(a))
+    if not result or len(set(result)) != len(result):
+        raise ValueError(f"GymModel: actions = {actions!r} is invalid: must be a non-empty list of distinct ints")
+    return result
+
+
+class GymModel:
+    """A Gymnasium-style environment as a model of aags.AAGS, aags.GBOP and aags.UCT.
+
+    GymModel(env, reward_bounds=(lo, hi), key=None, get_state=None, set_state=None,
+    actions=None)
+
+    reward_bounds: (R_min, R_max) bounding every reward (required). key(observation): the
+    search graph's identity of a state (default: hashable(observation)). get_state(env) ->
+    data and set_state(env, data): a cheaper snapshot than copy.deepcopy(env.unwrapped)
+    (both or neither; get_state must return an independent copy). actions: the int actions
+    to plan over (default: those of the Discrete action space, start .. start + n - 1).
+
+    model.snapshot(observation=None) is the real environment's current state as a planner
+    state; planning steps copies only, never the real environment. Every step draws one
+    64-bit word from the planner's rng and seeds the copy's np_random with it, so the
+    planner's seed fixes the search. A step returns terminal when the environment says
+    terminated or truncated.
+    """
+
+    def __init__(self, env, reward_bounds=None, key=None, get_state=None, set_state=None, actions=None):
+        if reward_bounds is None:
+            raise ValueError("GymModel: reward_bounds is required: pass reward_bounds=(R_min, R_max) bounding every "
+                             "reward of the environment (the planners' value bounds R/(1-gamma) rely on it)")
+        if (get_state is None) != (set_state is None):
+            raise ValueError("GymModel: get_state and set_state go together: give both or neither")
+        self.env = env
+        self.reward_bounds = _reward_bounds(reward_bounds)
+        self.key = hashable if key is None else key
+        self._get_state = get_state
+        self._set_state = set_state
+        self._actions = _action_list(env, actions)
+        self._scratch = None  # the env get_state/set_state work on (a copy of the real one)
+        self._observation = None
+        self._has_observation = False
+
+    # -- the real environment --------------------------------------------------------------
+    def reset(self, seed=None, options=None):
+        """env.reset(seed=seed, options=options), remembering the observation for snapshot()."""
+        observation, info = self.env.reset(seed=seed, options=options)
+        self._observation, self._has_observation = observation, True
+        return observation, info
+
+    def act(self, action):
+        """env.step(action) on the real environment, remembering the observation for snapshot()."""
+        observation, reward, terminated, truncated, info = self.env.step(action)
+        self._observation, self._has_observation = observation, True
+        return observation, reward, terminated, truncated, info
+
+    def snapshot(self, observation=None):
+        """The real environment's current state as a planner state.
+
+        observation: the environment's latest observation; by default the one seen by the
+        last model.reset() or model.act().
+        """
+        if observation is None:
+            if not self._has_observation:
+                raise ValueError("GymModel.snapshot: observation is unknown: pass the environment's latest "
+                                 "observation (snapshot(obs)), or reset and step it through model.reset() and "
+                                 "model.act()")
+            observation = self._observation
+        unwrapped = getattr(self.env, "unwrapped", self.env)
+        if self._get_state is not None:
+            data = self._get_state(unwrapped)
+        else:
+            data = copy.deepcopy(unwrapped)
+        return Snapshot(self.key(observation), observation, data)
+
+    # -- the simulator protocol of the planners --------------------------------------------
+    def actions(self, state):
+        return self._actions
+
+    def step(self, state, action, rng):
+        if self._get_state is None:
+            sim = copy.deepcopy(state.data)
+        else:
+            if self._scratch is None:
+                self._scratch = copy.deepcopy(getattr(self.env, "unwrapped", self.env))
+            sim = self._scratch
+            self._set_state(sim, state.data)
+        sim.np_random = np.random.Generator(np.random.PCG64(rng.bits()))
+        observation, reward, terminated, truncated, _ = sim.step(action)
+        data = sim if self._get_state is None else self._get_state(sim)
+        return Snapshot(self.key(observation), observation, data), float(reward), bool(terminated or truncated)
+
+    def __repr__(self):
+        return f"GymModel({self.env!r}, reward_bounds={self.reward_bounds!r}, actions={self._actions!r})"
