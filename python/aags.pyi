@@ -1,4 +1,5 @@
-"""Type stub of the extension module aags (python/src/*.cpp; docs/PYTHON.md).
+"""Type stub of the package aags: the extension aags._aags (python/src/*.cpp) and, in the last
+block, the pure-Python parts (python/aags/*.py); docs/PYTHON.md.
 
 Planner keyword arguments are the keys of the command line's JSON planner configs; a bad key
 or value raises InvalidArgument (a ValueError) with the command line's message.
@@ -85,6 +86,8 @@ def hurwicz_argmax(bounds: Sequence[Tuple[float, float]], alpha: float) -> int: 
 # ---- Environments ---------------------------------------------------------------------
 
 class SailingState:
+    def __init__(self, x: int, y: int, heading: int, wind: npt.ArrayLike) -> None: ...
+    def to_dict(self, env: "Sailing") -> dict: ...
     x: int
     y: int
     heading: int
@@ -179,4 +182,25 @@ class UCT(Planner):
 class GBOP(Planner):
     def __init__(self, model: Model, config: Optional[dict] = None, **parameters: Any) -> None: ...
 
-def run_episode(planner: Planner, seed: int = 0, max_steps: Optional[int] = None) -> dict: ...
+
+# ---- Pure Python (python/aags/gym.py, python/aags/episodes.py); not generated --------------
+
+class _GymSnapshot:  # aags.gym.Snapshot
+    key: Hashable
+    observation: Any
+    data: Any
+
+class GymModel:
+    env: Any
+    reward_bounds: Tuple[float, float]
+    def __init__(self, env: Any, reward_bounds: Tuple[float, float] = ..., key: Optional[Any] = None,
+                 get_state: Optional[Any] = None, set_state: Optional[Any] = None,
+                 actions: Optional[Sequence[int]] = None) -> None: ...
+    def reset(self, seed: Optional[int] = None, options: Optional[dict] = None) -> Tuple[Any, dict]: ...
+    def act(self, action: int) -> Tuple[Any, float, bool, bool, dict]: ...
+    def snapshot(self, observation: Any = None) -> _GymSnapshot: ...
+    def actions(self, state: _GymSnapshot) -> list[int]: ...
+    def step(self, state: _GymSnapshot, action: int, rng: Rng) -> Tuple[_GymSnapshot, float, bool]: ...
+
+def run_episode(planner: Planner, model: Optional[Model] = None, state: Any = None, steps: Optional[int] = None,
+                seed: int = 0) -> dict: ...

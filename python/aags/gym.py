@@ -20,6 +20,12 @@ import numpy as np
 
 __all__ = ["GymModel", "Snapshot", "hashable"]
 
+# The copy's np_random before a step: PCG64 at a state made of one 64-bit word of the
+# planner's rng. Setting the state of one generator costs a few µs; a new
+# Generator(PCG64(seed)) would cost some 50-100 µs (its SeedSequence), more than most steps.
+_PCG64_INCREMENT = 0xDA3E39CB94B95BDB  # PCG64's increment must be odd
+_HIGH_MIX = 0x9E3779B97F4A7C15
+
 
 def hashable(value):
     """The default key: an observation made hashable.
@@ -110,8 +116,9 @@ class GymModel:
 
     model.snapshot(observation=None) is the real environment's current state as a planner
     state; planning steps copies only, never the real environment. Every step draws one
-    64-bit word from the planner's rng and seeds the copy's np_random with it, so the
-    planner's seed fixes the search. A step returns terminal when the environment says
+    64-bit word from the planner's rng and sets the copy's np_random (a numpy Generator over
+    PCG64, shared by the copies) to a state made of it, so the planner's seed fixes the
+    search. A step returns terminal when the environment says
     terminated or truncated.
     """
 
@@ -128,6 +135,10 @@ class GymModel:
         self._set_state = set_state
         self._actions = _action_list(env, actions)
         self._scratch = None  # the env get_state/set_state work on (a copy of the real one)
+        # The one np_random of every copy being stepped: re-seeded before each step and never
+        # deep-copied (it is in the memo of copy.deepcopy).
+        self._bit_generator = np.random.PCG64(0)
+        self._generator = np.random.Generator(self._bit_generator)
         self._observation = None
         self._has_observation = False
 
@@ -169,13 +180,17 @@ class GymModel:
 
     def step(self, state, action, rng):
         if self._get_state is None:
-            sim = copy.deepcopy(state.data)
+            sim = copy.deepcopy(state.data, {id(self._generator): self._generator})
         else:
             if self._scratch is None:
                 self._scratch = copy.deepcopy(getattr(self.env, "unwrapped", self.env))
             sim = self._scratch
             self._set_state(sim, state.data)
-        sim.np_random = np.random.Generator(np.random.PCG64(rng.bits()))
+        word = rng.bits()
+        self._bit_generator.state = {
+            "bit_generator": "PCG64", "has_uint32": 0, "uinteger": 0,
+            "state": {"state": (word << 64) | (word ^ _HIGH_MIX), "inc": _PCG64_INCREMENT}}
+        sim.np_random = self._generator
         observation, reward, terminated, truncated, _ = sim.step(action)
         data = sim if self._get_state is None else self._get_state(sim)
         return Snapshot(self.key(observation), observation, data), float(reward), bool(terminated or truncated)
