@@ -31,8 +31,8 @@ def test_built_in_episode_is_the_c_plus_plus_episode(make):
 
 
 class Chain:
-    """0 -> 1 -> ... -> 4 (terminal): action 1 moves on with probability 0.7, action 0 stays;
-    reward 1 on arrival at 4."""
+    """0 -> 1 -> ... -> 4 (terminal): action 1 moves on with probability 0.7, action 0 with
+    0.4; reward 1 on arrival at 4."""
 
     reward_bounds = (0.0, 1.0)
 
@@ -40,7 +40,7 @@ class Chain:
         return [0, 1]
 
     def step(self, state, action, rng):
-        nxt = state + 1 if action == 1 and rng.random() < 0.7 else state
+        nxt = state + 1 if rng.random() < (0.7 if action == 1 else 0.4) else state
         return nxt, float(nxt == 4), nxt == 4
 
 
