@@ -73,12 +73,12 @@ def main():
         cli = run([args.cli, "--version"], capture_output=True, text=True).stdout.strip()
         assert cli == f"aags {version}", cli
 
-        # The suite, against the installed package (conftest.py checks where aags comes from).
-        tests = scratch / "tests"
-        shutil.copytree(source / "tests" / "python", tests, ignore=shutil.ignore_patterns("__pycache__"))
+        # The suite, against the installed package (test_package.py checks where aags comes
+        # from: pytest puts tests/python itself on sys.path, not the source's python/).
+        tests = source / "tests" / "python"
         env.update(AAGS_CLI=str(args.cli.resolve()), AAGS_SOURCE_DIR=str(source), AAGS_BUILD_DIR=str(build),
                    AAGS_EXPECT_PACKAGE_UNDER=str(venv))
-        run([python, "-m", "pytest", "-q", "-p", "no:cacheprovider", tests], env=env, cwd=scratch)
+        run([python, "-B", "-m", "pytest", "-q", "-p", "no:cacheprovider", tests], env=env, cwd=scratch)
     print(f"python.package: {time.monotonic() - start:.1f} s", flush=True)
 
 
