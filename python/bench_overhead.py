@@ -36,12 +36,17 @@ jobs on a shared machine do not inflate them; --wall uses wall time instead.
 import math
 import argparse
 import copy
+import pathlib
 import statistics
+import sys
 import time
 
 import numpy as np
 
-import aags
+# This directory holds the package's sources (python/aags/) without its compiled part: import
+# the built (PYTHONPATH=build/python) or installed package instead.
+sys.path[:] = [p for p in sys.path if pathlib.Path(p or ".").resolve() != pathlib.Path(__file__).resolve().parent]
+import aags  # noqa: E402
 
 
 class Trivial:
@@ -144,11 +149,12 @@ def gym_model_overhead(planners, repeats):
         del model.step  # back to the class's step
 
         def copy_and_step(state, action):
-            copy.deepcopy(state.data).step(action)
+            # The copy as GymModel makes it: its shared np_random is not copied.
+            copy.deepcopy(state.data, {id(model._generator): model._generator}).step(action)
 
         env_cost = per_call_seconds(copy_and_step, calls, repeats)
         rng = aags.Rng(1)
-        seed_cost = per_call_seconds(lambda s, a: np.random.Generator(np.random.PCG64(rng.bits())), calls, repeats)
+        seed_cost = per_call_seconds(lambda s, a: model._seeded_generator(rng.bits()), calls, repeats)
         observations = [(s.observation,) for s, _ in calls]
         key_cost = per_call_seconds(aags.gym.hashable, observations, repeats)
         per_sample, _ = plan_seconds_per_sample(make(model), model.snapshot(), repeats)

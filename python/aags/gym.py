@@ -186,14 +186,16 @@ class GymModel:
                 self._scratch = copy.deepcopy(getattr(self.env, "unwrapped", self.env))
             sim = self._scratch
             self._set_state(sim, state.data)
-        word = rng.bits()
-        self._bit_generator.state = {
-            "bit_generator": "PCG64", "has_uint32": 0, "uinteger": 0,
-            "state": {"state": (word << 64) | (word ^ _HIGH_MIX), "inc": _PCG64_INCREMENT}}
-        sim.np_random = self._generator
+        sim.np_random = self._seeded_generator(rng.bits())
         observation, reward, terminated, truncated, _ = sim.step(action)
         data = sim if self._get_state is None else self._get_state(sim)
         return Snapshot(self.key(observation), observation, data), float(reward), bool(terminated or truncated)
+
+    def _seeded_generator(self, word):
+        self._bit_generator.state = {
+            "bit_generator": "PCG64", "has_uint32": 0, "uinteger": 0,
+            "state": {"state": (word << 64) | (word ^ _HIGH_MIX), "inc": _PCG64_INCREMENT}}
+        return self._generator
 
     def __repr__(self):
         return f"GymModel({self.env!r}, reward_bounds={self.reward_bounds!r}, actions={self._actions!r})"
