@@ -224,8 +224,8 @@ class PythonPlanner final : public AnyPlanner {
 
   py::dict run_episode(std::uint64_t, std::optional<int>) override {
     throw py::type_error(
-        "run_episode needs a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel); with a Python "
-        "simulator, loop over planner.plan(state) and model.step(state, action, rng)");
+        "planner.run_episode needs a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel); for a "
+        "Python simulator or a GymModel use aags.run_episode(planner, state=..., steps=...)");
   }
 
  private:
