@@ -172,6 +172,7 @@ class GymModel:
             data = self._get_state(unwrapped)
         else:
             data = copy.deepcopy(unwrapped)
+            data.np_random = self._generator  # re-seeded before every step; never copied
         return Snapshot(self.key(observation), observation, data)
 
     # -- the simulator protocol of the planners --------------------------------------------
