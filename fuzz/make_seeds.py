@@ -169,6 +169,26 @@ STUDY = {
 }
 
 
+# ---- submit_script_fuzz --------------------------------------------------------------------
+# Byte 0: bit 0 PBS, bits 1-3 shards - 1, bit 4 --trials; the rest is the value.
+def submit(value, pbs=False, shards=4, trials=False):
+    return u8((1 if pbs else 0) | ((shards - 1) << 1) | (16 if trials else 0)) + value.encode()
+
+
+SUBMIT = {
+    "plain_path": submit("/home/u/configs/sailing-quick.json"),
+    "empty": submit(""),
+    "spaces_and_quotes": submit("/tmp/my study/it's \"quoted\".json", trials=True),
+    "newline": submit("/tmp/a\nrm -rf /tmp/x\n.json"),
+    "command_substitution": submit("$(touch /tmp/pwned)", pbs=True),
+    "backticks_semicolon": submit("`touch /tmp/pwned`; touch /tmp/pwned2 && echo | cat", shards=1),
+    "sbatch_arg": submit("--comment=a b 'c' \"d\" $HOME ${x:-y} \\ * ? [a] ~ # % =", pbs=True, shards=8),
+    "only_quotes": submit("''''\\'\\"),
+    "nul_byte": u8(0) + b"a\x00b",
+    "high_bytes": u8(2) + bytes(range(128, 256)),
+}
+
+
 def write(harness, seeds):
     directory = CORPUS / harness
     directory.mkdir(parents=True, exist_ok=True)
@@ -180,6 +200,7 @@ def main():
     write("dist2belief_fuzz", DIST2BELIEF)
     write("kl_ball_fuzz", KL_BALL)
     write("study_config_fuzz", STUDY)
+    write("submit_script_fuzz", SUBMIT)
     for config in sorted(CONFIGS.glob("*.json")):
         shutil.copyfile(config, CORPUS / "study_config_fuzz" / ("config_" + config.name))
 

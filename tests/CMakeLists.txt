@@ -22,3 +22,12 @@ if(NOT AAGS_SANITIZE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
 endif()
+
+# `aags submit` on a real single-node Slurm cluster (munged, slurmctld, slurmd started by the
+# test as root; skipped with exit 77 where it cannot run). Not in the sanitizer build: the
+# cluster only runs the CLI, whose submit paths the sanitized submit_cli_test covers.
+if(NOT AAGS_SANITIZE)
+  add_test(NAME slurm.cluster
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm_cluster_test.sh $<TARGET_FILE:aags_cli> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(slurm.cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 400 PROCESSORS 2)
+endif()

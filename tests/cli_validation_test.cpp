@@ -318,6 +318,28 @@ std::vector<Case> validation_cases() {
       {"merge $S/file/sub $S/study", 2, {"OUT = $S/file/sub", "can be created"}},
       {"merge $S/study $S/study", 2, {"OUT = $S/study", "already holds a study"}},
       {"merge $S/merged $S/study $S/config_without_fields", 2, {"differs"}},
+      // --- aags submit (docs/CLUSTER.md; past the checks below it needs sbatch, or --dry-run) ---
+      {"submit --out $S/never --shards 2", 2, {"CONFIG", "required"}},
+      {"submit $S/smoke.json --shards 2", 2, {"--out", "required"}},
+      {"submit $S/smoke.json --out $S/never", 2, {"--shards", "required"}},
+      {"submit $S/smoke.json --out $S/never --shards 0", 2, {"--shards = 0", "1..100000"}},
+      {"submit $S/smoke.json --out $S/never --shards 5", 2, {"--shards = 5", "at most the study's 4 trials"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --threads 0", 2, {"--threads = 0", "1..1024"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --trials 0", 2, {"--trials = 0", "positive"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --scheduler slrum", 2,
+       {"--scheduler = slrum", "slurm or pbs", "did you mean \"slurm\""}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --time 1h", 2, {"--time = \"1h\"", "HH:MM:SS"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --mem 4X", 2, {"--mem = \"4X\"", "4G"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --scheduler pbs --mem 4G", 2, {"--mem = \"4G\"", "4gb"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --partition 'a b'", 2, {"--partition = \"a b\"", "without spaces"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --account 'x\ny'", 2, {"--account = \"x\\ny\"", "control"}},
+      {"submit $S/smoke.json --out $S/never --shards 2 --sbatch-arg=qos", 2,
+       {"--sbatch-arg = \"qos\"", "starting with -", "--qos=high"}},
+      {"submit $S/smoke.json --out $S/never%x --shards 2", 2, {"--out = \"$S/never%x\"", "no % or \\"}},
+      {"submit $S/missing.json --out $S/never --shards 2", 2, {"CONFIG = $S/missing.json", "No such file or directory"}},
+      {"submit '{\"env\": \"sailing\"}' --out $S/never --shards 1", 2, {"trials = (missing)", "required"}},
+      {"submit $S/smoke.json --out $S/study --shards 2 --dry-run", 2, {"--out = $S/study", "already holds the merged study"}},
+      {"submit $S/smoke.json --out $S/file --shards 2 --dry-run", 2, {"--out = $S/file", "expected a directory"}},
   };
 }
 

@@ -1,0 +1,182 @@
+#!/usr/bin/env bash
+# `aags submit` on a real single-node Slurm cluster (docs/CLUSTER.md). Starts munged,
+# slurmctld and slurmd from a slurm.conf in a temporary directory (private munge socket,
+# private ports, nothing of the system's configuration used or changed), submits 4 shards
+# of configs/sailing-quick.json (--trials 8) through `aags submit` with a hostile config
+# path, output directory and --sbatch-arg, waits for the array and the merge (bounded),
+# and checks that the merged records equal those of a single-process run of the same study
+# (every field but the timings) and that none of the hostile values ran anything. Stops the
+# daemons it started, by PID, and removes its directory.
+#   tests/slurm_cluster_test.sh AAGS SOURCE_DIR
+# Exit 0 passed, 1 failed, 77 skipped (not root, or Slurm / munge not installed: ctest
+# SKIP_RETURN_CODE).
+set -euo pipefail
+
+aags="$1"
+source_dir="$2"
+wait_seconds="${AAGS_SLURM_TEST_TIMEOUT:-240}"
+
+skip() { echo "SKIPPED: $*" >&2; exit 77; }
+[ "$(id -u)" -eq 0 ] || skip "needs root to start munged, slurmctld and slurmd (CI runs as root)"
+for program in munged slurmctld slurmd sbatch squeue scontrol sinfo setpriv; do
+  command -v "$program" >/dev/null || skip "$program not found (scripts/setup.sh installs the Debian packages slurm-wlm and munge)"
+done
+for user in munge slurm; do
+  getent passwd "$user" >/dev/null || skip "no user $user (created by the Debian packages munge and slurm-wlm)"
+done
+
+tmp="$(mktemp -d /tmp/aags_slurm_test.XXXXXX)"
+chmod 755 "$tmp"
+daemon_pids=()
+cleanup() {
+  local pid
+  for pid in "${daemon_pids[@]}"; do kill "$pid" 2>/dev/null || true; done
+  for pid in "${daemon_pids[@]}"; do
+    for _ in $(seq 50); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+    kill -9 "$pid" 2>/dev/null || true
+  done
+  rm -rf "$tmp"
+}
+trap cleanup EXIT
+
+show_logs() {
+  local log
+  for log in "$tmp"/munge/munged.log "$tmp"/slurm/log/*; do
+    [ -f "$log" ] && { echo "---- $log (last 40 lines)" >&2; tail -n 40 "$log" >&2; }
+  done
+  echo "---- squeue / scontrol" >&2
+  squeue >&2 2>&1 || true
+  scontrol show job >&2 2>&1 || true
+  if [ -n "${out:-}" ] && [ -d "$out/slurm/logs" ]; then
+    for log in "$out"/slurm/logs/*; do echo "---- $log" >&2; tail -n 20 "$log" >&2; done
+  fi
+}
+fail() { echo "FAILED: $*" >&2; show_logs; exit 1; }
+
+# Two free TCP ports for slurmctld and slurmd.
+port_in_use() { ss -Hltn "sport = :$1" 2>/dev/null | grep -q . ; }
+ctld_port=0
+for _ in $(seq 50); do
+  candidate=$((20000 + RANDOM % 20000))
+  if ! port_in_use "$candidate" && ! port_in_use $((candidate + 1)); then ctld_port=$candidate; break; fi
+done
+[ "$ctld_port" -ne 0 ] || fail "no two free TCP ports found"
+slurmd_port=$((ctld_port + 1))
+
+# munged on a private socket, as user munge (it refuses to run as root).
+mkdir -p "$tmp/munge"
+chown munge:munge "$tmp/munge"
+head -c 1024 /dev/urandom >"$tmp/munge/munge.key"
+chown munge:munge "$tmp/munge/munge.key"
+chmod 400 "$tmp/munge/munge.key"
+socket="$tmp/munge/munge.socket"
+setpriv --reuid=munge --regid=munge --init-groups munged --foreground --socket="$socket" \
+  --key-file="$tmp/munge/munge.key" --pid-file="$tmp/munge/munged.pid" --seed-file="$tmp/munge/munged.seed" \
+  >"$tmp/munge/munged.log" 2>&1 &
+daemon_pids+=($!)
+for _ in $(seq 50); do [ -S "$socket" ] && break; sleep 0.1; done
+[ -S "$socket" ] || fail "munged did not create its socket"
+
+host="$(hostname -s)"
+memory_mb=$(( $(awk '/^MemTotal:/ {print $2}' /proc/meminfo) / 2048 ))
+mkdir -p "$tmp/slurm/state" "$tmp/slurm/spool" "$tmp/slurm/log"
+chown -R slurm:slurm "$tmp/slurm"
+export SLURM_CONF="$tmp/slurm/slurm.conf"
+cat >"$SLURM_CONF" <<EOF
+ClusterName=aagstest
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
+SlurmUser=slurm
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$socket
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+ReturnToService=2
+MpiDefault=none
+StateSaveLocation=$tmp/slurm/state
+SlurmdSpoolDir=$tmp/slurm/spool
+SlurmctldPidFile=$tmp/slurm/slurmctld.pid
+SlurmdPidFile=$tmp/slurm/slurmd.pid
+SlurmctldLogFile=$tmp/slurm/log/slurmctld.log
+SlurmdLogFile=$tmp/slurm/log/slurmd.log
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=$memory_mb State=UNKNOWN
+PartitionName=aags Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+EOF
+slurmctld -D -f "$SLURM_CONF" >"$tmp/slurm/log/slurmctld.stdout" 2>&1 &
+daemon_pids+=($!)
+slurmd -D -f "$SLURM_CONF" >"$tmp/slurm/log/slurmd.stdout" 2>&1 &
+daemon_pids+=($!)
+idle=""
+for _ in $(seq 100); do
+  idle="$(sinfo -h -N -o '%t' 2>/dev/null || true)"
+  [ "$idle" = idle ] && break
+  sleep 0.2
+done
+[ "$idle" = idle ] || fail "the node did not become idle within 20 s (sinfo: '$idle')"
+
+# The study, under a path and an output directory no shell may misread; the extra sbatch
+# option carries the same kind of text (its value reaches sbatch as one argument).
+hostile="it's a \"study\" \$(touch $tmp/pwned1) \`touch $tmp/pwned2\`; touch $tmp/pwned3 &"
+mkdir -p "$tmp/$hostile"
+config="$tmp/$hostile/sailing-quick
+config.json"
+cp "$source_dir/configs/sailing-quick.json" "$config"
+out="$tmp/out $hostile"
+comment="aags test \$(touch $tmp/pwned4) \`touch $tmp/pwned5\` ; 'q' \"q\""
+submitted="$("$aags" submit "$config" --out "$out" --shards 4 --threads 1 --trials 8 --time 00:10:00 \
+  --sbatch-arg="--comment=$comment")" || fail "aags submit failed"
+echo "submitted: $submitted" >&2
+array_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["array_job"])' "$submitted")"
+merge_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["merge_job"])' "$submitted")"
+
+# The reference: the same study in one process, while the cluster works.
+"$aags" experiment "$source_dir/configs/sailing-quick.json" --trials 8 --out "$tmp/single" --threads 1 --quiet \
+  >/dev/null || fail "the single-process run failed"
+
+state=""
+for _ in $(seq "$((wait_seconds * 2))"); do
+  state="$(scontrol show job "$merge_job" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | head -1 || true)"
+  case "$state" in
+    JobState=COMPLETED) break ;;
+    JobState=FAILED | JobState=CANCELLED | JobState=TIMEOUT | JobState=NODE_FAIL | JobState=OUT_OF_MEMORY)
+      fail "the merge job $merge_job ended with $state (array job $array_job)" ;;
+  esac
+  sleep 0.5
+done
+[ "$state" = JobState=COMPLETED ] || fail "the merge job $merge_job did not complete within $wait_seconds s ($state)"
+echo "array job $array_job and merge job $merge_job completed" >&2
+
+# Every array task completed, and the merged study holds exactly the single run's records.
+tasks="$(scontrol show job "$array_job" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr -s ' ')"
+[ "$tasks" = " 4 JobState=COMPLETED" ] || fail "array tasks: $tasks"
+/usr/bin/python3 - "$out" "$tmp/single" <<'EOF' || fail "the merged records differ from the single-process run"
+import json, sys
+def records(directory):
+    out = []
+    with open(directory + "/trials.jsonl") as f:
+        for line in f:
+            record = json.loads(line)
+            record.pop("decision_seconds")  # the only timing field (runner.hpp)
+            out.append(json.dumps(record, sort_keys=True))
+    return sorted(out)
+merged, single = records(sys.argv[1]), records(sys.argv[2])
+config_merged = json.load(open(sys.argv[1] + "/config.json"))
+config_single = json.load(open(sys.argv[2] + "/config.json"))
+assert config_merged == config_single, "config.json differs"
+assert len(single) == 8 * 11, len(single)
+assert merged == single, "records differ"
+print("merged records equal the single run's: %d records" % len(merged), file=sys.stderr)
+EOF
+[ -f "$out/summary.csv" ] || fail "the merge job wrote no report ($out/summary.csv)"
+for marker in "$tmp"/pwned*; do
+  [ -e "$marker" ] && fail "a hostile value was executed: $marker exists"
+done
+comment_seen="$(scontrol show job "$array_job" | grep -o 'Comment=.*' | head -1 || true)"
+[ "$comment_seen" = "Comment=$comment" ] || fail "sbatch got another comment: '$comment_seen'"
+echo "PASSED" >&2
