@@ -178,5 +178,6 @@ for marker in "$tmp"/pwned*; do
   [ -e "$marker" ] && fail "a hostile value was executed: $marker exists"
 done
 comment_seen="$(scontrol show job "$array_job" | grep -o 'Comment=.*' | head -1 || true)"
+comment_seen="${comment_seen%"${comment_seen##*[! ]}"}"  # scontrol pads the line with a space
 [ "$comment_seen" = "Comment=$comment" ] || fail "sbatch got another comment: '$comment_seen'"
 echo "PASSED" >&2

@@ -33,14 +33,14 @@ using testing::HasSubstr;
 
 namespace {
 
-struct Run {
+struct ProgramResult {
   int exit_code;
   std::string out;
 };
 
 // Runs `argv` (no shell of ours: bash only where argv says so) with extra environment
 // variables, capturing stdout; stderr is inherited (shown by ctest on failure).
-Run run_program(const std::vector<std::string>& argv, const std::vector<std::string>& environment = {}) {
+ProgramResult run_program(const std::vector<std::string>& argv, const std::vector<std::string>& environment = {}) {
   int ends[2];
   if (pipe(ends) != 0) return {-1, ""};
   const pid_t pid = fork();
@@ -126,10 +126,10 @@ TEST_F(SubmitCli, BashReadsEveryQuotedValueBackExactly) {
   for (int c = 1; c < 256; ++c) all_bytes += static_cast<char>(c);
   values.push_back(all_bytes);
   for (const std::string& value : values) {
-    const Run run = run_program({"bash", "-c", "printf '%s\\0' " + shell_quote(value)});
+    const ProgramResult run = run_program({"bash", "-c", "printf '%s\\0' " + shell_quote(value)});
     EXPECT_EQ(run.exit_code, 0);
     EXPECT_EQ(run.out, value + std::string(1, '\0')) << shell_quote(value);
-    const Run line = run_program({"bash", "-c", "printf '%s\\0' " + shell_command_line({value, "x", value})});
+    const ProgramResult line = run_program({"bash", "-c", "printf '%s\\0' " + shell_command_line({value, "x", value})});
     EXPECT_EQ(line.out, value + '\0' + "x" + '\0' + value + '\0');
   }
   expect_nothing_ran();
@@ -139,7 +139,8 @@ TEST_F(SubmitCli, BashReadsEveryQuotedValueBackExactly) {
 // would (index in the environment) runs the study and the merge, and nothing else.
 TEST_F(SubmitCli, DryRunScriptsRunTheStudyAndNothingElse) {
   const std::string hostile = hostile_text(dir_);
-  const fs::path config = dir_ / ("config " + hostile + ".json");
+  const fs::path config = dir_ / ("config " + hostile + ".json");  // the markers' paths make it nested
+  fs::create_directories(config.parent_path());
   fs::copy_file(smoke(), config);
   std::string out_name = "out " + hostile;  // Slurm reads % and \ in log paths: refused in --out
   std::erase(out_name, '%');
@@ -218,9 +219,13 @@ TEST_F(SubmitCli, ASecondSubmissionResumesAndKeepsFinishedTrials) {
   const fs::path other = dir_ / "other";
   ASSERT_EQ(run_cli_argv({"submit", smoke(), "--out", other.string(), "--shards", "2", "--dry-run"}, [] {}).exit_code, 0);
   ASSERT_EQ(run_program({"bash", (other / "slurm" / "array.sh").string()}, {"SLURM_ARRAY_TASK_ID=0"}).exit_code, 0);
-  const CliRun resplit = run_cli_argv({"submit", smoke(), "--out", other.string(), "--shards", "1", "--dry-run"}, [] {});
+  // (shard 0 of 2 holds trials 0 and 2; shard 0 of 4 would be trial 0 only, and shard 2 of
+  // 4 would run trial 2 again. Into one shard it would resume: trials 0 and 2 are in it.)
+  const CliRun resplit = run_cli_argv({"submit", smoke(), "--out", other.string(), "--shards", "4", "--dry-run"}, [] {});
   EXPECT_EQ(resplit.exit_code, 2);
-  EXPECT_THAT(resplit.err, HasSubstr("--shards = 1 is invalid"));
+  EXPECT_THAT(resplit.err, HasSubstr("--shards = 4 is invalid"));
+  EXPECT_THAT(resplit.err, HasSubstr("holds trial 2, which is not in shard 0 of 4"));
+  EXPECT_EQ(run_cli_argv({"submit", smoke(), "--out", other.string(), "--shards", "1", "--dry-run"}, [] {}).exit_code, 0);
   const CliRun restudy =
       run_cli_argv({"submit", smoke(), "--out", other.string(), "--shards", "2", "--trials", "3", "--dry-run"}, [] {});
   EXPECT_EQ(restudy.exit_code, 2);
