@@ -190,7 +190,7 @@ ClusterSubmission make_submission(const SubmitArguments& args) {
   s.config = is_inline_json(args.config) ? args.config : fs::absolute(args.config).string();
   if (args.out.empty()) throw_invalid("--out", "\"\"", "expected a directory path");
   s.out_dir = fs::absolute(args.out).lexically_normal();
-  if (s.out_dir.has_filename() == false) s.out_dir = s.out_dir.parent_path();
+  if (!s.out_dir.has_filename()) s.out_dir = s.out_dir.parent_path();
   s.shards = args.shards;
   s.threads = args.threads;
   s.trials = args.trials;

@@ -119,12 +119,15 @@ void check_submission(const ClusterSubmission& s) {
   }
   if (!s.partition.empty()) check_name("--partition", s.partition);
   if (!s.account.empty()) check_name("--account", s.account);
-  if (!s.time.empty() && !std::regex_match(s.time, std::regex("[0-9]{1,4}:[0-5][0-9]:[0-5][0-9]"))) {
+  static const std::regex kTime("[0-9]{1,4}:[0-5][0-9]:[0-5][0-9]");
+  static const std::regex kSlurmMemory("[0-9]{1,12}[KMGT]?");
+  static const std::regex kPbsMemory("[0-9]{1,12}([kmgt]?b)?");
+  if (!s.time.empty() && !std::regex_match(s.time, kTime)) {
     throw_invalid("--time", for_message(s.time), "expected a time limit HH:MM:SS (e.g. 01:30:00)");
   }
   if (!s.mem.empty()) {
     const bool slurm = s.scheduler == Scheduler::slurm;
-    if (!std::regex_match(s.mem, std::regex(slurm ? "[0-9]{1,12}[KMGT]?" : "[0-9]{1,12}([kmgt]?b)?"))) {
+    if (!std::regex_match(s.mem, slurm ? kSlurmMemory : kPbsMemory)) {
       throw_invalid("--mem", for_message(s.mem),
                     slurm ? "expected Slurm's memory per node: megabytes or a number with K, M, G or T (e.g. 4G)"
                           : "expected PBS's memory: bytes or a number with b, kb, mb, gb or tb (e.g. 4gb)");
@@ -225,8 +228,9 @@ std::string parse_job_id(Scheduler scheduler, std::string_view output) {
   std::string_view id = output.substr(0, output.find('\n'));
   while (!id.empty() && (id.back() == '\r' || id.back() == ' ')) id.remove_suffix(1);
   if (scheduler == Scheduler::slurm) id = id.substr(0, id.find(';'));
-  const bool ok = scheduler == Scheduler::slurm ? std::regex_match(std::string(id), std::regex("[0-9]+"))
-                                                : !id.empty() && !has_control_or_space(id);
+  const bool ok = scheduler == Scheduler::slurm
+                      ? !id.empty() && id.find_first_not_of("0123456789") == std::string_view::npos
+                      : !id.empty() && !has_control_or_space(id);
   if (!ok) {
     throw_invalid(submit_program(scheduler) + " output", for_message(output.substr(0, 200)),
                   "expected the job id of the submitted job");
