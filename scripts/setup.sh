@@ -13,6 +13,7 @@ packages=(
   python3-matplotlib python3-pytest                 # plots and Python tests
   python3-pip python3-venv python3-setuptools python3-wheel  # pip install . (pyproject.toml)
   clang-14 libclang-rt-14-dev                       # sanitizers and libFuzzer harnesses
+  slurm-wlm munge                                   # the real-cluster test of aags submit
 )
 
 missing=()
