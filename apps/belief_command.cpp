@@ -61,9 +61,7 @@ void run_belief(const BeliefArguments& args) {
   if (args.confidence && !(*args.confidence >= 0.0 && *args.confidence <= 1.0)) {
     throw_invalid("--confidence", *args.confidence, "expected a number in [0, 1]");
   }
-  if (args.method != "nonneg" && args.method != "pinv") {
-    throw_invalid("--dist2belief", args.method, "expected nonneg (default) or pinv");
-  }
+  const Dist2BeliefMethod method = dist2belief_method_from_name(args.method, "--dist2belief");
   if (args.k_max < 2 || args.k_max > 16) throw_invalid("--k-max", args.k_max, "expected a whole number in 2..16");
 
   std::vector<double> values;
@@ -93,7 +91,7 @@ void run_belief(const BeliefArguments& args) {
   Dist2BeliefOptions options;
   options.epsilon = args.epsilon;
   options.k_max = args.k_max;
-  options.method = args.method == "pinv" ? Dist2BeliefMethod::kPseudoInverse : Dist2BeliefMethod::kNonNegative;
+  options.method = method;
   Dist2Belief to_belief(options, model, args.confidence);
   const BeliefFunction& belief = to_belief(counts);
   const MassFunction& mass = belief.mass();
@@ -136,7 +134,7 @@ void run_belief(const BeliefArguments& args) {
 
   std::printf("dist2belief: k = %zu outcomes, N = %llu samples, epsilon = %g, %s solution\n", counts.size(),
               static_cast<unsigned long long>(total), args.epsilon,
-              args.method == "pinv" ? "pseudo-inverse" : "non-negative minimum-norm");
+              method == Dist2BeliefMethod::kPseudoInverse ? "pseudo-inverse" : "non-negative minimum-norm");
   std::printf("confidence c = %.6f (%s)%s\n\n", belief.confidence(),
               args.confidence ? "given" : args.model.c_str(),
               belief.merged() ? "; outcomes merged beyond k_max" : "");

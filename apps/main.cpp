@@ -47,10 +47,10 @@ int finish_output() {
 // the word: this names it and suggests the nearest subcommand.
 void check_subcommand(const CLI::App& app, int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return;
-  std::vector<std::string> names;
-  for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
-  for (const std::string& name : names) {
-    if (name == argv[1]) return;
+  std::vector<std::string> names;  // the listed ones (hidden subcommands have no group)
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == argv[1]) return;
+    if (!sub->get_group().empty()) names.push_back(sub->get_name());
   }
   std::string list;
   for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   aags::cli::add_simulate_command(app);
   aags::cli::add_plan_command(app);
   aags::cli::add_run_command(app);
+  aags::cli::add_params_command(app);  // hidden: regenerates the parameter docs
   // Further subcommands register here.
 
   std::signal(SIGPIPE, SIG_IGN);

@@ -1,5 +1,9 @@
 """Type stub of the extension module aags (python/src/*.cpp; docs/PYTHON.md).
 
+The __init__ keywords of the planners and environments are generated from the parameter
+tables (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md
+docs/ENVIRONMENTS.md; tests/params_test.cpp checks they are current).
+
 Planner keyword arguments are the keys of the command line's JSON planner configs; a bad key
 or value raises InvalidArgument (a ValueError) with the command line's message.
 """
@@ -110,19 +114,22 @@ class _Environment:
     def on_reef(self, state: Any) -> bool: ...
 
 class Sailing(_Environment):
-    def __init__(self, **config: Any) -> None: ...
+    # BEGIN GENERATED aags params: pyi-init sailing (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # END GENERATED
     width: int
     height: int
     def reset(self) -> SailingState: ...
     def wind_field(self, state: SailingState) -> npt.NDArray[np.int32]: ...
 
 class GridWorld(_Environment):
-    def __init__(self, **config: Any) -> None: ...
+    # BEGIN GENERATED aags params: pyi-init grid_world (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # END GENERATED
     trap: Optional[Tuple[int, int]]
     def reset(self) -> GridState: ...
 
 class GridTunnel(GridWorld):
-    def __init__(self, **config: Any) -> None: ...
+    # BEGIN GENERATED aags params: pyi-init grid_tunnel (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # END GENERATED
 
 class EpisodeTracker:
     def __init__(self, env: _Environment, start: Any) -> None: ...
@@ -165,18 +172,15 @@ class Planner:
     def run_episode(self, seed: int = 0, max_steps: Optional[int] = None) -> dict: ...
 
 class AAGS(Planner):
-    def __init__(self, model: Model, config: Optional[dict] = None, *, alpha: float = 0.5, gamma: float = 0.95,
-                 epsilon: float = 0.2, confidence: float = 0.9, budget: int = 500, horizon: int = 50,
-                 confidence_model: str = "logistic", k_max: int = 12, dist2belief: str = "nonneg",
-                 seed: int = 0, max_nodes: int = 1000000, reuse_graph: bool = False,
-                 max_idle_trajectories: int = 50, beta_scale: float = 1.0, tolerance: float = 1e-9) -> None: ...
+    # BEGIN GENERATED aags params: pyi-init aags (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # END GENERATED
 
 class UCT(Planner):
-    def __init__(self, model: Model, config: Optional[dict] = None, *, c: float = 8.0, gamma: float = 0.95,
-                 budget: int = 500, rollout: int = 25, horizon: int = 50, seed: int = 0,
-                 max_nodes: int = 1000000) -> None: ...
+    # BEGIN GENERATED aags params: pyi-init uct (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # END GENERATED
 
 class GBOP(Planner):
-    def __init__(self, model: Model, config: Optional[dict] = None, **parameters: Any) -> None: ...
+    # BEGIN GENERATED aags params: pyi-init gbop (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # END GENERATED
 
 def run_episode(planner: Planner, seed: int = 0, max_steps: Optional[int] = None) -> dict: ...

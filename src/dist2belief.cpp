@@ -584,6 +584,23 @@ std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::spa
 
 // ---- dist2belief ------------------------------------------------------------------------
 
+const std::vector<std::string>& dist2belief_method_names() {
+  static const std::vector<std::string> names{"nonneg", "pinv"};  // Dist2BeliefMethod order
+  return names;
+}
+
+std::string_view dist2belief_method_name(Dist2BeliefMethod method) noexcept {
+  return dist2belief_method_names()[method == Dist2BeliefMethod::kPseudoInverse ? 1 : 0];
+}
+
+Dist2BeliefMethod dist2belief_method_from_name(std::string_view name, std::string_view field) {
+  const auto& names = dist2belief_method_names();
+  if (name == names[0]) return Dist2BeliefMethod::kNonNegative;
+  if (name == names[1]) return Dist2BeliefMethod::kPseudoInverse;
+  const std::vector<std::string_view> allowed(names.begin(), names.end());
+  throw_invalid(field, std::string(name), "expected one of nonneg, pinv" + did_you_mean(name, allowed));
+}
+
 void Dist2BeliefOptions::validate() const {
   if (!(epsilon > 0.0 && epsilon <= 1.0)) throw_invalid("epsilon", epsilon, "must be in (0, 1]");
   if (k_max < 2 || k_max > kMaxSolveOutcomes) throw_invalid("k_max", k_max, "must be in 2..16");

@@ -203,7 +203,7 @@ std::vector<Case> validation_cases() {
       {"plan --env grid_world", 2, {"--planner", "required"}},
       {"plan --env grid_world --planner uctt", 2, {"--planner = \"uctt\"", "did you mean \"uct\""}},
       {"plan --env grid_world --planner uct --planner-config '{\"rolout\": 5}'", 2,
-       {"uct config key = \"rolout\"", "allowed keys", "did you mean \"rollout\""}},
+       {"uct config: rolout = 5 is invalid: unknown key", "allowed keys", "did you mean \"rollout\""}},
       {"plan --env grid_world --planner aags --planner-config '{\"alpah\": 0.5}'", 2, {"did you mean \"alpha\""}},
       {"plan --env grid_world --planner aags --planner-config '{\"confidence_model\": \"papr\"}'", 2,
        {"confidence_model = papr", "did you mean \"paper\""}},

@@ -22,6 +22,8 @@
 #include <optional>
 #include <span>
 #include <unordered_map>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "aags/confidence.hpp"
@@ -30,6 +32,14 @@
 namespace aags {
 
 enum class Dist2BeliefMethod { kNonNegative, kPseudoInverse };
+
+// The methods' names wherever a user names one (configs, the command line, Python):
+// "nonneg" (the non-negative minimum-norm solve, the default) and "pinv" (the paper's
+// literal pseudo-inverse), in enum order.
+const std::vector<std::string>& dist2belief_method_names();
+std::string_view dist2belief_method_name(Dist2BeliefMethod method) noexcept;
+// Throws InvalidArgument "<field> = <name> is invalid: expected one of nonneg, pinv ...".
+Dist2BeliefMethod dist2belief_method_from_name(std::string_view name, std::string_view field);
 
 // Counts -> belief function. The mass function is over *cells*: cell c holds the observed
 // outcomes i with cell_of(i) == c. Without merging (k <= K_max) cell i is outcome i.

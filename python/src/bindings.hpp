@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
@@ -27,6 +28,10 @@ nlohmann::json to_json(py::handle value, std::string_view what);
 py::object from_json(const nlohmann::json& value);
 // A config object from an optional dict (or None) overridden by keyword arguments.
 nlohmann::json config_json(py::handle config, const py::kwargs& kwargs, std::string_view what);
+// "Parameters (keyword = default: allowed; meaning):" and one line per key of the parameter
+// table `table` ("aags", "sailing", ...; aags/parameter_catalogue.hpp): the docstrings'
+// parameter lists, generated from the tables.
+std::string parameter_doc(const std::string& table);
 
 // The generator a Python simulator receives as `rng`. While the planner calls the
 // simulator's step, the object draws from the planner's own aags::Rng (lent for the

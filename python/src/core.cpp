@@ -18,6 +18,7 @@
 #include "aags/error.hpp"
 #include "aags/hurwicz.hpp"
 #include "aags/mass_function.hpp"
+#include "aags/parameter_catalogue.hpp"
 #include "bindings.hpp"
 
 namespace aags::python {
@@ -104,6 +105,16 @@ nlohmann::json config_json(py::handle config, const py::kwargs& kwargs, std::str
     json[key] = to_json(v, key);
   }
   return json;
+}
+
+std::string parameter_doc(const std::string& table) {
+  std::string text = "Parameters (keyword = default: allowed; meaning; the keys of the JSON config):\n";
+  for (const nlohmann::json& p : parameter_table(table).parameters) {
+    const std::string allowed = p["allowed"].get<std::string>();
+    text += "  " + p["name"].get<std::string>() + " = " + p["default"].dump() + ": " + (allowed.empty() ? "" : allowed + "; ") +
+            p["doc"].get<std::string>() + "\n";
+  }
+  return text;
 }
 
 namespace {
@@ -226,11 +237,7 @@ std::vector<std::uint64_t> to_counts(py::handle counts) {
   return out;
 }
 
-Dist2BeliefMethod method_from(const std::string& name) {
-  if (name == "nonneg") return Dist2BeliefMethod::kNonNegative;
-  if (name == "pinv") return Dist2BeliefMethod::kPseudoInverse;
-  throw_invalid("method", '"' + name + '"', "must be \"nonneg\" or \"pinv\"");
-}
+Dist2BeliefMethod method_from(const std::string& name) { return dist2belief_method_from_name(name, "method"); }
 
 double checked_alpha(double alpha) {
   if (!(alpha >= 0.0 && alpha <= 1.0)) throw_invalid("alpha", alpha, "must be in [0, 1]");

@@ -150,13 +150,12 @@ void bind_environments(py::module_& m) {
         return "GridState(x=" + std::to_string(s.x) + ", y=" + std::to_string(s.y) + ")";
       });
 
-  py::class_<Sailing> sailing(m, "Sailing", R"doc(The sailing environment of the paper's main study (DESIGN §8).
-
-aags.Sailing(**config) with make_env's keys: size (N or [W, H]), wind_change_prob,
-initial_wind ("random" or 0..7), rudder ("broken" | "symmetric"), goal_terminal, time_limit,
-start [x, y, h], goal [x, y], reef_reward, goal_reward, step_cost, shoal_penalty, shoal_width,
-goal_radius, near_goal_bonus, seed. A bad key or value raises ValueError with the command
-line's message. Actions: 0, 1, 2 (turn 0°, 45°, 90°, broken rudder).)doc");
+  // pybind11 keeps the pointers: the texts must outlive the module.
+  static const std::string sailing_doc =
+      "The sailing environment of the paper's main study (DESIGN §8).\n\naags.Sailing(**config): the keys of "
+      "make_env(\"sailing\"); a bad key or value raises ValueError with the command line's message. Actions: 0, 1, "
+      "2 (turn 0°, 45°, 90°, broken rudder).\n\n" + parameter_doc("sailing");
+  py::class_<Sailing> sailing(m, "Sailing", sailing_doc.c_str());
   sailing.def(py::init([](const py::kwargs& kwargs) { return make<Sailing>("sailing", kwargs); }))
       .def_property_readonly_static("name", [](py::handle) { return "sailing"; })
       .def_property_readonly("width", [](const Sailing& s) { return s.config().width; })
@@ -176,11 +175,11 @@ line's message. Actions: 0, 1, 2 (turn 0°, 45°, 90°, broken rudder).)doc");
           py::arg("state"), "The wind directions as an (H, W) numpy array indexed [y, x].");
   bind_environment_members<Sailing>(sailing);
 
-  py::class_<GridWorld> grid(m, "GridWorld", R"doc(The grid world (DESIGN §8; paper Fig. 1).
-
-aags.GridWorld(**config) with make_env's keys: size (N or [W, H]), slip_prob, start [x, y],
-goal [x, y], trap [x, y], trap_radius, goal_radius, step_cost, time_limit, seed. Actions:
-0 S, 1 W, 2 N, 3 E, 4 stay; with probability slip_prob the agent stays. The goal is terminal.)doc");
+  static const std::string grid_doc =
+      "The grid world (DESIGN §8; paper Fig. 1).\n\naags.GridWorld(**config): the keys of make_env(\"grid_world\"). "
+      "Actions: 0 S, 1 W, 2 N, 3 E, 4 stay; with probability slip_prob the agent stays. The goal is terminal.\n\n" +
+      parameter_doc("grid_world");
+  py::class_<GridWorld> grid(m, "GridWorld", grid_doc.c_str());
   grid.def(py::init([](const py::kwargs& kwargs) { return make<GridWorld>("grid_world", kwargs); }))
       .def_property_readonly_static("name", [](py::handle) { return "grid_world"; })
       .def_property_readonly("trap", [](const GridWorld& g) -> py::object {
@@ -189,10 +188,10 @@ goal [x, y], trap [x, y], trap_radius, goal_radius, step_cost, time_limit, seed.
       });
   bind_environment_members<GridWorld>(grid);
 
-  py::class_<GridTunnel, GridWorld>(m, "GridTunnel", R"doc(The tunnel of paper Fig. 1: a 35×11 grid world with a trap.
-
-Defaults: goal (10, 5), start (25, 5), trap (27, 5), radii 5, no slip; the same keys as
-aags.GridWorld override them.)doc")
+  static const std::string tunnel_doc =
+      "The tunnel of paper Fig. 1: a 35×11 grid world with a trap; the keys of aags.GridWorld, other defaults.\n\n" +
+      parameter_doc("grid_tunnel");
+  py::class_<GridTunnel, GridWorld>(m, "GridTunnel", tunnel_doc.c_str())
       .def(py::init([](const py::kwargs& kwargs) {
         return GridTunnel(make<GridWorld>("grid_tunnel", kwargs));
       }))

@@ -23,6 +23,7 @@
 #include <pybind11/stl.h>
 
 #include "aags/error.hpp"
+#include "aags/parameter_catalogue.hpp"
 #include "planners.hpp"
 
 namespace aags::python {
@@ -303,19 +304,11 @@ class GbopHandle : public PlannerHandle {
   using PlannerHandle::PlannerHandle;
 };
 
-struct ParameterDoc {
-  const char* key;
-  const char* text;
-};
-
-// "<header>\n\nParameters (keyword = default: meaning):\n  key = value: text\n..."; the
-// defaults are read from the config type itself, so the text cannot drift from the code.
-std::string planner_doc(const char* header, const nlohmann::json& defaults, std::initializer_list<ParameterDoc> docs) {
-  std::string text = std::string(header) + "\n\nParameters (keyword = default: meaning; the keys of the JSON config):\n";
-  for (const ParameterDoc& d : docs) {
-    const auto it = defaults.find(d.key);
-    text += std::string("  ") + d.key + " = " + (it == defaults.end() ? "?" : it->dump()) + ": " + d.text + "\n";
-  }
+// "<header>\n\nParameters (keyword = default: allowed; meaning):\n  key = value: ...\n...", from
+// the planner's parameter table (aags/parameter_catalogue.hpp): the text cannot drift from
+// the code.
+std::string planner_doc(const char* header, const char* table) {
+  std::string text = std::string(header) + "\n\n" + parameter_doc(table);
   text += R"doc(
 model: a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel) or a Python
 simulator with actions(state), step(state, action, rng) -> (next_state, reward, terminal)
@@ -424,49 +417,17 @@ min_distance, first_step_at_goal, terminal) plus seed, actions, rewards and posi
       m, "AAGS", PlannerKind::kAags,
       planner_doc("AAGS(model, config=None, **parameters): the Ambiguity Attitude Graph Search (paper Alg. 2; "
                   "DESIGN §6).\n\nA graph search whose bounds come from Dempster-Shafer belief functions of the "
-                  "sampled outcome counts; actions are ranked by the α-Hurwicz criterion H = (1-α)Q⁻ + αQ⁺.",
-                  AagsConfig{}.to_json(),
-                  {{"alpha", "ambiguity attitude α in [0, 1] (0 robust, 1 optimistic)"},
-                   {"gamma", "discount γ in (0, 1)"},
-                   {"epsilon", "accuracy ε in (0, 1] of dist2belief"},
-                   {"confidence", "required confidence c_req in (0, 1) for a (s, a) to be known"},
-                   {"budget", "generative-model calls per decision, >= 1"},
-                   {"horizon", "trajectory depth D, >= 1"},
-                   {"confidence_model", "paper, logistic, hoeffding or calibrated"},
-                   {"k_max", "K_max, outcomes per (s, a) before merging, 2..16"},
-                   {"dist2belief", "\"nonneg\" (non-negative minimum norm) or \"pinv\" (the paper's literal)"},
-                   {"seed", "seed of every random choice (decision d uses derive_seed(seed, [d, ...]))"},
-                   {"max_nodes", "node cap of the graph"},
-                   {"reuse_graph", "keep the graph between decisions"},
-                   {"max_idle_trajectories", "stop after this many trajectories without a model call"},
-                   {"beta_scale", "propagation threshold scale (0: exact)"},
-                   {"tolerance", "absolute propagation tolerance, > 0"}}));
+                  "sampled outcome counts; actions are ranked by the α-Hurwicz criterion H = (1-α)Q⁻ + αQ⁺.", "aags"));
   bind_planner<UctHandle>(
       m, "UCT", PlannerKind::kUct,
       planner_doc("UCT(model, config=None, **parameters): Upper Confidence bounds applied to Trees (Kocsis & "
-                  "Szepesvári 2006; DESIGN §7), the ambiguity-neutral baseline.",
-                  UctConfig{}.to_json(),
-                  {{"c", "exploration constant of UCB1, >= 0 (paper: 8)"},
-                   {"gamma", "discount γ in (0, 1)"},
-                   {"budget", "generative-model calls per decision (tree and rollouts), >= 1"},
-                   {"rollout", "random rollout length, >= 0"},
-                   {"horizon", "tree depth limit, >= 1"},
-                   {"seed", "seed of the planner's generator"},
-                   {"max_nodes", "node cap of the tree"}}));
+                  "Szepesvári 2006; DESIGN §7), the ambiguity-neutral baseline.", "uct"));
 #if AAGS_PYTHON_HAVE_GBOP
   bind_planner<GbopHandle>(
       m, "GBOP", PlannerKind::kGbop,
       planner_doc("GBOP(model, config=None, **parameters): Monte-Carlo Graph Search, stochastic GBOP (Leurent & "
                   "Maillard 2020; DESIGN §7): KL-ball confidence regions on the search graph, recommendation "
-                  "argmax Q⁻.",
-                  GbopConfig{}.to_json(),
-                  {{"gamma", "discount γ in (0, 1)"},
-                   {"budget", "generative-model calls per decision, >= 1"},
-                   {"horizon", "trajectory depth D, >= 1"},
-                   {"seed", "seed of the planner's random choices"},
-                   {"max_nodes", "node cap of the graph"},
-                   {"reuse_graph", "keep the graph between decisions"},
-                   {"tolerance", "value-iteration tolerance, > 0"}}));
+                  "argmax Q⁻.", "gbop"));
 #endif
 
   m.def(

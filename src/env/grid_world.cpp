@@ -11,19 +11,6 @@ namespace {
 
 constexpr std::array<Action, 5> kGridActions = {0, 1, 2, 3, 4};
 
-void require_cell(std::string_view key, Cell c, int width, int height) {
-  if (c.x < 0 || c.x >= width) {
-    throw_invalid(std::string(key) + "[0] (x)", c.x, "expected an integer in [0, " + std::to_string(width - 1) + "]");
-  }
-  if (c.y < 0 || c.y >= height) {
-    throw_invalid(std::string(key) + "[1] (y)", c.y, "expected an integer in [0, " + std::to_string(height - 1) + "]");
-  }
-}
-
-void require_positive(std::string_view key, double value) {
-  if (!(value > 0.0) || !std::isfinite(value)) throw_invalid(key, value, "expected a finite number > 0");
-}
-
 }  // namespace
 
 GridConfig grid_tunnel_config() {
@@ -37,26 +24,14 @@ GridConfig grid_tunnel_config() {
   return config;
 }
 
-GridWorld::GridWorld(const GridConfig& config) : config_(config) {
-  if (config.width < 1) throw_invalid("size", config.width, "expected a width >= 1");
-  if (config.height < 1) throw_invalid("size", config.height, "expected a height >= 1");
-  if (config.width > 1'000'000 || config.height > 1'000'000) {
-    throw_invalid("size", std::to_string(config.width) + "x" + std::to_string(config.height),
-                  "expected width and height <= 1000000");
-  }
-  if (!(config.slip_prob >= 0.0 && config.slip_prob <= 1.0)) {
-    throw_invalid("slip_prob", config.slip_prob, "expected a probability in [0, 1]");
-  }
-  if (config.start) require_cell("start", *config.start, config.width, config.height);
-  if (config.goal) require_cell("goal", *config.goal, config.width, config.height);
-  if (config.trap) require_cell("trap", *config.trap, config.width, config.height);
-  require_positive("trap_radius", config.trap_radius);
-  require_positive("goal_radius", config.goal_radius);
-  if (!(config.step_cost >= 0.0) || !std::isfinite(config.step_cost)) {
-    throw_invalid("step_cost", config.step_cost, "expected a finite number >= 0");
-  }
-  if (config.time_limit < 1) throw_invalid("time_limit", config.time_limit, "expected an integer >= 1");
+void GridConfig::check_cells(const GridConfig& config) {
+  if (config.start) env_params::require_cell("start", *config.start, config.width, config.height);
+  if (config.goal) env_params::require_cell("goal", *config.goal, config.width, config.height);
+  if (config.trap) env_params::require_cell("trap", *config.trap, config.width, config.height);
+}
 
+GridWorld::GridWorld(const GridConfig& config) : config_(config) {
+  GridConfig::parameters().validate(config);
   auto draw = [&](std::uint64_t stream) {
     Rng rng(derive_seed(config.seed, {stream}));
     Cell c;
@@ -98,19 +73,13 @@ Transition<GridState> GridWorld::step(const State& state, Action action, Rng& rn
 }
 
 nlohmann::json GridWorld::to_json() const {
-  nlohmann::json out = {
-      {"size", {config_.width, config_.height}},
-      {"slip_prob", config_.slip_prob},
-      {"start", {start_.x, start_.y}},
-      {"goal", {goal_.x, goal_.y}},
-      {"goal_radius", config_.goal_radius},
-      {"step_cost", config_.step_cost},
-      {"time_limit", config_.time_limit},
-      {"seed", config_.seed},
-  };
-  if (config_.trap) {
-    out["trap"] = {config_.trap->x, config_.trap->y};
-    out["trap_radius"] = config_.trap_radius;
+  GridConfig resolved = config_;
+  resolved.start = start_;
+  resolved.goal = goal_;
+  nlohmann::json out = GridConfig::parameters().to_json(resolved);
+  if (!config_.trap) {  // the records of trap-less grids have never carried the trap keys
+    out.erase("trap");
+    out.erase("trap_radius");
   }
   return out;
 }

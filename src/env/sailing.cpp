@@ -18,14 +18,6 @@ constexpr double kSqrt2 = 1.4142135623730951;
 
 constexpr std::uint64_t rotl(std::uint64_t x, int k) noexcept { return (x << k) | (x >> (64 - k)); }
 
-void require_finite(std::string_view key, double value) {
-  if (!std::isfinite(value)) throw_invalid(key, value, "expected a finite number");
-}
-
-void require_non_negative(std::string_view key, double value) {
-  if (!(value >= 0.0) || !std::isfinite(value)) throw_invalid(key, value, "expected a finite number >= 0");
-}
-
 std::string range_text(int low, int high) {
   return "expected an integer in [" + std::to_string(low) + ", " + std::to_string(high) + "]";
 }
@@ -65,36 +57,63 @@ std::size_t SailingState::hash() const noexcept {
   return static_cast<std::size_t>(splitmix64(sm));
 }
 
-Sailing::Sailing(const SailingConfig& config) : config_(config) {
+namespace detail {
+
+params::Entry<SailingConfig> initial_wind_entry() {
+  constexpr std::string_view what = "expected \"random\" or a direction 0..7 for every cell";
+  return params::custom<SailingConfig>(
+      "initial_wind", "Union[str, int]", "`\"random\"` (uniform per cell) or 0..7 for every cell",
+      "the wind field at the start",
+      [what](SailingConfig& c, const nlohmann::json& v) {
+        if (v.is_string()) {
+          if (v.get<std::string>() != "random") throw_invalid("initial_wind", v.dump(), what);
+          c.initial_wind = std::nullopt;
+        } else {
+          c.initial_wind = env_params::read_int("initial_wind", v, what);
+        }
+      },
+      [](const SailingConfig& c) { return c.initial_wind ? nlohmann::json(*c.initial_wind) : nlohmann::json("random"); },
+      [](const SailingConfig& c) {
+        if (c.initial_wind) require_in_range("initial_wind", *c.initial_wind, 0, 7);
+      });
+}
+
+params::Entry<SailingConfig> sailing_start_entry() {
+  return params::custom<SailingConfig>(
+      "start", "Optional[Sequence[int]]", "`[x, y, heading]` in the grid, heading 0..7, or null",
+      "start pose (null: drawn from the seed)",
+      [](SailingConfig& c, const nlohmann::json& v) {
+        if (v.is_null()) {
+          c.start = std::nullopt;
+          return;
+        }
+        const std::vector<int> p = env_params::read_ints("start", v, 3, "expected [x, y, heading] with integers");
+        c.start = Pose{p[0], p[1], p[2]};
+      },
+      [](const SailingConfig& c) {
+        return c.start ? nlohmann::json::array({c.start->x, c.start->y, c.start->heading}) : nlohmann::json();
+      });
+}
+
+}  // namespace detail
+
+void SailingConfig::check_cells(const SailingConfig& config) {
   const int w = config.width;
   const int h = config.height;
-  if (w < 2) throw_invalid("size", w, "expected a width >= 2");
-  if (h < 2) throw_invalid("size", h, "expected a height >= 2");
-  if (static_cast<long long>(w) * h > SailingState::kMaxCells) {
-    throw_invalid("size", std::to_string(w) + "x" + std::to_string(h),
-                  "expected width * height <= " + std::to_string(SailingState::kMaxCells));
-  }
-  const double p = config.wind_change_prob;
-  if (!(p >= 0.0 && p <= 1.0)) throw_invalid("wind_change_prob", p, "expected a probability in [0, 1]");
-  if (config.initial_wind) require_in_range("initial_wind", *config.initial_wind, 0, 7);
-  if (config.time_limit < 1) throw_invalid("time_limit", config.time_limit, "expected an integer >= 1");
   if (config.start) {
     require_in_range("start[0] (x)", config.start->x, 0, w - 1);
     require_in_range("start[1] (y)", config.start->y, 0, h - 1);
     require_in_range("start[2] (heading)", config.start->heading, 0, 7);
   }
-  if (config.goal) {
-    require_in_range("goal[0] (x)", config.goal->x, 0, w - 1);
-    require_in_range("goal[1] (y)", config.goal->y, 0, h - 1);
-  }
+  if (config.goal) env_params::require_cell("goal", *config.goal, w, h);
+}
+
+Sailing::Sailing(const SailingConfig& config) : config_(config) {
+  SailingConfig::parameters().validate(config);
+  const int w = config.width;
+  const int h = config.height;
   const SailingRewards& r = config.rewards;
-  require_finite("reef_reward", r.reef_reward);
-  require_finite("goal_reward", r.goal_reward);
-  require_non_negative("step_cost", r.step_cost);
-  require_non_negative("shoal_penalty", r.shoal_penalty);
-  require_non_negative("goal_radius", r.goal_radius);
-  require_non_negative("near_goal_bonus", r.near_goal_bonus);
-  if (r.shoal_width < 0) throw_invalid("shoal_width", r.shoal_width, "expected an integer >= 0");
+  const double p = config.wind_change_prob;
 
   // The random parts, each from its own stream of `seed`.
   Pose start;
@@ -196,31 +215,10 @@ Transition<SailingState> Sailing::step(const State& state, Action action, Rng& r
 }
 
 nlohmann::json Sailing::to_json() const {
-  const SailingRewards& r = config_.rewards;
-  const Pose start = initial_state_.pose();
-  nlohmann::json out = {
-      {"size", {config_.width, config_.height}},
-      {"wind_change_prob", config_.wind_change_prob},
-      {"rudder", config_.rudder == Rudder::broken ? "broken" : "symmetric"},
-      {"goal_terminal", config_.goal_terminal},
-      {"time_limit", config_.time_limit},
-      {"start", {start.x, start.y, start.heading}},
-      {"goal", {goal_.x, goal_.y}},
-      {"reef_reward", r.reef_reward},
-      {"goal_reward", r.goal_reward},
-      {"step_cost", r.step_cost},
-      {"shoal_penalty", r.shoal_penalty},
-      {"shoal_width", r.shoal_width},
-      {"goal_radius", r.goal_radius},
-      {"near_goal_bonus", r.near_goal_bonus},
-      {"seed", config_.seed},
-  };
-  if (config_.initial_wind) {
-    out["initial_wind"] = *config_.initial_wind;
-  } else {
-    out["initial_wind"] = "random";
-  }
-  return out;
+  SailingConfig resolved = config_;
+  resolved.start = initial_state_.pose();
+  resolved.goal = goal_;
+  return SailingConfig::parameters().to_json(resolved);
 }
 
 }  // namespace aags

@@ -12,23 +12,13 @@
 #include "aags/experiment/runner.hpp"
 #include "aags/planners/planner_factory.hpp"
 #include "aags/error.hpp"
+#include "aags/params.hpp"
 #include "aags/rng.hpp"
 
 namespace aags::experiment {
 namespace {
 
 using nlohmann::json;
-
-// Throws for the first key of `object` not in `allowed`, with a "did you mean".
-void check_keys(const std::string& where, const json& object, const std::vector<std::string_view>& allowed) {
-  std::string list;
-  for (std::string_view key : allowed) list += (list.empty() ? "" : ", ") + std::string(key);
-  for (const auto& [key, value] : object.items()) {
-    if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-    const std::string message = "unknown key; allowed keys: " + list + did_you_mean(key, allowed);
-    throw_invalid(where + key, '"' + key + '"', message);
-  }
-}
 
 const json& require(const json& object, const std::string& where, const std::string& key) {
   const auto it = object.find(key);
@@ -58,7 +48,7 @@ void replace_all(std::string& text, const std::string& from, const std::string& 
 std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
   const std::string where = "planners[" + std::to_string(index) + "].";
   if (!item.is_object()) throw_invalid("planners[" + std::to_string(index) + "]", item.dump(), "expected a JSON object");
-  check_keys(where, item, {"label", "planner", "params", "sweep"});
+  params::check_keys(item, {"label", "planner", "params", "sweep"}, where);
   PlannerEntry base;
   base.planner = read_string(require(item, where, "planner"), where + "planner");
   check_planner_name(base.planner, where + "planner");
@@ -137,7 +127,7 @@ TrialSeeds trial_seeds(std::uint64_t master_seed, int trial, const std::string& 
 
 StudyConfig StudyConfig::from_json(const json& input) {
   if (!input.is_object()) throw_invalid("config", input.dump().substr(0, 80), "expected a JSON object");
-  check_keys("", input, {"env", "env_config", "trials", "steps", "master_seed", "planners", "description"});
+  params::check_keys(input, {"env", "env_config", "trials", "steps", "master_seed", "planners", "description"});
   StudyConfig config;
   config.env = read_string(require(input, "", "env"), "env");
   config.env_config = input.value("env_config", json::object());

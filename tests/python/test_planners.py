@@ -259,16 +259,16 @@ def test_errors_in_other_simulator_calls():
 
 # The library's messages, which the command line prints after "aags: error: ".
 BAD_PARAMETERS = [
-    (aags.AAGS, {"alpha": 2}, "alpha = 2 is invalid: must be in [0, 1]"),
-    (aags.AAGS, {"budget": 0}, "budget = 0 is invalid: must be >= 1"),
-    (aags.AAGS, {"epsilon": 0.0}, "epsilon = 0 is invalid: must be in (0, 1]"),
-    (aags.AAGS, {"alpha": "high"}, 'alpha = "high" is invalid: expected a number'),
-    (aags.AAGS, {"horizon": 2.5}, "horizon = 2.5 is invalid: expected an integer"),
-    (aags.AAGS, {"confidence_model": "bogus"}, "confidence_model = bogus is invalid: expected one of paper, logistic"),
-    (aags.AAGS, {"alpah": 0.5}, 'aags config key = "alpah" is invalid: unknown key; allowed keys: alpha, gamma'),
-    (aags.UCT, {"c": -1.0}, "c = -1 is invalid: must be finite and >= 0"),
-    (aags.UCT, {"rollout": -2}, "rollout = -2 is invalid: must be >= 0"),
-    (aags.UCT, {"alpha": 0.5}, 'uct config key = "alpha" is invalid: unknown key; allowed keys: c, gamma'),
+    (aags.AAGS, {"alpha": 2}, "aags config: alpha = 2 is invalid: must be in [0, 1]"),
+    (aags.AAGS, {"budget": 0}, "aags config: budget = 0 is invalid: must be >= 1"),
+    (aags.AAGS, {"epsilon": 0.0}, "aags config: epsilon = 0 is invalid: must be in (0, 1]"),
+    (aags.AAGS, {"alpha": "high"}, 'aags config: alpha = "high" is invalid: expected a number'),
+    (aags.AAGS, {"horizon": 2.5}, "aags config: horizon = 2.5 is invalid: expected an integer"),
+    (aags.AAGS, {"confidence_model": "bogus"}, "aags config: confidence_model = bogus is invalid: expected one of paper, logistic"),
+    (aags.AAGS, {"alpah": 0.5}, "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma"),
+    (aags.UCT, {"c": -1.0}, "uct config: c = -1 is invalid: must be finite and >= 0"),
+    (aags.UCT, {"rollout": -2}, "uct config: rollout = -2 is invalid: must be >= 0"),
+    (aags.UCT, {"alpha": 0.5}, "uct config: alpha = 0.5 is invalid: unknown key; allowed keys: c, gamma"),
 ]
 
 

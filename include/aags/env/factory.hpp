@@ -10,18 +10,12 @@
 // Inside the visitor the environment has its concrete type, so step() and the state hash
 // are inlined into the planner's loop.
 //
-// Config keys (every one optional; defaults = DESIGN §8):
-//   sailing:      size (N or [W,H]), wind_change_prob, initial_wind ("random" or 0..7),
-//                 rudder ("broken" | "symmetric"), goal_terminal, time_limit, start [x,y,h],
-//                 goal [x,y], reef_reward, goal_reward, step_cost, shoal_penalty,
-//                 shoal_width, goal_radius, near_goal_bonus, seed
-//   grid_world,
-//   grid_tunnel:  size (N or [W,H]), slip_prob, start [x,y], goal [x,y], trap [x,y],
-//                 trap_radius, goal_radius, step_cost, time_limit, seed
-// `seed` (a non-negative integer, default 0) draws whatever is random and not given:
-// start, goal and (sailing) the initial wind field. Every unknown key, wrong type or
-// out-of-range value throws InvalidArgument naming the environment, the key, the value and
-// what is allowed (with a "did you mean" for a near miss of a key).
+// Config keys (every one optional): the tables SailingConfig::parameters() (sailing.hpp)
+// and GridConfig::parameters() (grid_world.hpp; grid_tunnel has other defaults,
+// grid_tunnel_config()), listed in docs/ENVIRONMENTS.md. `seed` draws whatever is random
+// and not given: start, goal and (sailing) the initial wind field. Every unknown key,
+// wrong type or out-of-range value throws InvalidArgument naming the environment, the key,
+// the value and what is allowed (with a "did you mean" for a near miss of a key).
 
 #include <string_view>
 #include <variant>
@@ -41,9 +35,10 @@ std::vector<std::string_view> environment_names();
 
 AnyEnvironment make_env(std::string_view name, const nlohmann::json& config = nlohmann::json::object());
 
-// The JSON -> config parsers behind make_env (types and keys checked here; value ranges by
-// the environments' constructors).
+// The JSON -> config parsers behind make_env (keys, types and values checked by the
+// tables); `name` ("grid_world", "grid_tunnel") prefixes the messages.
 SailingConfig sailing_config_from_json(const nlohmann::json& config);
-GridConfig grid_config_from_json(const nlohmann::json& config, const GridConfig& defaults);
+GridConfig grid_config_from_json(const nlohmann::json& config, const GridConfig& defaults,
+                                 std::string_view name = "grid_world");
 
 }  // namespace aags

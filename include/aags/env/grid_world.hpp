@@ -17,10 +17,12 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "aags/env/env_params.hpp"
 #include "aags/env/episode.hpp"
 #include "aags/model.hpp"
 #include "aags/rng.hpp"
@@ -50,7 +52,39 @@ struct GridConfig {
   double step_cost = 0.01;
   int time_limit = 100;
   std::uint64_t seed = 0;
+
+  // The keys of make_env("grid_world") and make_env("grid_tunnel") (aags/params.hpp).
+  static const params::Table<GridConfig>& parameters();
+  // The rules between keys: start, goal and trap inside the grid.
+  static void check_cells(const GridConfig& config);
 };
+
+inline const params::Table<GridConfig>& GridConfig::parameters() {
+  using namespace params;
+  using C = GridConfig;
+  static const Table<C> table(
+      "grid_world env-config",
+      {env_params::size_entry<C>("`N` or `[W, H]`, W, H in 1..1000000",
+                                 [](const C& c) {
+                                   if (c.width < 1) throw_invalid("size", c.width, "expected a width >= 1");
+                                   if (c.height < 1) throw_invalid("size", c.height, "expected a height >= 1");
+                                   if (c.width > 1'000'000 || c.height > 1'000'000) {
+                                     throw_invalid("size", std::to_string(c.width) + "x" + std::to_string(c.height),
+                                                   "expected width and height <= 1000000");
+                                   }
+                                 }),
+       number("slip_prob", &C::slip_prob, closed(0, 1), "probability of staying in place instead of moving"),
+       env_params::cell_entry<C>("start", &C::start, "start cell (null: drawn from the seed)"),
+       env_params::cell_entry<C>("goal", &C::goal, "goal cell, terminal (null: drawn from the seed)"),
+       env_params::cell_entry<C>("trap", &C::trap, "centre of the trap's reward bump (null: no trap)"),
+       number("trap_radius", &C::trap_radius, above(0), "radius of the trap's bump"),
+       number("goal_radius", &C::goal_radius, above(0), "radius of the goal's reward bump"),
+       number("step_cost", &C::step_cost, at_least(0), "cost of every step"),
+       number("time_limit", &C::time_limit, at_least(1), "steps of an episode"),
+       number("seed", &C::seed, any(), "draws an absent start (stream 1) and goal (stream 2)")},
+      &GridConfig::check_cells);
+  return table;
+}
 
 // The paper's tunnel (Fig. 1): 35×11, goal (10,5), start (25,5), trap (27,5), no slip.
 GridConfig grid_tunnel_config();

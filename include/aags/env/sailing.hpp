@@ -37,10 +37,12 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string>
 #include <string_view>
 
 #include <nlohmann/json.hpp>
 
+#include "aags/env/env_params.hpp"
 #include "aags/env/episode.hpp"
 #include "aags/model.hpp"
 #include "aags/rng.hpp"
@@ -146,7 +148,54 @@ struct SailingConfig {
   std::optional<Cell> goal;   // none: uniform over the grid
   SailingRewards rewards;
   std::uint64_t seed = 0;
+
+  // The keys of make_env("sailing") (aags/params.hpp).
+  static const params::Table<SailingConfig>& parameters();
+  // The rules between keys: start and goal inside the grid.
+  static void check_cells(const SailingConfig& config);
 };
+
+namespace detail {
+// "initial_wind": "random" (none) or one direction 0..7 for every cell.
+params::Entry<SailingConfig> initial_wind_entry();
+// "start": [x, y, heading] (null: drawn).
+params::Entry<SailingConfig> sailing_start_entry();
+}  // namespace detail
+
+inline const params::Table<SailingConfig>& SailingConfig::parameters() {
+  using namespace params;
+  using C = SailingConfig;
+  using R = SailingRewards;
+  static const Table<C> table(
+      "sailing env-config",
+      {env_params::size_entry<C>("`N` or `[W, H]`, W, H ≥ 2, W·H ≤ 4096",
+                                 [](const C& c) {
+                                   if (c.width < 2) throw_invalid("size", c.width, "expected a width >= 2");
+                                   if (c.height < 2) throw_invalid("size", c.height, "expected a height >= 2");
+                                   if (static_cast<long long>(c.width) * c.height > SailingState::kMaxCells) {
+                                     throw_invalid("size", std::to_string(c.width) + "x" + std::to_string(c.height),
+                                                   "expected width * height <= " + std::to_string(SailingState::kMaxCells));
+                                   }
+                                 }),
+       number("wind_change_prob", &C::wind_change_prob, closed(0, 1), "probability p_wind that a cell's wind turns per step"),
+       detail::initial_wind_entry(),
+       named("rudder", &C::rudder, {{"broken", Rudder::broken}, {"symmetric", Rudder::symmetric}},
+             "actions 0, 1, 2 (broken) or -1, 0, 1 (symmetric)"),
+       flag("goal_terminal", &C::goal_terminal, "[R] the goal ends the episode"),
+       number("time_limit", &C::time_limit, at_least(1), "steps of an episode"),
+       detail::sailing_start_entry(),
+       env_params::cell_entry<C>("goal", &C::goal, "goal cell (null: drawn from the seed)"),
+       number("reef_reward", member(&C::rewards, &R::reef_reward), any(), "reward on a reef cell (R_min)"),
+       number("goal_reward", member(&C::rewards, &R::goal_reward), any(), "reward at the goal (R_max)"),
+       number("step_cost", member(&C::rewards, &R::step_cost), at_least(0), "cost of every other step"),
+       number("shoal_penalty", member(&C::rewards, &R::shoal_penalty), at_least(0), "penalty within shoal_width of the edge"),
+       number("shoal_width", member(&C::rewards, &R::shoal_width), at_least(0), "width of the shoals"),
+       number("goal_radius", member(&C::rewards, &R::goal_radius), at_least(0), "radius of the near-goal bonus"),
+       number("near_goal_bonus", member(&C::rewards, &R::near_goal_bonus), at_least(0), "bonus at the goal's edge (R_max - 100)"),
+       number("seed", &C::seed, any(), "draws an absent start (stream 1), goal (2) and wind field (3)")},
+      &SailingConfig::check_cells);
+  return table;
+}
 
 class Sailing {
  public:

@@ -1,29 +1,46 @@
 #pragma once
-// GbopConfig: the parameters of GBOP (gbop.hpp).
-// The planner's parameters as a plain struct (the solver; the planner class binds it to a
-// model): defaults, validation and JSON (src/planners/gbop_config.cpp).
+// GbopConfig: the parameters of GBOP (gbop.hpp), and their table (aags/params.hpp): the one
+// place that says each key's name, type, default (the member's initialiser), allowed values
+// and meaning.
 
 #include <cstdint>
-#include <string>
 
 #include <nlohmann/json_fwd.hpp>
+
+#include "aags/params.hpp"
 
 namespace aags {
 
 struct GbopConfig {
-  double gamma = 0.95;               // discount γ ∈ (0, 1)
-  std::uint64_t budget = 500;        // generative-model calls per decision, >= 1
-  int horizon = 50;                  // trajectory depth D, >= 1
+  double gamma = 0.95;
+  std::uint64_t budget = 500;
+  int horizon = 50;
   std::uint64_t seed = 0;
-  std::uint64_t max_nodes = 1'000'000;  // >= 1
-  bool reuse_graph = false;          // keep the graph between decisions (off, as in the paper)
-  double tolerance = 1e-9;           // value-iteration tolerance, > 0
+  std::uint64_t max_nodes = 1'000'000;
+  bool reuse_graph = false;  // off, as in the paper
+  double tolerance = 1e-9;
 
-  void validate() const;  // throws InvalidArgument naming the field
-  // Defaults overridden by the keys of a JSON object; unknown keys and wrong types throw
-  // InvalidArgument (the message lists the allowed keys). The result is validated.
-  static GbopConfig from_json(const nlohmann::json& json);
-  nlohmann::json to_json() const;
+  static const params::Table<GbopConfig>& parameters();
+  void validate() const { parameters().validate(*this); }  // throws InvalidArgument naming the field
+  // Defaults overridden by the keys of a JSON object; unknown keys, wrong types and bad
+  // values throw InvalidArgument ("gbop config: <key> = <value> is invalid: ...").
+  static GbopConfig from_json(const nlohmann::json& json) { return parameters().from_json(json); }
+  nlohmann::json to_json() const { return parameters().to_json(*this); }
 };
+
+inline const params::Table<GbopConfig>& GbopConfig::parameters() {
+  using namespace params;
+  using C = GbopConfig;
+  static const Table<C> table(
+      "gbop config",
+      {number("gamma", &C::gamma, open(0, 1), "discount γ"),
+       number("budget", &C::budget, at_least(1), "generative-model calls per decision"),
+       number("horizon", &C::horizon, at_least(1), "trajectory depth D"),
+       number("seed", &C::seed, any(), "seed of the planner's random choices"),
+       number("max_nodes", &C::max_nodes, closed(1, 4294967294.0), "node cap of the graph"),
+       flag("reuse_graph", &C::reuse_graph, "keep the graph between decisions"),
+       number("tolerance", &C::tolerance, above(0), "value-iteration tolerance")});
+  return table;
+}
 
 }  // namespace aags

@@ -1,30 +1,47 @@
 #pragma once
-// UctConfig: the parameters of UCT (uct.hpp).
-// The planner's parameters as a plain struct (the solver; the planner class binds it to a
-// model): defaults, validation and JSON (src/planners/uct_config.cpp).
+// UctConfig: the parameters of UCT (uct.hpp), and their table (aags/params.hpp): the one
+// place that says each key's name, type, default (the member's initialiser), allowed values
+// and meaning.
 
 #include <cstdint>
-#include <string>
 
 #include <nlohmann/json_fwd.hpp>
+
+#include "aags/params.hpp"
 
 namespace aags {
 
 struct UctConfig {
-  double c = 8.0;                 // exploration constant of UCB1, finite, >= 0 (paper: 8)
-  double gamma = 0.95;            // discount γ ∈ (0, 1) (paper: 0.95)
-  std::uint64_t budget = 500;     // generative-model calls per decision, >= 1 (paper: 500)
-  int rollout = 25;               // random rollout length, >= 0 (paper: 25)
-  int horizon = 50;               // tree depth limit, >= 1
+  double c = 8.0;
+  double gamma = 0.95;
+  std::uint64_t budget = 500;
+  int rollout = 25;
+  int horizon = 50;
   std::uint64_t seed = 0;
-  std::uint64_t max_nodes = 1'000'000;  // 1..4294967294
+  std::uint64_t max_nodes = 1'000'000;
 
+  static const params::Table<UctConfig>& parameters();
   // Throws InvalidArgument naming the field, the value and what is allowed.
-  void validate() const;
-  // Defaults overridden by the keys of a JSON object; unknown keys and wrong types throw
-  // InvalidArgument (the message lists the allowed keys). The result is validated.
-  static UctConfig from_json(const nlohmann::json& json);
-  nlohmann::json to_json() const;
+  void validate() const { parameters().validate(*this); }
+  // Defaults overridden by the keys of a JSON object; unknown keys, wrong types and bad
+  // values throw InvalidArgument ("uct config: <key> = <value> is invalid: ...").
+  static UctConfig from_json(const nlohmann::json& json) { return parameters().from_json(json); }
+  nlohmann::json to_json() const { return parameters().to_json(*this); }
 };
+
+inline const params::Table<UctConfig>& UctConfig::parameters() {
+  using namespace params;
+  using C = UctConfig;
+  static const Table<C> table(
+      "uct config",
+      {number("c", &C::c, at_least(0), "exploration constant of UCB1 (paper: 8)"),
+       number("gamma", &C::gamma, open(0, 1), "discount γ (paper: 0.95)"),
+       number("budget", &C::budget, at_least(1), "generative-model calls per decision, tree and rollouts (paper: 500)"),
+       number("rollout", &C::rollout, at_least(0), "random rollout length (paper: 25)"),
+       number("horizon", &C::horizon, at_least(1), "tree depth limit"),
+       number("seed", &C::seed, any(), "seed of the planner's generator"),
+       number("max_nodes", &C::max_nodes, closed(1, 4294967294.0), "node cap of the tree")});
+  return table;
+}
 
 }  // namespace aags
