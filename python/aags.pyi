@@ -115,6 +115,26 @@ class _Environment:
 
 class Sailing(_Environment):
     # BEGIN GENERATED aags params: pyi-init sailing (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        size: Union[int, Sequence[int]] = [40, 40],  # grid size: N (N × N) or [W, H]
+        wind_change_prob: float = 0.1,  # probability p_wind that a cell's wind turns per step
+        initial_wind: Union[str, int] = "random",  # the wind field at the start
+        rudder: str = "broken",  # actions 0, 1, 2 (broken) or -1, 0, 1 (symmetric)
+        goal_terminal: bool = False,  # [R] the goal ends the episode
+        time_limit: int = 100,  # steps of an episode
+        start: Optional[Sequence[int]] = None,  # start pose (null: drawn from the seed)
+        goal: Optional[Sequence[int]] = None,  # goal cell (null: drawn from the seed)
+        reef_reward: float = -400.0,  # reward on a reef cell (R_min)
+        goal_reward: float = 1100.0,  # reward at the goal (R_max)
+        step_cost: float = 0.01,  # cost of every other step
+        shoal_penalty: float = 0.1,  # penalty within shoal_width of the edge
+        shoal_width: int = 10,  # width of the shoals
+        goal_radius: float = 5.0,  # radius of the near-goal bonus
+        near_goal_bonus: float = 1000.0,  # bonus at the goal's edge (R_max - 100)
+        seed: int = 0,  # draws an absent start (stream 1), goal (2) and wind field (3)
+    ) -> None: ...
     # END GENERATED
     width: int
     height: int
@@ -123,12 +143,40 @@ class Sailing(_Environment):
 
 class GridWorld(_Environment):
     # BEGIN GENERATED aags params: pyi-init grid_world (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        size: Union[int, Sequence[int]] = [50, 50],  # grid size: N (N × N) or [W, H]
+        slip_prob: float = 0.1,  # probability of staying in place instead of moving
+        start: Optional[Sequence[int]] = None,  # start cell (null: drawn from the seed)
+        goal: Optional[Sequence[int]] = None,  # goal cell, terminal (null: drawn from the seed)
+        trap: Optional[Sequence[int]] = None,  # centre of the trap's reward bump (null: no trap)
+        trap_radius: float = 5.0,  # radius of the trap's bump
+        goal_radius: float = 5.0,  # radius of the goal's reward bump
+        step_cost: float = 0.01,  # cost of every step
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # draws an absent start (stream 1) and goal (stream 2)
+    ) -> None: ...
     # END GENERATED
     trap: Optional[Tuple[int, int]]
     def reset(self) -> GridState: ...
 
 class GridTunnel(GridWorld):
     # BEGIN GENERATED aags params: pyi-init grid_tunnel (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        size: Union[int, Sequence[int]] = [35, 11],  # grid size: N (N × N) or [W, H]
+        slip_prob: float = 0.0,  # probability of staying in place instead of moving
+        start: Optional[Sequence[int]] = [25, 5],  # start cell (null: drawn from the seed)
+        goal: Optional[Sequence[int]] = [10, 5],  # goal cell, terminal (null: drawn from the seed)
+        trap: Optional[Sequence[int]] = [27, 5],  # centre of the trap's reward bump (null: no trap)
+        trap_radius: float = 5.0,  # radius of the trap's bump
+        goal_radius: float = 5.0,  # radius of the goal's reward bump
+        step_cost: float = 0.01,  # cost of every step
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # draws an absent start (stream 1) and goal (stream 2)
+    ) -> None: ...
     # END GENERATED
 
 class EpisodeTracker:
@@ -173,14 +221,61 @@ class Planner:
 
 class AAGS(Planner):
     # BEGIN GENERATED aags params: pyi-init aags (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        model: Model,
+        config: Optional[dict] = None,
+        *,
+        alpha: float = 0.5,  # ambiguity attitude α (Eq. 3): 0 robust, 1 optimistic
+        gamma: float = 0.95,  # discount γ
+        epsilon: float = 0.2,  # accuracy ε of dist2belief (released code: 0.2)
+        confidence: float = 0.9,  # required confidence c_req of "known" (s, a)
+        budget: int = 500,  # generative-model calls per decision (paper: 500)
+        horizon: int = 50,  # trajectory depth D (paper: 50)
+        confidence_model: str = "logistic",  # confidence model of dist2belief (docs/CONFIDENCE.md)
+        k_max: int = 12,  # K_max: outcomes per (s, a) before merging ([R])
+        dist2belief: str = "nonneg",  # [R] non-negative minimum-norm solve; pinv = the paper's literal pseudo-inverse
+        seed: int = 0,  # seed of every random choice (decision d uses derive_seed(seed, [d, ...]))
+        max_nodes: int = 1000000,  # node cap of the graph
+        reuse_graph: bool = False,  # keep the graph between decisions
+        max_idle_trajectories: int = 50,  # [R] stop after this many trajectories without a model call (everything known)
+        beta_scale: float = 1.0,  # multiplies the propagation threshold β; 0 = exact
+        tolerance: float = 1e-09,  # absolute propagation tolerance
+    ) -> None: ...
     # END GENERATED
 
 class UCT(Planner):
     # BEGIN GENERATED aags params: pyi-init uct (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        model: Model,
+        config: Optional[dict] = None,
+        *,
+        c: float = 8.0,  # exploration constant of UCB1 (paper: 8)
+        gamma: float = 0.95,  # discount γ (paper: 0.95)
+        budget: int = 500,  # generative-model calls per decision, tree and rollouts (paper: 500)
+        rollout: int = 25,  # random rollout length (paper: 25)
+        horizon: int = 50,  # tree depth limit
+        seed: int = 0,  # seed of the planner's generator
+        max_nodes: int = 1000000,  # node cap of the tree
+    ) -> None: ...
     # END GENERATED
 
 class GBOP(Planner):
     # BEGIN GENERATED aags params: pyi-init gbop (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        model: Model,
+        config: Optional[dict] = None,
+        *,
+        gamma: float = 0.95,  # discount γ
+        budget: int = 500,  # generative-model calls per decision
+        horizon: int = 50,  # trajectory depth D
+        seed: int = 0,  # seed of the planner's random choices
+        max_nodes: int = 1000000,  # node cap of the graph
+        reuse_graph: bool = False,  # keep the graph between decisions
+        tolerance: float = 1e-09,  # value-iteration tolerance
+    ) -> None: ...
     # END GENERATED
 
 def run_episode(planner: Planner, seed: int = 0, max_steps: Optional[int] = None) -> dict: ...

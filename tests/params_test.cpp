@@ -230,7 +230,7 @@ TEST(ParameterTables, WrongTypesAndNonObjects) {
   EXPECT_EQ(error_of("sailing", {{"start", {1, 2}}}),
             "sailing env-config: start = [1,2] is invalid: expected [x, y, heading] with integers");
   EXPECT_EQ(error_of("grid_world", {{"trap", {1, "2"}}}),
-            "grid_world env-config: trap = [1,\"2\"] is invalid: expected [x, y] with integer x and y");
+            "grid_world env-config: trap = \"2\" is invalid: expected [x, y] with integer x and y");
 }
 
 // Every key set to a value other than its default survives from_json -> to_json.
