@@ -447,7 +447,7 @@ TEST(NodeCap, UctStopsGrowingAtTheCapAndSaysSo) {
     const Decision d = planner.plan(0);
     EXPECT_TRUE(d.node_limit_reached) << "cap " << cap;
     EXPECT_LE(d.nodes, cap);
-    EXPECT_LE(planner.num_nodes(), cap);
+    EXPECT_LE(planner.graph().size(), cap);
     EXPECT_EQ(d.samples, 2000u);
     expect_decision_sane(d, {0, 1, 2}, 2000);
   }

@@ -138,7 +138,87 @@ TEST_P(AllPlanners, ReportsConsistentRootStatistics) {
   EXPECT_GE(d.trajectories, 1u);
 }
 
+TEST_P(AllPlanners, DecisionDependsOnlyOnTheSeedAndItsNumber) {
+  // The one randomness contract (decision_rng.hpp): decision d draws from
+  // derive_seed(seed, {d, 0}) and {d, 1}, so what the planner did before does not matter:
+  // the second decision of a planner that first planned from state 1 equals the second
+  // decision of one that first planned from state 0 (the graph / tree is not reused).
+  const TabularModel stochastic = testing::make_stochastic();
+  auto second_decision = [&](int first_state) {
+    return with_planner(stochastic, GetParam(), config_for(GetParam(), 300, 10, 11), [&](auto& planner) {
+      planner.plan(first_state);
+      return planner.plan(0);
+    });
+  };
+  const Decision a = second_decision(0);
+  const Decision b = second_decision(1);
+  EXPECT_EQ(a.action, b.action);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.nodes, b.nodes);
+  EXPECT_EQ(a.trajectories, b.trajectories);
+  ASSERT_EQ(a.actions.size(), b.actions.size());
+  for (std::size_t i = 0; i < a.actions.size(); ++i) {
+    EXPECT_EQ(a.actions[i].value, b.actions[i].value);
+    EXPECT_EQ(a.actions[i].count, b.actions[i].count);
+  }
+}
+
+TEST_P(AllPlanners, AsksTheModelForTheActionsOfEachNewNodeOnly) {
+  // A 20-state ring whose actions() returns a std::vector and counts its calls. The
+  // planners store a node's actions when they create it and never ask again: over three
+  // decisions (each rebuilding its graph or tree from the root), the calls equal the nodes
+  // created, the root included. UCT without rollouts (rollout 0): its only other calls of
+  // actions() are one per rollout step (see RolloutStepsAreUctsOnlyOtherActionCalls).
+  const testing::CountingRing ring(20);
+  nlohmann::json config = config_for(GetParam(), 500, 20, 5);
+  if (GetParam() == "uct") config["rollout"] = 0;
+  with_planner(ring, GetParam(), config, [&](auto& planner) {
+    for (int decision = 0; decision < 3; ++decision) {
+      ring.reset_calls();
+      const Decision d = planner.plan(decision);
+      EXPECT_EQ(ring.step_calls(), d.samples);
+      EXPECT_GT(d.nodes, 1u);
+      EXPECT_EQ(ring.action_calls(), d.nodes) << "decision " << decision;
+    }
+  });
+}
+
 INSTANTIATE_TEST_SUITE_P(Planners, AllPlanners, ::testing::Values("aags", "gbop", "uct"));
+
+TEST(GraphPlanners, ReusedGraphAsksOnlyForTheActionsOfNewStates) {
+  // reuse_graph: the second decision's root and every state already stored cost no call of
+  // actions(); on a 20-state ring the graph is complete after one decision of 500 samples,
+  // so later decisions ask for nothing.
+  const testing::CountingRing ring(20);
+  for (const std::string name : {"aags", "gbop"}) {
+    nlohmann::json config = config_for(name, 500, 20, 5);
+    config["reuse_graph"] = true;
+    with_planner(ring, name, config, [&](auto& planner) {
+      ring.reset_calls();
+      const Decision first = planner.plan(0);
+      EXPECT_EQ(ring.action_calls(), first.nodes) << name;
+      EXPECT_EQ(first.nodes, 20u) << name;
+      const Decision second = planner.plan(7);
+      EXPECT_EQ(ring.action_calls(), second.nodes) << name;  // no new node, no new call
+    });
+  }
+}
+
+TEST(GraphPlanners, RolloutStepsAreUctsOnlyOtherActionCalls) {
+  // With rollouts, UCT asks actions() once per new tree node and once per rollout step
+  // (rollout states are not stored). Rollout steps are the model calls outside the tree,
+  // and every simulation makes at least one tree step (the root has actions), so
+  //   action calls <= nodes + (samples - trajectories).
+  const testing::CountingRing ring(20);
+  nlohmann::json config = config_for("uct", 500, 20, 5);
+  config["rollout"] = 25;
+  with_planner(ring, "uct", config, [&](auto& planner) {
+    ring.reset_calls();
+    const Decision d = planner.plan(0);
+    EXPECT_LE(ring.action_calls(), d.nodes + d.samples - d.trajectories);
+    EXPECT_GT(ring.action_calls(), d.nodes);  // the rollouts did ask
+  });
+}
 
 // ---- The factory --------------------------------------------------------------------------
 

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <span>
 #include <vector>
 
 #include "test_models.hpp"
@@ -93,6 +94,105 @@ TEST(SearchGraph, MaxNodesCapsInsertion) {
   EXPECT_EQ(g.find(10), kNoNode);
   EXPECT_EQ(g.insert(12, std::vector<int>{0, 1}), 0u);
   EXPECT_EQ(g.num_actions(0), 2u);
+}
+
+TEST(SearchGraph, AsksForTheActionsOfNewNodesOnly) {
+  // insert() takes a callable for the actions and calls it only when it creates the node.
+  SearchGraph<int> g(2);
+  int calls = 0;
+  auto actions = [&calls] {
+    ++calls;
+    return std::vector<int>{0, 1};
+  };
+  bool inserted = false;
+  EXPECT_EQ(g.insert(10, actions, &inserted), 0u);
+  EXPECT_TRUE(inserted);
+  EXPECT_EQ(g.insert(10, actions, &inserted), 0u);
+  EXPECT_FALSE(inserted);
+  EXPECT_EQ(g.insert(11, actions), 1u);
+  EXPECT_EQ(g.insert(12, actions), kNoNode);  // full: refused without asking
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(g.num_actions(1), 2u);
+}
+
+TEST(SearchGraph, GraphIdentityIgnoresHowAStateWasReached) {
+  SearchGraph<int> g;
+  const NodeId s = g.insert(5, Arrival{3, false}, std::vector<int>{0});
+  EXPECT_EQ(g.insert(5, Arrival{4, true}, std::vector<int>{0, 1}), s);
+  EXPECT_EQ(g.insert(5, std::vector<int>{0}), s);
+  EXPECT_EQ(g.find(5, Arrival{7, false}), s);
+  EXPECT_EQ(g.size(), 1u);
+}
+
+TEST(SearchTree, EqualStatesThroughDifferentHistoriesStayDistinct) {
+  SearchTree<int> t;
+  const NodeId root = t.insert(0, Arrival{}, std::vector<int>{0, 1});
+  const EdgeId e0 = t.edge_id(root, 0), e1 = t.edge_id(root, 1);
+  const NodeId a = t.insert(5, Arrival{e0, false}, std::vector<int>{0});
+  const NodeId b = t.insert(5, Arrival{e1, false}, std::vector<int>{0});
+  const NodeId c = t.insert(5, Arrival{e0, true}, std::span<const Action>{});  // same edge and state, terminal
+  EXPECT_NE(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_NE(b, c);
+  EXPECT_EQ(t.size(), 4u);
+  EXPECT_EQ(t.find(5, Arrival{e0, false}), a);
+  EXPECT_EQ(t.find(5, Arrival{e1, false}), b);
+  EXPECT_EQ(t.find(5, Arrival{e0, true}), c);
+  EXPECT_EQ(t.find(5, Arrival{e1, true}), kNoNode);
+  EXPECT_EQ(t.find(5), kNoNode);  // not a root
+  EXPECT_EQ(t.find(0), root);
+  EXPECT_EQ(t.arrival(b), (Arrival{e1, false}));
+  EXPECT_EQ(t.num_actions(c), 0u);
+}
+
+TEST(SearchTree, TheSameEdgeAndStateIsFoundAgain) {
+  SearchTree<GridState> t;
+  const NodeId root = t.insert(GridState{0, 0}, Arrival{}, std::vector<int>{0, 1});
+  const EdgeId e = t.edge_id(root, 1);
+  int calls = 0;
+  auto actions = [&calls] {
+    ++calls;
+    return std::vector<int>{4, 2};
+  };
+  bool inserted = false;
+  const NodeId child = t.insert(GridState{1, 0}, Arrival{e, false}, actions, &inserted);
+  EXPECT_TRUE(inserted);
+  EXPECT_EQ(t.insert(GridState{1, 0}, Arrival{e, false}, actions, &inserted), child);
+  EXPECT_FALSE(inserted);
+  EXPECT_EQ(calls, 1);
+  ASSERT_EQ(t.num_actions(child), 2u);
+  EXPECT_EQ(t.actions(child)[0], 4);
+  // Samples of the edge land on the child's outcome, found by its stored slot.
+  EXPECT_EQ(t.record(root, 1, child, 1.0, false), 0u);
+  EXPECT_EQ(t.record(root, 1, child, 3.0, false), 0u);
+  const NodeId other = t.insert(GridState{2, 0}, Arrival{e, false}, actions);
+  EXPECT_EQ(t.record(root, 1, other, 0.0, false), 1u);
+  EXPECT_EQ(t.record(root, 1, child, 2.0, false), 0u);
+  const Edge& edge = t.edge(root, 1);
+  EXPECT_EQ(edge.count, 4u);
+  ASSERT_EQ(edge.successors.size(), 2u);
+  EXPECT_EQ(edge.successors[0].count, 3u);
+  EXPECT_DOUBLE_EQ(edge.successors[0].mean_reward, 2.0);
+  EXPECT_EQ(edge.successors[1].node, other);
+  EXPECT_EQ(t.samples(), 4u);
+  ASSERT_EQ(t.parents(child).size(), 1u);
+  EXPECT_EQ(t.parents(child)[0], root);
+}
+
+TEST(SearchTree, CollidingHashesUnderOneEdgeStayDistinct) {
+  using S = CollidingState<int>;
+  SearchTree<S> t;
+  const NodeId root = t.insert(S{0}, Arrival{}, std::vector<int>{0});
+  const EdgeId e = t.edge_id(root, 0);
+  std::vector<NodeId> ids;
+  for (int i = 0; i < 30; ++i) ids.push_back(t.insert(S{i}, Arrival{e, false}, std::vector<int>{0}));
+  EXPECT_EQ(t.size(), 31u);  // S{0} under the edge is not the root: another history
+  for (int i = 0; i < 30; ++i) {
+    EXPECT_EQ(t.find(S{i}, Arrival{e, false}), ids[static_cast<std::size_t>(i)]);
+    EXPECT_EQ(t.state(ids[static_cast<std::size_t>(i)]).inner, i);
+  }
+  EXPECT_NE(ids[0], root);
+  EXPECT_EQ(t.find(S{30}, Arrival{e, false}), kNoNode);
 }
 
 TEST(PropagationQueue, FifoWithoutDuplicatesAndAPopCap) {

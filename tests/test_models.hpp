@@ -11,6 +11,8 @@
 //   HashCollider<M>     wraps M's states in a type whose hash is a constant: every state
 //                       collides, so a graph that merged states by hash would be wrong
 //   CountingModel<M>    wraps M and counts calls of step() (an independent budget check)
+//   CountingRing        n-state stochastic ring whose actions() returns a std::vector and
+//                       counts its calls (and those of step())
 //
 // Exact optimal values of the true MDP (expected-value value iteration) are provided for
 // reference; they are NOT the planners' bounds (those are in value_iteration_oracle.hpp).
@@ -240,9 +242,42 @@ class CountingModel {
   std::shared_ptr<std::uint64_t> calls_;  // shared so that copies of the model count together
 };
 
+// A ring of n states: action a ∈ {0, 1} moves 1 + a + coin cells (a fair coin), reward
+// 0.5, never terminal (python/bench_overhead.py's model). actions() returns a std::vector,
+// as model.hpp documents, and counts its calls, as step() does: a planner that asked the
+// model for the actions of a state it already stores would show up in action_calls().
+class CountingRing {
+ public:
+  using State = int;
+  explicit CountingRing(int n) : n_(n), calls_(std::make_shared<Calls>()) {}
+
+  std::vector<Action> actions(const State&) const {
+    ++calls_->actions;
+    return {0, 1};
+  }
+  Transition<State> step(const State& s, Action a, Rng& rng) const {
+    ++calls_->steps;
+    return {(s + 1 + a + (rng.uniform() < 0.5 ? 1 : 0)) % n_, 0.5, false};
+  }
+  RewardBounds reward_bounds() const { return {0.0, 1.0}; }
+
+  std::uint64_t action_calls() const { return calls_->actions; }
+  std::uint64_t step_calls() const { return calls_->steps; }
+  void reset_calls() const { *calls_ = {}; }
+
+ private:
+  struct Calls {
+    std::uint64_t actions = 0;
+    std::uint64_t steps = 0;
+  };
+  int n_;
+  std::shared_ptr<Calls> calls_;
+};
+
 static_assert(GenerativeModel<TabularModel>);
 static_assert(GenerativeModel<GridModel>);
 static_assert(GenerativeModel<HashCollider<TabularModel>>);
 static_assert(GenerativeModel<CountingModel<GridModel>>);
+static_assert(GenerativeModel<CountingRing>);
 
 }  // namespace aags::testing

@@ -176,7 +176,7 @@ TEST(Uct, SameSeedSameDecisionAndStatistics) {
   auto run = [&](std::uint64_t seed) {
     UctPlanner<TabularModel> planner(stochastic, config_with(1.0, 3000, 25, 20, seed));
     Decision first = planner.plan(0);
-    Decision second = planner.plan(1);  // the planner's generator carries over
+    Decision second = planner.plan(1);  // decision 1: reseeded from derive_seed(seed, {1, ·})
     return std::pair{first, second};
   };
   auto same = [](const Decision& a, const Decision& b) {
@@ -200,18 +200,21 @@ TEST(Uct, SameSeedSameDecisionAndStatistics) {
 
 TEST(Uct, ClosedLoopTreeDoesNotMergeHistories) {
   // A 1×1 grid: every action stays in the only cell. Each (root, action) has one child,
-  // reused by every later sample (sibling matching), and the five children are different
-  // nodes holding the same state (no merging across histories).
+  // reused by every later sample (the tree's lookup by (edge, state)), and the five
+  // children are different nodes holding the same state (no merging across histories).
   const GridModel grid(1, 1, {0, 0});
   UctPlanner<GridModel> planner(grid, config_with(1.0, 500, 0, 1));
   const Decision d = planner.plan(GridState{0, 0});
-  std::set<UctPlanner<GridModel>::NodeIndex> children;
+  const auto& tree = planner.graph();
+  std::set<NodeId> children;
   for (std::size_t a = 0; a < 5; ++a) {
-    const auto c = planner.children(0, a);
-    ASSERT_EQ(c.size(), 1u);
-    EXPECT_EQ(planner.state(c[0]), (GridState{0, 0}));
-    children.insert(c[0]);
-    EXPECT_DOUBLE_EQ(planner.mean(0, a), 1.0);  // every step ends on the goal
+    const Edge& e = tree.edge(planner.root(), a);
+    ASSERT_EQ(e.successors.size(), 1u);
+    const NodeId c = e.successors[0].node;
+    EXPECT_EQ(tree.state(c), (GridState{0, 0}));
+    EXPECT_EQ(e.successors[0].count, planner.edge_visits(tree.edge_id(planner.root(), a)));  // every sample found it
+    children.insert(c);
+    EXPECT_DOUBLE_EQ(planner.edge_mean(tree.edge_id(planner.root(), a)), 1.0);  // every step ends on the goal
   }
   EXPECT_EQ(children.size(), 5u);
   EXPECT_EQ(d.nodes, 6u);
@@ -222,13 +225,16 @@ TEST(Uct, StochasticSuccessorsBecomeSiblings) {
   const TabularModel stochastic = testing::make_stochastic();
   UctPlanner<TabularModel> planner(stochastic, config_with(1.0, 400, 0, 1));
   planner.plan(0);
+  const auto& tree = planner.graph();
+  const Edge& e = tree.edge(planner.root(), 0);
   std::set<int> states;
-  for (auto c : planner.children(0, 0)) states.insert(planner.state(c));
+  for (const Successor& c : e.successors) states.insert(tree.state(c.node));
   EXPECT_EQ(states, (std::set<int>{0, 1}));
-  EXPECT_EQ(planner.children(0, 0).size(), 2u);
+  EXPECT_EQ(e.successors.size(), 2u);
   // Horizon 1, no rollout: Q(0, a0) is the mean immediate reward 0.5·0.2 + 0.5·0 = 0.1.
-  const double n = static_cast<double>(planner.count(0, 0));
-  EXPECT_NEAR(planner.mean(0, 0), 0.1, 4.0 * 0.1 / std::sqrt(n));
+  const EdgeId e0 = tree.edge_id(planner.root(), 0);
+  const double n = static_cast<double>(planner.edge_visits(e0));
+  EXPECT_NEAR(planner.edge_mean(e0), 0.1, 4.0 * 0.1 / std::sqrt(n));
 }
 
 TEST(UctConfig, ValidatesEveryField) {

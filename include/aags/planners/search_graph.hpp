@@ -1,33 +1,44 @@
 #pragma once
-// The search graph shared by AAGS and GBOP (DESIGN §6, §7; paper §III-B: "when a state is
-// reached multiple times, rather than creating a new node, the existing node is added as a
-// child of the current node").
+// The node storage shared by AAGS, GBOP (a graph) and UCT (a tree) (DESIGN §6, §7; paper
+// §III-B: "when a state is reached multiple times, rather than creating a new node, the
+// existing node is added as a child of the current node").
 //
-// * One node per distinct state. Identity is exact: the index maps std::hash<State> values
-//   to node ids (a multimap), and operator== against the stored state decides among the
-//   candidates (never a hash alone, never a string of a state), so colliding states stay
-//   distinct nodes. Each state is stored once (large states, e.g. sailing's wind field,
-//   are not duplicated as map keys).
-// * Nodes live in flat arrays indexed by integer ids (struct of arrays); ids are stable.
-// * Per (node, action) — an "edge" — the total number of generative samples N(s, a) and the
-//   list of observed outcomes ω = (s', terminal) with their counts n_i and mean rewards r̄_i.
-//   An outcome is keyed by the successor node and the terminal flag.
-// * Parents of each node (distinct nodes with an edge into it) for backpropagation.
-//   Cycles and self-loops are allowed.
-// * The graph stores no bounds: the planners keep them in a GraphBounds (below), indexed by
-//   NodeId / EdgeId, next to their own per-node / per-edge extras.
-// * max_nodes caps the number of nodes: insert() returns kNoNode when the graph is full.
+// * Nodes live in flat arrays indexed by integer ids NodeId (struct of arrays); ids are
+//   stable. Per (node, action), an "edge" EdgeId: the total number of generative samples
+//   N(s, a) and the list of observed outcomes ω = (s', terminal) with their counts n_i and
+//   mean rewards r̄_i, in order of first observation.
+// * Identity: what makes two arrivals the same node is the Identity parameter:
+//     NodePerState    (AAGS, GBOP: a graph) one node per distinct state, wherever and
+//                     however it was reached;
+//     NodePerHistory  (UCT: a closed-loop tree) one node per (parent edge, state, terminal
+//                     flag): equal states reached through different histories stay distinct.
+//   Either way the index maps a hash of the key to candidate node ids (a multimap) and exact
+//   equality (operator== on the stored state, == on the edge and flag) decides among them:
+//   never a hash alone, never a string of a state, so colliding states stay distinct nodes.
+//   Each state is stored once (large states, e.g. sailing's wind field, are not duplicated
+//   as map keys). A lookup is O(1) expected: a sampled successor is found without scanning
+//   the node's other children.
+// * Actions of a node are asked of the model only when the node is created (insert() takes
+//   a callable and calls it for a new node only): model.actions(s) once per state.
+// * Parents of each node (distinct nodes with an edge into it) for backpropagation. Cycles
+//   and self-loops are allowed (NodePerState); a tree node has at most one parent.
+// * The storage keeps no values: the planners keep bounds (GraphBounds, below) or means
+//   indexed by NodeId / EdgeId, next to their own per-node / per-edge extras.
+// * max_nodes caps the number of nodes: insert() returns kNoNode when the storage is full.
 
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <limits>
 #include <ranges>
 #include <span>
+#include <type_traits>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "aags/mass_function.hpp"  // Interval
@@ -39,6 +50,7 @@ namespace aags {
 using NodeId = std::uint32_t;
 using EdgeId = std::uint32_t;  // index of a (node, action) pair
 inline constexpr NodeId kNoNode = std::numeric_limits<NodeId>::max();
+inline constexpr EdgeId kNoEdge = std::numeric_limits<EdgeId>::max();
 
 struct Successor {
   NodeId node = kNoNode;
@@ -52,23 +64,58 @@ struct Edge {
   std::vector<Successor> successors;  // observed outcomes, in order of first observation
 };
 
-template <HashableState State>
+// How a node was reached: the edge it was sampled from (kNoEdge for a root) and whether that
+// transition was terminal. Part of a node's identity under NodePerHistory only.
+struct Arrival {
+  EdgeId edge = kNoEdge;
+  bool terminal = false;
+  friend bool operator==(const Arrival&, const Arrival&) = default;
+};
+
+// Identity rule of a graph: the state alone.
+struct NodePerState {
+  static constexpr bool kTree = false;
+  static std::size_t hash(std::size_t state_hash, Arrival) noexcept { return state_hash; }
+  static bool same_arrival(Arrival, Arrival) noexcept { return true; }
+};
+
+// Identity rule of a closed-loop tree: (parent edge, state, terminal flag).
+struct NodePerHistory {
+  static constexpr bool kTree = true;
+  static std::size_t hash(std::size_t state_hash, Arrival arrival) noexcept {
+    // splitmix64's finaliser on the arrival, combined with the state's hash.
+    std::uint64_t z = (static_cast<std::uint64_t>(arrival.edge) << 1 | (arrival.terminal ? 1U : 0U)) + 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return state_hash ^ static_cast<std::size_t>(z ^ (z >> 31));
+  }
+  static bool same_arrival(Arrival stored, Arrival arrival) noexcept { return stored == arrival; }
+};
+
+template <HashableState State, class Identity = NodePerState>
 class SearchGraph {
  public:
+  using IdentityRule = Identity;
+
   explicit SearchGraph(std::size_t max_nodes = std::numeric_limits<NodeId>::max() - 1) : max_nodes_(max_nodes) {}
 
   std::size_t size() const noexcept { return states_.size(); }
   std::size_t max_nodes() const noexcept { return max_nodes_; }
   bool full() const noexcept { return states_.size() >= max_nodes_; }
   std::size_t num_edges() const noexcept { return edges_.size(); }
+  // Σ N(s, a) over all edges: the generative samples recorded since the last clear().
+  std::uint64_t samples() const noexcept { return samples_; }
 
   void clear() {
     index_.clear();
     states_.clear();
+    arrivals_.clear();
+    outcome_slot_.clear();
     first_edge_.assign(1, 0);
     actions_.clear();
     edges_.clear();
     parents_.clear();
+    samples_ = 0;
   }
 
   // Room for `nodes` nodes without reallocation (growth would copy every stored state; for
@@ -78,30 +125,57 @@ class SearchGraph {
     states_.reserve(nodes);
     parents_.reserve(nodes);
     first_edge_.reserve(nodes + 1);
+    if constexpr (Identity::kTree) {
+      arrivals_.reserve(nodes);
+      outcome_slot_.reserve(nodes);
+    }
   }
 
-  NodeId find(const State& state) const { return find(state, std::hash<State>{}(state)); }
+  // The node of `state` reached by `arrival` (ignored by NodePerState), or kNoNode.
+  NodeId find(const State& state, Arrival arrival = {}) const {
+    return find(state, arrival, Identity::hash(std::hash<State>{}(state), arrival));
+  }
 
-  // The node of `state`, created with the given actions if new; kNoNode if the state is new
-  // and the graph is full. `inserted` tells whether a node was created.
-  template <std::ranges::input_range Actions>
-  NodeId insert(const State& state, const Actions& actions, bool* inserted = nullptr) {
+  // The node of `state` (reached by `arrival`), created if new with the actions `actions`:
+  // a range of actions, or a callable returning one, called only when the node is created.
+  // kNoNode if the node is new and the storage is full. `inserted` tells whether a node was
+  // created.
+  template <class S, class Actions>
+    requires std::same_as<std::remove_cvref_t<S>, State>
+  NodeId insert(S&& state, Arrival arrival, Actions&& actions, bool* inserted = nullptr) {
     if (inserted != nullptr) *inserted = false;
-    const std::size_t hash = std::hash<State>{}(state);
-    if (const NodeId existing = find(state, hash); existing != kNoNode) return existing;
+    const std::size_t hash = Identity::hash(std::hash<State>{}(state), arrival);
+    if (const NodeId existing = find(state, arrival, hash); existing != kNoNode) return existing;
     if (full()) return kNoNode;
     const auto id = static_cast<NodeId>(states_.size());
+    if constexpr (std::invocable<Actions&>) {
+      append_actions(std::invoke(actions));
+    } else {
+      append_actions(actions);
+    }
     index_.emplace(hash, id);
-    states_.push_back(state);
-    for (const auto& action : actions) actions_.push_back(static_cast<Action>(action));
-    edges_.resize(actions_.size());
-    first_edge_.push_back(static_cast<EdgeId>(actions_.size()));
+    states_.push_back(std::forward<S>(state));
+    if constexpr (Identity::kTree) {
+      arrivals_.push_back(arrival);
+      outcome_slot_.push_back(kNoSlot);
+    }
     parents_.emplace_back();
     if (inserted != nullptr) *inserted = true;
     return id;
   }
+  template <class S, class Actions>
+    requires std::same_as<std::remove_cvref_t<S>, State>
+  NodeId insert(S&& state, Actions&& actions, bool* inserted = nullptr) {
+    return insert(std::forward<S>(state), Arrival{}, std::forward<Actions>(actions), inserted);
+  }
 
   const State& state(NodeId node) const { return states_[node]; }
+  // How a tree node was reached (NodePerHistory only).
+  Arrival arrival(NodeId node) const
+    requires(Identity::kTree)
+  {
+    return arrivals_[node];
+  }
 
   // Actions of a node, in the model's order; action index i has edge first_edge(node) + i.
   std::span<const Action> actions(NodeId node) const {
@@ -125,26 +199,28 @@ class SearchGraph {
     assert(next < size());
     Edge& e = edges_[edge_id(node, action_index)];
     ++e.count;
-    for (std::size_t i = 0; i < e.successors.size(); ++i) {
+    ++samples_;
+    const std::size_t i = find_outcome(e, next, terminal);
+    if (i != kNoSlot) {
       Successor& o = e.successors[i];
-      if (o.node == next && o.terminal == terminal) {
-        ++o.count;
-        o.mean_reward += (reward - o.mean_reward) / static_cast<double>(o.count);
-        return i;
-      }
+      ++o.count;
+      o.mean_reward += (reward - o.mean_reward) / static_cast<double>(o.count);
+      return i;
     }
     e.successors.push_back({next, 1, reward, terminal});
+    if constexpr (Identity::kTree) outcome_slot_[next] = static_cast<std::uint32_t>(e.successors.size() - 1);
     auto& parents = parents_[next];
     if (std::find(parents.begin(), parents.end(), node) == parents.end()) parents.push_back(node);
     return e.successors.size() - 1;
   }
 
-  // Bytes of bookkeeping held by the graph (excluding heap memory owned by the states
+  // Bytes of bookkeeping held by the storage (excluding heap memory owned by the states
   // themselves): an estimate for the memory-per-node report.
   std::size_t bookkeeping_bytes() const {
     std::size_t bytes = states_.capacity() * sizeof(State) + first_edge_.capacity() * sizeof(EdgeId) +
                         actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
-                        parents_.capacity() * sizeof(std::vector<NodeId>);
+                        parents_.capacity() * sizeof(std::vector<NodeId>) + arrivals_.capacity() * sizeof(Arrival) +
+                        outcome_slot_.capacity() * sizeof(std::uint32_t);
     for (const Edge& e : edges_) bytes += e.successors.capacity() * sizeof(Successor);
     for (const auto& p : parents_) bytes += p.capacity() * sizeof(NodeId);
     // unordered_multimap: one heap node (hash, id, next pointer) per entry plus the buckets.
@@ -154,22 +230,58 @@ class SearchGraph {
   }
 
  private:
-  NodeId find(const State& state, std::size_t hash) const {
+  static constexpr std::size_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
+
+  NodeId find(const State& state, Arrival arrival, std::size_t hash) const {
     const auto [begin, end] = index_.equal_range(hash);
     for (auto it = begin; it != end; ++it) {
-      if (states_[it->second] == state) return it->second;
+      const NodeId id = it->second;
+      if constexpr (Identity::kTree) {
+        if (!Identity::same_arrival(arrivals_[id], arrival)) continue;
+      }
+      if (states_[id] == state) return id;
     }
     return kNoNode;
   }
 
+  template <std::ranges::input_range Range>
+  void append_actions(const Range& actions) {
+    for (const auto& action : actions) actions_.push_back(static_cast<Action>(action));
+    edges_.resize(actions_.size());
+    first_edge_.push_back(static_cast<EdgeId>(actions_.size()));
+  }
+
+  // Index of the outcome (next, terminal) in e's successor list, or kNoSlot. In a tree the
+  // successor node determines its outcome (its arrival holds the edge and the flag), so its
+  // slot is stored with it: O(1). In a graph the list is scanned: O(k), the same order as
+  // the recomputation of that edge's bounds which follows every sample.
+  std::size_t find_outcome(const Edge& e, NodeId next, bool terminal) const {
+    if constexpr (Identity::kTree) {
+      const std::size_t slot = outcome_slot_[next];
+      return slot < e.successors.size() && e.successors[slot].node == next ? slot : kNoSlot;
+    } else {
+      for (std::size_t i = 0; i < e.successors.size(); ++i) {
+        if (e.successors[i].node == next && e.successors[i].terminal == terminal) return i;
+      }
+      return kNoSlot;
+    }
+  }
+
   std::size_t max_nodes_;
-  std::unordered_multimap<std::size_t, NodeId> index_;  // hash of the state -> candidates
+  std::unordered_multimap<std::size_t, NodeId> index_;  // hash of the key -> candidates
   std::vector<State> states_;
-  std::vector<EdgeId> first_edge_ = {0};  // node n owns edges [first_edge_[n], first_edge_[n+1])
-  std::vector<Action> actions_;           // per edge: the action
+  std::vector<Arrival> arrivals_;            // per node, NodePerHistory only
+  std::vector<std::uint32_t> outcome_slot_;  // per node, NodePerHistory only: index in its edge's successors
+  std::vector<EdgeId> first_edge_ = {0};     // node n owns edges [first_edge_[n], first_edge_[n+1])
+  std::vector<Action> actions_;              // per edge: the action
   std::vector<Edge> edges_;
   std::vector<std::vector<NodeId>> parents_;
+  std::uint64_t samples_ = 0;
 };
+
+// The closed-loop tree of UCT.
+template <HashableState State>
+using SearchTree = SearchGraph<State, NodePerHistory>;
 
 // The bounds AAGS and GBOP keep for a SearchGraph, in flat arrays indexed like it: per node
 // L(s), U(s) and the values at which the node last queued its parents (the drift of the
@@ -189,15 +301,18 @@ struct GraphBounds {
     edge_upper.clear();
   }
 
-  // Bounds for a node just added to the graph, and for the graph's edges up to num_edges.
-  void add_node(double v_min, double v_max, std::size_t num_edges) {
-    node_lower.push_back(v_min);
-    node_upper.push_back(v_max);
-    propagated_lower.push_back(v_min);
-    propagated_upper.push_back(v_max);
-    edge_lower.resize(num_edges, v_min);
-    edge_upper.resize(num_edges, v_max);
+  // Bounds [lower, upper] for a node just added to the graph, and [edge_lower, edge_upper]
+  // for the graph's new edges up to num_edges.
+  void add_node(double lower, double upper, std::size_t num_edges, double new_edge_lower, double new_edge_upper) {
+    node_lower.push_back(lower);
+    node_upper.push_back(upper);
+    propagated_lower.push_back(lower);
+    propagated_upper.push_back(upper);
+    edge_lower.resize(num_edges, new_edge_lower);
+    edge_upper.resize(num_edges, new_edge_upper);
   }
+  // A new node and its edges at [v_min, v_max].
+  void add_node(double v_min, double v_max, std::size_t num_edges) { add_node(v_min, v_max, num_edges, v_min, v_max); }
 
   // Whether L or U of `node` moved by more than tau since it last queued its parents; if so,
   // its current values become the propagated ones (the caller queues the parents).

@@ -2,11 +2,14 @@
 // UCT, Upper Confidence bounds applied to Trees (Kocsis & Szepesvári 2006, "Bandit based
 // Monte-Carlo planning"), the ambiguity-neutral baseline of the paper (§IV; DESIGN §7).
 //
-// Tree. Closed loop: a node is a sampled history s_0 a_0 s_1 … a_{d-1} s_d. The children of
-// (node, action) are the distinct successor states sampled from it (matched by hash, then
-// by ==, among these siblings only); equal states reached through different histories stay
-// different nodes (no state merging, unlike the search graph of AAGS and GBOP). Nodes live
-// in flat arrays with integer ids; siblings form a linked list through next_sibling.
+// Tree. Closed loop: a node is a sampled history s_0 a_0 s_1 … a_{d-1} s_d. It lives in
+// the planners' shared node storage (search_graph.hpp) under the identity rule
+// NodePerHistory: a node is keyed by (parent edge, state, terminal flag), found by hash and
+// then exact equality in O(1) expected time, so the children of (node, action) are the
+// distinct successor states sampled from it and equal states reached through different
+// histories stay different nodes (no state merging, unlike the graph of AAGS and GBOP). The
+// storage also counts each child's samples and mean reward (Edge::successors, in order of
+// first observation); UCT's own statistics N(s,a), Q(s,a) are kept beside it per EdgeId.
 //
 // One simulation ("trajectory") from the root:
 //   * Selection (UCB1, Kocsis & Szepesvári Eq. 1 / Auer et al. 2002): at node s with
@@ -36,39 +39,41 @@
 // Decision, lower = upper = value = Q(s_0, a); an action never tried reports count 0 and
 // V_min = R_min/(1-γ) (and is recommended only if no root action was tried at all).
 //
-// Randomness: the planner owns an Rng seeded from config.seed at construction, used for the
-// model's steps, rollout actions and untried-action choices, so a planner constructed with
-// the same seed and asked the same questions gives identical decisions and statistics.
+// Randomness: the planners' one contract (decision_rng.hpp): decision d reseeds from
+// derive_seed(seed, {d, 0}) (untried-action choices, rollout actions) and
+// derive_seed(seed, {d, 1}) (the model's steps, in the tree and in rollouts), so a seed
+// fixes every decision and statistic, and a decision does not depend on the ones before it.
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <functional>
 #include <limits>
+#include <span>
+#include <utility>
 #include <vector>
 
-#include <nlohmann/json_fwd.hpp>
-
 #include "aags/model.hpp"
-#include "aags/planners/uct_config.hpp"
 #include "aags/planners/decision.hpp"
+#include "aags/planners/decision_rng.hpp"
+#include "aags/planners/search_graph.hpp"
+#include "aags/planners/uct_config.hpp"
 #include "aags/planners/value_bounds.hpp"
-#include "aags/rng.hpp"
 
 namespace aags {
-
 
 template <GenerativeModel M>
 class UctPlanner {
  public:
   using State = typename M::State;
-  using NodeIndex = std::uint32_t;
-  static constexpr NodeIndex kNone = std::numeric_limits<NodeIndex>::max();
 
   // The model must outlive the planner.
   UctPlanner(const M& model, UctConfig config)
-      : model_(&model), config_((config.validate(), config)), rng_(config_.seed) {
+      : model_(&model),
+        config_((config.validate(), std::move(config))),
+        rngs_(config_.seed),
+        tree_(static_cast<std::size_t>(config_.max_nodes)) {
     v_min_ = value_bounds(model.reward_bounds(), config_.gamma).lower;
   }
 
@@ -76,119 +81,100 @@ class UctPlanner {
 
   Decision plan(const State& s0) {
     const auto start = std::chrono::steady_clock::now();
-    clear_tree();
-    Decision decision;
+    rngs_.next_decision();
+    tree_.clear();
+    visits_.clear();
+    means_.clear();
+    tree_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(config_.budget, kReserveCap)) + 1);
     samples_ = 0;
     node_limit_reached_ = false;
-    const NodeIndex root = add_node(s0, false);
+    root_ = add_node(s0, Arrival{});
 
-    while (samples_ < config_.budget && num_actions(root) > 0) {  // every simulation calls the model
-      simulate(root);
+    Decision decision;
+    while (samples_ < config_.budget && tree_.num_actions(root_) > 0) {  // every simulation calls the model
+      simulate();
       ++decision.trajectories;
     }
-
-    const std::size_t n = num_actions(root);
-    std::size_t best = n;
-    for (std::size_t a = 0; a < n; ++a) {
-      const std::size_t e = first_edge_[root] + a;
-      const bool tried = edge_count_[e] > 0;
-      decision.actions.push_back({actions_[e], tried ? edge_mean_[e] : v_min_, tried ? edge_mean_[e] : v_min_,
-                                  tried ? edge_mean_[e] : v_min_, edge_count_[e]});
-      if (!tried) continue;
-      if (best == n) {
-        best = a;
-        continue;
-      }
-      const std::size_t b = first_edge_[root] + best;
-      if (edge_mean_[e] > edge_mean_[b] || (edge_mean_[e] == edge_mean_[b] && edge_count_[e] > edge_count_[b])) {
-        best = a;
-      }
-    }
-    if (n > 0) decision.action = actions_[first_edge_[root] + (best == n ? 0 : best)];
+    recommend(decision);
     decision.samples = samples_;
-    decision.nodes = states_.size();
+    decision.nodes = tree_.size();
     decision.node_limit_reached = node_limit_reached_;
     decision.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return decision;
   }
 
   // ---- Read-only views of the last search (tests, diagnostics) --------------------------
-  std::size_t num_nodes() const noexcept { return states_.size(); }
-  std::size_t num_actions(NodeIndex node) const { return first_edge_[node + 1] - first_edge_[node]; }
-  Action action(NodeIndex node, std::size_t a) const { return actions_[first_edge_[node] + a]; }
-  // N(s, a) and Q(s, a) of the a-th action (model order) of a node; the root is node 0.
-  std::uint64_t count(NodeIndex node, std::size_t a) const { return edge_count_[first_edge_[node] + a]; }
-  double mean(NodeIndex node, std::size_t a) const { return edge_mean_[first_edge_[node] + a]; }
-  // The children of (node, a), the most recently added first.
-  std::vector<NodeIndex> children(NodeIndex node, std::size_t a) const {
-    std::vector<NodeIndex> result;
-    for (NodeIndex c = first_child_[first_edge_[node] + a]; c != kNone; c = next_sibling_[c]) result.push_back(c);
-    return result;
-  }
-  const State& state(NodeIndex node) const { return states_[node]; }
+  // The tree (node ids, states, actions, edges, children as Edge::successors).
+  const SearchTree<State>& graph() const noexcept { return tree_; }
+  NodeId root() const noexcept { return root_; }
+  // N(s, a): the simulations backed up through the edge; Q(s, a): the mean of their returns.
+  std::uint64_t edge_visits(EdgeId edge) const { return visits_[edge]; }
+  double edge_mean(EdgeId edge) const { return means_[edge]; }
 
  private:
+  static constexpr std::uint64_t kReserveCap = 1'000'000;  // nodes reserved per decision at most
+
   struct Step {
-    std::size_t edge;
+    EdgeId edge;
     double reward;
   };
 
-  void clear_tree() {
-    states_.clear();
-    hashes_.clear();
-    terminal_.clear();
-    next_sibling_.clear();
-    first_edge_.assign(1, 0);
-    actions_.clear();
-    edge_count_.clear();
-    edge_mean_.clear();
-    first_child_.clear();
-  }
-
-  // Adds a node (no capacity check: the caller checks).
-  NodeIndex add_node(const State& state, bool terminal) {
-    const auto node = static_cast<NodeIndex>(states_.size());
-    hashes_.push_back(std::hash<State>{}(state));
-    states_.push_back(state);
-    terminal_.push_back(terminal);
-    next_sibling_.push_back(kNone);
-    if (!terminal) {
-      for (Action a : model_->actions(state)) actions_.push_back(a);
+  // The node of `state` reached by `arrival`, created if new (model.actions() is called for
+  // a new non-terminal node only; a terminal arrival is a leaf without actions); kNoNode if
+  // it is new and the tree is full.
+  template <class S>
+  NodeId add_node(S&& state, Arrival arrival, bool* inserted = nullptr) {
+    NodeId node = kNoNode;
+    if (arrival.terminal) {
+      node = tree_.insert(std::forward<S>(state), arrival, std::span<const Action>{}, inserted);
+    } else {
+      const State& s = state;  // read by the callable before insert() moves the state in
+      node = tree_.insert(std::forward<S>(state), arrival, [&]() -> decltype(auto) { return model_->actions(s); },
+                          inserted);
     }
-    const std::size_t edges = actions_.size();
-    edge_count_.resize(edges, 0);
-    edge_mean_.resize(edges, 0.0);
-    first_child_.resize(edges, kNone);
-    first_edge_.push_back(edges);
+    visits_.resize(tree_.num_edges(), 0);
+    means_.resize(tree_.num_edges(), 0.0);
     return node;
   }
 
-  // The child of edge e holding (state, terminal); kNone if there is none.
-  NodeIndex find_child(std::size_t e, const State& state, bool terminal) const {
-    const std::size_t hash = std::hash<State>{}(state);
-    for (NodeIndex c = first_child_[e]; c != kNone; c = next_sibling_[c]) {
-      if (hashes_[c] == hash && terminal_[c] == terminal && states_[c] == state) return c;
+  // The root action with the greatest Q among the tried ones (ties: more visits, then first).
+  void recommend(Decision& decision) const {
+    const std::size_t n = tree_.num_actions(root_);
+    std::size_t best = n;
+    for (std::size_t a = 0; a < n; ++a) {
+      const EdgeId e = tree_.edge_id(root_, a);
+      const bool tried = visits_[e] > 0;
+      const double value = tried ? means_[e] : v_min_;
+      decision.actions.push_back({tree_.actions(root_)[a], value, value, value, visits_[e]});
+      if (!tried) continue;
+      if (best == n) {
+        best = a;
+        continue;
+      }
+      const EdgeId b = tree_.edge_id(root_, best);
+      if (means_[e] > means_[b] || (means_[e] == means_[b] && visits_[e] > visits_[b])) best = a;
     }
-    return kNone;
+    if (n > 0) decision.action = tree_.actions(root_)[best == n ? 0 : best];
   }
 
-  std::size_t select(NodeIndex node) {
-    const std::size_t first = first_edge_[node];
-    const std::size_t n = num_actions(node);
+  // UCB1: an untried action first (uniformly, by the choice RNG), otherwise
+  // argmax_a Q(s,a) + c·sqrt(ln N(s) / N(s,a)), the first in model order on exact ties.
+  std::size_t select(NodeId node) {
+    const EdgeId first = tree_.first_edge(node);
+    const std::size_t n = tree_.num_actions(node);
     std::uint64_t visits = 0;
     std::uint64_t untried = 0;
     std::size_t chosen = n;
     for (std::size_t a = 0; a < n; ++a) {
-      visits += edge_count_[first + a];
-      if (edge_count_[first + a] == 0 && rng_.integer(++untried) == 0) chosen = a;  // reservoir sampling
+      visits += visits_[first + a];
+      if (visits_[first + a] == 0 && rngs_.choice.integer(++untried) == 0) chosen = a;  // reservoir sampling
     }
     if (untried > 0) return chosen;
     const double log_visits = std::log(static_cast<double>(visits));
     double best_score = -std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a < n; ++a) {
-      const std::size_t e = first + a;
-      const double score =
-          edge_mean_[e] + config_.c * std::sqrt(log_visits / static_cast<double>(edge_count_[e]));
+      const EdgeId e = first + static_cast<EdgeId>(a);
+      const double score = means_[e] + config_.c * std::sqrt(log_visits / static_cast<double>(visits_[e]));
       if (score > best_score) {
         best_score = score;
         chosen = a;
@@ -203,10 +189,10 @@ class UctPlanner {
     double discount = 1.0;
     for (int step = 0; step < config_.rollout && samples_ < config_.budget; ++step) {
       scratch_actions_.clear();
-      for (Action a : model_->actions(state)) scratch_actions_.push_back(a);
+      for (const auto& a : model_->actions(state)) scratch_actions_.push_back(static_cast<Action>(a));
       if (scratch_actions_.empty()) break;
-      const Action a = scratch_actions_[rng_.integer(scratch_actions_.size())];
-      Transition<State> t = model_->step(state, a, rng_);
+      const Action a = scratch_actions_[rngs_.choice.integer(scratch_actions_.size())];
+      Transition<State> t = model_->step(state, a, rngs_.model);
       ++samples_;
       total += discount * t.reward;
       discount *= config_.gamma;
@@ -216,63 +202,57 @@ class UctPlanner {
     return total;
   }
 
-  void simulate(NodeIndex root) {
+  // One simulation from the root: selection and expansion in the tree, a rollout from the
+  // new leaf (or from a node at the depth limit), backup along the path.
+  void simulate() {
     path_.clear();
-    NodeIndex node = root;
+    NodeId node = root_;
     double tail = 0.0;  // discounted return after the last tree step
     for (int depth = 0; samples_ < config_.budget; ++depth) {
-      if (terminal_[node] || num_actions(node) == 0) break;
-      if (depth == config_.horizon) {  // the depth limit: a leaf evaluated by a rollout
-        tail = rollout(states_[node]);
+      if (tree_.num_actions(node) == 0) break;  // a terminal leaf (value 0) or no actions
+      if (depth == config_.horizon) {           // the depth limit: a leaf evaluated by a rollout
+        tail = rollout(tree_.state(node));
         break;
       }
       const std::size_t a = select(node);
-      const std::size_t e = first_edge_[node] + a;
-      Transition<State> t = model_->step(states_[node], actions_[e], rng_);
+      const EdgeId e = tree_.edge_id(node, a);
+      Transition<State> t = model_->step(tree_.state(node), tree_.actions(node)[a], rngs_.model);
       ++samples_;
       path_.push_back({e, t.reward});
-      NodeIndex child = find_child(e, t.next, t.terminal);
-      if (child != kNone) {
+      bool inserted = false;
+      const NodeId child = add_node(std::move(t.next), Arrival{e, t.terminal}, &inserted);
+      if (child == kNoNode) {  // the tree is full: the rollout runs from the unstored successor
+        node_limit_reached_ = true;
+        if (!t.terminal) tail = rollout(std::move(t.next));
+        break;
+      }
+      tree_.record(node, a, child, t.reward, t.terminal);
+      if (!inserted) {
         node = child;
         continue;
       }
-      if (states_.size() < config_.max_nodes) {
-        child = add_node(t.next, t.terminal);
-        next_sibling_[child] = first_child_[e];  // push front
-        first_child_[e] = child;
-      } else {
-        node_limit_reached_ = true;
-      }
-      if (!t.terminal) tail = rollout(std::move(t.next));
+      if (!t.terminal) tail = rollout(tree_.state(child));  // expansion, then a rollout
       break;
     }
     double g = tail;
     for (auto it = path_.rbegin(); it != path_.rend(); ++it) {
       g = it->reward + config_.gamma * g;
-      const std::size_t e = it->edge;
-      ++edge_count_[e];
-      edge_mean_[e] += (g - edge_mean_[e]) / static_cast<double>(edge_count_[e]);
+      ++visits_[it->edge];
+      means_[it->edge] += (g - means_[it->edge]) / static_cast<double>(visits_[it->edge]);
     }
   }
 
   const M* model_;
   UctConfig config_;
-  Rng rng_;
+  DecisionRngs rngs_;
+  SearchTree<State> tree_;
   double v_min_ = 0.0;
   std::uint64_t samples_ = 0;
   bool node_limit_reached_ = false;
-
-  // Per node.
-  std::vector<State> states_;
-  std::vector<std::size_t> hashes_;
-  std::vector<bool> terminal_;  // reached by a terminal transition: a leaf of value 0
-  std::vector<NodeIndex> next_sibling_;
-  std::vector<std::size_t> first_edge_;  // edges of node n: [first_edge_[n], first_edge_[n + 1])
-  // Per edge (node, action).
-  std::vector<Action> actions_;
-  std::vector<std::uint64_t> edge_count_;  // N(s, a)
-  std::vector<double> edge_mean_;          // Q(s, a)
-  std::vector<NodeIndex> first_child_;
+  NodeId root_ = kNoNode;
+  // Per edge (node, action), indexed by EdgeId.
+  std::vector<std::uint64_t> visits_;  // N(s, a)
+  std::vector<double> means_;          // Q(s, a)
   // Scratch.
   std::vector<Step> path_;
   std::vector<Action> scratch_actions_;

@@ -1,0 +1,283 @@
+#pragma once
+// The optimistic graph search shared by AAGS (aags.hpp) and GBOP (gbop.hpp): one loop, the
+// planners supply the rules in which they differ (DESIGN §6, §7; paper Alg. 2).
+//
+// State. A SearchGraph (one node per distinct state, search_graph.hpp) and its bounds
+// (GraphBounds): per node L(s), U(s), per edge Q⁻(s,a), Q⁺(s,a). A new node and its edges
+// start at [V_min, V_max], V = R/(1-γ) (value_bounds.hpp); a node without actions has
+// L = U = 0 (nothing more can happen).
+//
+// One decision from s_0 (plan):
+//   1. Reseed (decision_rng.hpp: derive_seed(seed, {d, 0}) for the search's own draws,
+//      {d, 1} for the model's steps). Clear the graph unless reuse_graph (and not full).
+//      Add s_0 and recompute it. A root without actions is not searched.
+//   2. Trajectories, while samples < budget, fewer than max_idle_trajectories consecutive
+//      trajectories made no model call, and no new state was refused by max_nodes:
+//        from the root, at the CURRENT node s: a = select(s) (default: argmax_b Q⁺(s,b),
+//        exact ties broken by the choice RNG); if (s,a) is known, the successor is drawn
+//        from the empirical distribution n_i/N(s,a) (free: not recorded, it carries no new
+//        information); otherwise the model is called (one unit of budget) and the sample
+//        recorded. Stop at a terminal transition, at depth `horizon`, at a node without
+//        actions, or when the budget is spent and the next step would need the model.
+//   3. After each trajectory, thresholded backpropagation: the trajectory's nodes deepest
+//      first, then queued parents: recompute the node (the rule's backup, which also gives
+//      its threshold τ(s)); queue its parents when L or U has moved by more than τ(s) since
+//      the node last queued them (tracking the drift since the last propagation keeps every
+//      node's unpropagated drift below its τ). A pass stops after 64·nodes + 1024
+//      recomputations at the latest, so it terminates on any cyclic graph.
+//   4. The end-of-search hook (GBOP: value iteration over the whole graph), then the
+//      recommendation: argmax_a value(s_0, a) of the rule (AAGS: H, GBOP: Q⁻), exact ties
+//      broken by the choice RNG. The Decision reports per root action Q⁻, Q⁺, that value
+//      and N(s_0, a).
+//
+// The rules (CRTP: the planner derives from GraphSearch<Planner, M, Config, Statistics>
+// and shadows the hooks it changes; the skeleton is a friend of nothing else):
+//   required  double backup(NodeId s)       recompute Q⁻, Q⁺ of every action of s (s has
+//                                            actions) and L(s), U(s); return τ(s)
+//             double recommendation_value(EdgeId) const
+//   defaults  select(s)                      argmax Q⁺, seeded random ties
+//             known(e) / kHasKnownPairs      never known: every step calls the model
+//             max_idle_trajectories()        no idle limit
+//             new_node_bounds(via)           [V_min, V_max]
+//             on_new_node(n), on_clear(), begin_decision(), end_search()   nothing
+// Config must have the fields gamma, budget, horizon, seed, max_nodes, reuse_graph,
+// tolerance (and validate()); Statistics must derive from GraphSearchStatistics.
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "aags/mass_function.hpp"  // Interval
+#include "aags/model.hpp"
+#include "aags/planners/decision.hpp"
+#include "aags/planners/decision_rng.hpp"
+#include "aags/planners/search_graph.hpp"
+#include "aags/planners/value_bounds.hpp"
+
+namespace aags {
+
+// Statistics of the last search beyond those of Decision, common to the graph planners.
+struct GraphSearchStatistics {
+  std::uint64_t recomputations = 0;       // node recomputations (backups), all passes
+  std::uint64_t propagation_cutoffs = 0;  // backpropagation passes stopped by the recomputation cap
+  std::uint64_t empirical_steps = 0;      // free steps drawn from the empirical model of known pairs
+  bool stopped_idle = false;              // ended by max_idle_trajectories
+};
+
+template <class Derived, GenerativeModel M, class Config, class Statistics>
+class GraphSearch {
+ public:
+  using State = typename M::State;
+
+  const Config& config() const noexcept { return config_; }
+
+  Decision plan(const State& s0) {
+    const auto start = std::chrono::steady_clock::now();
+    rngs_.next_decision();
+    stats_ = {};
+    start_decision(s0);
+    Decision decision;
+    std::uint64_t idle = 0;
+    const std::uint64_t max_idle = self().max_idle_trajectories();
+    const bool searchable = graph_.num_actions(root_) > 0;  // a root without actions is not searched
+    while (searchable && decision.samples < config_.budget && idle < max_idle && !decision.node_limit_reached) {
+      const std::uint64_t calls = run_trajectory(decision);
+      ++decision.trajectories;
+      idle = calls == 0 ? idle + 1 : 0;
+      backpropagate();
+    }
+    stats_.stopped_idle = idle >= max_idle;
+    self().end_search();
+    recommend(decision);
+    decision.nodes = graph_.size();
+    decision.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return decision;
+  }
+
+  // ---- Read-only views of the last search (tests, diagnostics) --------------------------
+  const SearchGraph<State>& graph() const noexcept { return graph_; }
+  NodeId root() const noexcept { return root_; }
+  Interval node_bounds(NodeId node) const { return bounds_.node(node); }
+  Interval edge_bounds(EdgeId edge) const { return bounds_.edge(edge); }
+  const Statistics& statistics() const noexcept { return stats_; }
+  double v_min() const noexcept { return v_min_; }
+  double v_max() const noexcept { return v_max_; }
+  // tol = max(config().tolerance, 1e-14·max(|V_min|, |V_max|)) (value_bounds.hpp).
+  double tolerance() const noexcept { return tolerance_; }
+
+ protected:
+  // The model must outlive the planner. Throws InvalidArgument for an invalid config.
+  GraphSearch(const M& model, Config config)
+      : model_(&model),
+        config_((config.validate(), std::move(config))),
+        rngs_(config_.seed),
+        graph_(static_cast<std::size_t>(config_.max_nodes)) {
+    const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
+    v_min_ = values.lower;
+    v_max_ = values.upper;
+    tolerance_ = propagation_tolerance(config_.tolerance, values);
+  }
+
+  // ---- Default rules (the planner shadows those it changes) -----------------------------
+  static constexpr bool kHasKnownPairs = false;  // whether known() can ever be true
+  bool known(EdgeId) const { return false; }
+  std::uint64_t max_idle_trajectories() const { return std::numeric_limits<std::uint64_t>::max(); }
+  // argmax_a Q⁺(s, a), exact ties broken by the choice RNG.
+  std::size_t select(NodeId node) {
+    const std::span<const double> upper(bounds_.edge_upper.data() + graph_.first_edge(node), graph_.num_actions(node));
+    return argmax_random_tie(upper, rngs_.choice);
+  }
+  // [L, U] of a node created by a sample of edge `via` (kNoEdge: the root).
+  Interval new_node_bounds(EdgeId /*via*/) const { return {v_min_, v_max_}; }
+  void on_new_node(NodeId) {}
+  void on_clear() {}
+  void begin_decision() {}
+  void end_search() {}
+
+  // ---- Helpers for the rules ------------------------------------------------------------
+  // r̄_i + γ·[L(s'_i), U(s'_i)]; a terminal outcome is worth its reward only.
+  Interval outcome_values(const Successor& o) const {
+    return {o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_lower[o.node]),
+            o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_upper[o.node])};
+  }
+  // Recomputes a node by the rule's backup (L = U = 0 without actions); returns τ(s).
+  double recompute(NodeId node) {
+    ++stats_.recomputations;
+    if (graph_.num_actions(node) == 0) {
+      bounds_.node_lower[node] = bounds_.node_upper[node] = 0.0;
+      return tolerance_;
+    }
+    return self().backup(node);
+  }
+
+  const M* model_;
+  Config config_;
+  DecisionRngs rngs_;
+  SearchGraph<State> graph_;
+  GraphBounds bounds_;  // L, U per node, Q⁻, Q⁺ per edge
+  double v_min_ = 0.0;
+  double v_max_ = 0.0;
+  double tolerance_ = 0.0;  // tol, see tolerance()
+  NodeId root_ = kNoNode;
+  Statistics stats_;
+
+ private:
+  static constexpr std::uint64_t kReserveCap = 1'000'000;  // nodes reserved per decision at most
+
+  Derived& self() { return static_cast<Derived&>(*this); }
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+
+  void start_decision(const State& s0) {
+    if (!config_.reuse_graph || graph_.full()) {
+      graph_.clear();
+      bounds_.clear();
+      self().on_clear();
+    }
+    graph_.reserve(graph_.size() + static_cast<std::size_t>(std::min<std::uint64_t>(config_.budget, kReserveCap)) + 1);
+    self().begin_decision();
+    root_ = add_node(s0, kNoEdge);
+    assert(root_ != kNoNode);
+    recompute(root_);
+  }
+
+  // The node of `state`, created if new (model.actions() is called for a new state only);
+  // kNoNode if the state is new and the graph is full.
+  template <class S>
+  NodeId add_node(S&& state, EdgeId via) {
+    bool inserted = false;
+    const State& s = state;  // read by the callable before insert() moves the state in
+    const NodeId node =
+        graph_.insert(std::forward<S>(state), [&]() -> decltype(auto) { return model_->actions(s); }, &inserted);
+    if (inserted) {
+      const Interval initial = self().new_node_bounds(via);
+      bounds_.add_node(initial.lower, initial.upper, graph_.num_edges(), v_min_, v_max_);
+      self().on_new_node(node);
+    }
+    return node;
+  }
+
+  // One trajectory from the root (step 2 of the header); returns its model calls.
+  std::uint64_t run_trajectory(Decision& decision) {
+    path_.assign(1, root_);
+    std::uint64_t calls = 0;
+    NodeId node = root_;
+    for (int depth = 0; depth < config_.horizon; ++depth) {
+      if (graph_.num_actions(node) == 0) break;
+      // Budget spent and no pair can be known: the next step would need the model.
+      if (!Derived::kHasKnownPairs && decision.samples == config_.budget) break;
+      const std::size_t a = self().select(node);
+      const EdgeId e = graph_.edge_id(node, a);
+      NodeId next = kNoNode;
+      bool terminal = false;
+      if (!self().known(e)) {
+        if (decision.samples == config_.budget) break;
+        Transition<State> t = model_->step(graph_.state(node), graph_.actions(node)[a], rngs_.model);
+        ++decision.samples;
+        ++calls;
+        terminal = t.terminal;
+        next = add_node(std::move(t.next), e);
+        if (next == kNoNode) {  // the graph is full: this transition cannot be stored
+          decision.node_limit_reached = true;
+          break;
+        }
+        graph_.record(node, a, next, t.reward, terminal);
+      } else {
+        const Successor& o = sample_empirical(graph_.edge(e));
+        ++stats_.empirical_steps;
+        next = o.node;
+        terminal = o.terminal;
+      }
+      if (terminal) break;  // the terminal successor's value is 0: nothing to recompute there
+      path_.push_back(next);
+      node = next;
+    }
+    return calls;
+  }
+
+  // A successor drawn with probability n_i / N(s, a).
+  const Successor& sample_empirical(const Edge& e) {
+    std::uint64_t draw = rngs_.choice.integer(e.count);
+    for (const Successor& o : e.successors) {
+      if (draw < o.count) return o;
+      draw -= o.count;
+    }
+    return e.successors.back();
+  }
+
+  // Step 3 of the header, over the last trajectory's nodes.
+  void backpropagate() {
+    queue_.reset(graph_.size(), 64 * graph_.size() + 1024);
+    for (auto it = path_.rbegin(); it != path_.rend(); ++it) queue_.push(*it);  // deepest first
+    for (NodeId node = queue_.pop(); node != kNoNode; node = queue_.pop()) {
+      const double tau = recompute(node);
+      if (bounds_.take_drift(node, tau)) {
+        for (NodeId parent : graph_.parents(node)) queue_.push(parent);
+      }
+    }
+    if (queue_.cutoff()) ++stats_.propagation_cutoffs;
+  }
+
+  // Step 4 of the header: the root's action statistics and argmax of the rule's value.
+  void recommend(Decision& decision) {
+    const std::size_t n_root = graph_.num_actions(root_);
+    recommendation_values_.resize(n_root);
+    for (std::size_t a = 0; a < n_root; ++a) {
+      const EdgeId e = graph_.edge_id(root_, a);
+      recommendation_values_[a] = self().recommendation_value(e);
+      decision.actions.push_back({graph_.actions(root_)[a], bounds_.edge_lower[e], bounds_.edge_upper[e],
+                                  recommendation_values_[a], graph_.edge(e).count});
+    }
+    if (n_root > 0) decision.action = graph_.actions(root_)[argmax_random_tie(recommendation_values_, rngs_.choice)];
+  }
+
+  PropagationQueue queue_;
+  std::vector<NodeId> path_;                   // the current trajectory's nodes, root first
+  std::vector<double> recommendation_values_;  // scratch of recommend()
+};
+
+}  // namespace aags
