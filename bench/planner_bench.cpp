@@ -4,6 +4,9 @@
 // the final graph and the graph's bytes per node (state + bookkeeping, SearchGraph::
 // bookkeeping_bytes; the planners' own bound arrays add 6 doubles per node and 2–4 words
 // per edge). The planner is warmed up by one untimed decision (see run_planner).
+// Ring: AAGS, GBOP and UCT at budget 500 on a 20-state stochastic ring whose actions()
+// returns a std::vector, as model.hpp documents (a heap allocation per call): the cost of a
+// planner that asks the model for a stored state's actions shows here.
 //
 //   build/bench/planner_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
@@ -11,6 +14,9 @@
 #include "aags/env/sailing.hpp"
 #include "aags/planners/aags.hpp"
 #include "aags/planners/gbop.hpp"
+#include "aags/planners/uct.hpp"
+
+#include <vector>
 
 namespace {
 
@@ -67,5 +73,38 @@ BENCHMARK(BM_AagsDecision)->Arg(100)->Arg(500)->Arg(5000)->Arg(50000)->Unit(benc
 
 void BM_GbopDecision(benchmark::State& state) { run_planner<aags::GbopPlanner<aags::Sailing>>(state, aags::GbopConfig{}); }
 BENCHMARK(BM_GbopDecision)->Arg(100)->Arg(500)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond);
+
+// A ring of 20 states: action a ∈ {0, 1} moves 1 + a + coin cells, reward 0.5 (the model of
+// python/bench_overhead.py on 20 states).
+struct VectorRing {
+  using State = int;
+  std::vector<aags::Action> actions(const int&) const { return {0, 1}; }
+  aags::Transition<int> step(const int& s, aags::Action a, aags::Rng& rng) const {
+    return {(s + 1 + a + (rng.uniform() < 0.5 ? 1 : 0)) % 20, 0.5, false};
+  }
+  aags::RewardBounds reward_bounds() const { return {0.0, 1.0}; }
+};
+
+template <class Planner, class Config>
+void run_ring(benchmark::State& state, Config config) {
+  const VectorRing ring;
+  config.budget = 500;
+  config.seed = 1;
+  Planner planner(ring, config);
+  aags::Decision d = planner.plan(0);
+  for (auto _ : state) {
+    d = planner.plan(0);
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["nodes"] = static_cast<double>(d.nodes);
+  state.counters["samples"] = static_cast<double>(d.samples);
+}
+
+void BM_AagsRing500(benchmark::State& state) { run_ring<aags::AagsPlanner<VectorRing>>(state, aags::AagsConfig{}); }
+BENCHMARK(BM_AagsRing500)->Unit(benchmark::kMicrosecond);
+void BM_GbopRing500(benchmark::State& state) { run_ring<aags::GbopPlanner<VectorRing>>(state, aags::GbopConfig{}); }
+BENCHMARK(BM_GbopRing500)->Unit(benchmark::kMicrosecond);
+void BM_UctRing500(benchmark::State& state) { run_ring<aags::UctPlanner<VectorRing>>(state, aags::UctConfig{}); }
+BENCHMARK(BM_UctRing500)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -2,7 +2,7 @@
 // budgets 100, 500, 5 000, 50 000 (the paper's c = 8, rollout 25, γ = 0.95; tree depth limit
 // 50), against 500 bare environment steps with random actions measured in the same run (the
 // same seeded problem as bench/planner_bench.cpp). Counters: tree nodes, samples spent,
-// trajectories, and the tree's bytes per node (state + per-node and per-edge arrays). One
+// trajectories, and the tree's bytes per node (storage bookkeeping + N, Q per edge). One
 // untimed decision warms the tree's memory first (a planner lives for a whole episode).
 //
 //   build/bench/uct_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -48,11 +48,13 @@ void BM_UctDecision(benchmark::State& state) {
   state.counters["nodes"] = static_cast<double>(d.nodes);
   state.counters["samples"] = static_cast<double>(d.samples);
   state.counters["trajectories"] = static_cast<double>(d.trajectories);
-  // Per node: the state, its hash, sibling link, terminal flag, first-edge index; per edge
-  // (3 per node on sailing): action, count, mean, first child.
-  const double per_node = sizeof(aags::SailingState) + sizeof(std::size_t) + sizeof(std::uint32_t) + 1.0 / 8 +
-                          sizeof(std::size_t) +
-                          3.0 * (sizeof(aags::Action) + sizeof(std::uint64_t) + sizeof(double) + sizeof(std::uint32_t));
+  // The tree's storage (state + bookkeeping, SearchGraph::bookkeeping_bytes) plus UCT's own
+  // N(s, a) and Q(s, a) per edge.
+  const auto& tree = planner.graph();
+  const double per_node =
+      (static_cast<double>(tree.bookkeeping_bytes()) +
+       static_cast<double>(tree.num_edges()) * (sizeof(std::uint64_t) + sizeof(double))) /
+      static_cast<double>(tree.size());
   state.counters["bytes_per_node"] = per_node;
 }
 BENCHMARK(BM_UctDecision)->Arg(100)->Arg(500)->Arg(5000)->Arg(50000)->Unit(benchmark::kMillisecond);

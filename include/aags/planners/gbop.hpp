@@ -37,6 +37,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "aags/model.hpp"
@@ -90,9 +91,11 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
       const Edge& e = graph.edge(edge);
       if (e.count > 0) {
         const std::size_t k = e.successors.size();
-        p_hat_.resize(k + 1);
-        values_lower_.resize(k + 1);
-        values_upper_.resize(k + 1);
+        if (p_hat_.size() < k + 1) {  // scratch only grows
+          p_hat_.resize(k + 1);
+          values_lower_.resize(k + 1);
+          values_upper_.resize(k + 1);
+        }
         for (std::size_t i = 0; i < k; ++i) {
           const Successor& o = e.successors[i];
           p_hat_[i] = static_cast<double>(o.count) / static_cast<double>(e.count);
@@ -104,8 +107,9 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
         values_lower_[k] = this->v_min_;
         values_upper_[k] = this->v_max_;
         const double r = radius(e.count);
-        bounds.edge_lower[edge] = kl_ball_min(p_hat_, values_lower_, r);
-        bounds.edge_upper[edge] = kl_ball_max(p_hat_, values_upper_, r);
+        const std::span<const double> p(p_hat_.data(), k + 1);
+        bounds.edge_lower[edge] = kl_ball_min(p, std::span<const double>(values_lower_.data(), k + 1), r);
+        bounds.edge_upper[edge] = kl_ball_max(p, std::span<const double>(values_upper_.data(), k + 1), r);
       }
       lower = std::max(lower, bounds.edge_lower[edge]);
       upper = std::max(upper, bounds.edge_upper[edge]);

@@ -85,7 +85,6 @@ class UctPlanner {
     tree_.clear();
     visits_.clear();
     means_.clear();
-    tree_.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(config_.budget, kReserveCap)) + 1);
     samples_ = 0;
     node_limit_reached_ = false;
     root_ = add_node(s0, Arrival{});
@@ -112,8 +111,6 @@ class UctPlanner {
   double edge_mean(EdgeId edge) const { return means_[edge]; }
 
  private:
-  static constexpr std::uint64_t kReserveCap = 1'000'000;  // nodes reserved per decision at most
-
   struct Step {
     EdgeId edge;
     double reward;
