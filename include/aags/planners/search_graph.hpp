@@ -246,7 +246,11 @@ class SearchGraph {
 
   template <std::ranges::input_range Range>
   void append_actions(const Range& actions) {
-    for (const auto& action : actions) actions_.push_back(static_cast<Action>(action));
+    if constexpr (std::ranges::forward_range<const Range&> && std::ranges::common_range<const Range&>) {
+      actions_.insert(actions_.end(), std::ranges::begin(actions), std::ranges::end(actions));  // one growth
+    } else {
+      for (const auto& action : actions) actions_.push_back(static_cast<Action>(action));
+    }
     edges_.resize(actions_.size());
     first_edge_.push_back(static_cast<EdgeId>(actions_.size()));
   }
