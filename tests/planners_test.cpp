@@ -265,11 +265,14 @@ TEST(PlannerFactory, PlansOnMadeEnvironments) {
 
 TEST(PlannerFactory, EpisodesReachTheGoal) {
   // Deterministic grid world, goal 4 cells away, rewarded only on arrival (terminal): each
-  // planner gets there in exactly 4 steps and the metrics say so.
+  // planner gets there in exactly 4 steps and the metrics say so. UCT gets a larger budget:
+  // at 1500 samples its random rollouts find the 4-step path for only 5 to 7 of 10 seeds
+  // (measured with seeds 2..11), at 5000 for 15 of 15 (seeds 2..16).
   const AnyEnvironment env = make_env(
       "grid_world", {{"size", 9}, {"start", {1, 1}}, {"goal", {5, 1}}, {"slip_prob", 0.0}, {"goal_radius", 1.0}, {"time_limit", 30}});
   for (const char* planner : {"aags", "gbop", "uct"}) {
-    const PlannedEpisode episode = run_planned_episode(env, planner, terminal_goal_config_for(planner, 1500, 10, 2), 99);
+    const std::uint64_t budget = std::string(planner) == "uct" ? 5000 : 1500;
+    const PlannedEpisode episode = run_planned_episode(env, planner, terminal_goal_config_for(planner, budget, 10, 2), 99);
     EXPECT_EQ(episode.metrics.first_step_at_goal, 4) << planner;
     EXPECT_TRUE(episode.metrics.terminal) << planner;
     EXPECT_EQ(episode.metrics.steps, 4) << planner;
@@ -277,7 +280,7 @@ TEST(PlannerFactory, EpisodesReachTheGoal) {
     EXPECT_EQ(episode.decision_seconds.size(), 4u);
     const nlohmann::ordered_json summary = planning_summary(episode);
     EXPECT_EQ(summary.at("decisions"), 4u);
-    EXPECT_LE(summary.at("samples_per_decision").at("max").get<std::uint64_t>(), 1500u);
+    EXPECT_LE(summary.at("samples_per_decision").at("max").get<std::uint64_t>(), budget);
     EXPECT_LE(summary.at("seconds_per_decision").at("median").get<double>(),
               summary.at("seconds_per_decision").at("max").get<double>());
   }
