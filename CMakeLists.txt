@@ -60,7 +60,18 @@ add_custom_command(
   DEPENDS ${AAGS_CALIBRATION_CSV} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
   COMMENT "Embedding the calibrated confidence table")
 
-add_library(aags_core ${AAGS_LIBRARY_SOURCES} ${AAGS_CALIBRATION_CPP})
+# The decision-graph inspector page (src/inspect/inspector.html: inline CSS and JavaScript,
+# docs/INSPECT.md), compiled in for the same reason.
+set(AAGS_INSPECTOR_HTML ${CMAKE_CURRENT_SOURCE_DIR}/src/inspect/inspector.html)
+set(AAGS_INSPECTOR_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/inspector_html_data.cpp)
+add_custom_command(
+  OUTPUT ${AAGS_INSPECTOR_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${AAGS_INSPECTOR_HTML} -DOUTPUT=${AAGS_INSPECTOR_CPP} -DNAME=inspector_page_template
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
+  DEPENDS ${AAGS_INSPECTOR_HTML} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/EmbedText.cmake
+  COMMENT "Embedding the decision-graph inspector page")
+
+add_library(aags_core ${AAGS_LIBRARY_SOURCES} ${AAGS_CALIBRATION_CPP} ${AAGS_INSPECTOR_CPP})
 add_library(aags::aags ALIAS aags_core)
 set_target_properties(aags_core PROPERTIES OUTPUT_NAME aags EXPORT_NAME aags POSITION_INDEPENDENT_CODE ON)
 target_include_directories(aags_core PUBLIC

@@ -16,5 +16,6 @@ void add_merge_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
 void add_run_command(CLI::App& app);
+void add_inspect_command(CLI::App& app);
 
 }  // namespace aags::cli

@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
   aags::cli::add_simulate_command(app);
   aags::cli::add_plan_command(app);
   aags::cli::add_run_command(app);
+  aags::cli::add_inspect_command(app);
   // Further subcommands register here.
 
   std::signal(SIGPIPE, SIG_IGN);

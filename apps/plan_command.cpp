@@ -2,23 +2,26 @@
 //   --json: {"action", "samples", "nodes", "trajectories", "seconds", "node_limit_reached",
 //            "actions": [{"action", "lower", "upper", "value", "count"}, ...]}
 //   otherwise a short report and a table of the root actions.
+// --graph FILE.json: also the search's decision graph (apps/plan_graph.hpp, docs/INSPECT.md).
 // Seeds and flag overrides: apps/planner_options.hpp.
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "commands.hpp"
+#include "plan_graph.hpp"
 #include "planner_options.hpp"
 
 namespace aags::cli {
 namespace {
 
-void run_plan(const PlannerArguments& args) {
+void run_plan(const PlannerArguments& args, const std::string& graph_path) {
   // Everything is validated before anything is printed.
   const std::uint64_t seed = parse_seed(args.seed);
   const AnyEnvironment env = make_episode_env(args, seed);
   const nlohmann::json config = make_planner_config(args, seed);
-  const Decision decision = plan_from_start(env, args.planner, config);
+  const Decision decision = graph_path.empty() ? plan_from_start(env, args.planner, config)
+                                               : plan_and_write_graph(env, args.env, args.planner, config, graph_path);
   if (args.json) {
     std::cout << to_json(decision).dump() << '\n';
     return;
@@ -45,7 +48,10 @@ void add_plan_command(CLI::App& app) {
   add_planner_options(*command, *args);
   command->add_option("--seed", args->seed,
                       "seed S (default 0): the env's seed unless its config has one; planner seed derived from S");
-  command->callback([args] { run_plan(*args); });
+  auto graph_path = std::make_shared<std::string>();
+  command->add_option("--graph", *graph_path,
+                      "also write the decision graph of the search to this JSON file (docs/INSPECT.md)");
+  command->callback([args, graph_path] { run_plan(*args, *graph_path); });
 }
 
 }  // namespace aags::cli

@@ -12,6 +12,7 @@ packages=(
   pybind11-dev python3-dev python3-numpy            # Python bindings (for /usr/bin/python3)
   python3-matplotlib python3-pytest                 # plots and Python tests
   clang-14 libclang-rt-14-dev                       # sanitizers and libFuzzer harnesses
+  chromium chromium-driver python3-selenium         # the inspector page's browser test (docs/INSPECT.md)
 )
 
 missing=()

@@ -22,3 +22,14 @@ if(NOT AAGS_SANITIZE)
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
   set_tests_properties(install.find_package PROPERTIES TIMEOUT 300)
 endif()
+
+# The decision-graph inspector in headless Chromium (tests/browser; docs/INSPECT.md): skipped
+# (exit 77) where chromium, chromium-driver or python3-selenium is missing. Not in the
+# sanitizer build (it checks the page, which the Release build renders the same).
+if(NOT AAGS_SANITIZE)
+  add_test(NAME inspect.browser
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/inspector_browser_test.py
+            --cli $<TARGET_FILE:aags_cli> --out ${PROJECT_BINARY_DIR}/inspect)
+  set_tests_properties(inspect.browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+endif()

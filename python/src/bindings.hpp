@@ -67,6 +67,8 @@ class AnyPlanner {
   virtual nlohmann::json config() const = 0;
   // One whole episode on a built-in environment: metrics, actions, rewards, positions.
   virtual py::dict run_episode(std::uint64_t seed, std::optional<int> max_steps) = 0;
+  // The decision graph of the last plan() (python/src/graph.hpp); ValueError if none.
+  virtual nlohmann::ordered_json last_graph() const = 0;
 };
 
 enum class PlannerKind { kAags, kGbop, kUct };

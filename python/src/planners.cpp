@@ -23,6 +23,7 @@
 #include <pybind11/stl.h>
 
 #include "aags/error.hpp"
+#include "graph.hpp"
 #include "planners.hpp"
 
 namespace aags::python {
@@ -207,7 +208,8 @@ class PythonPlanner final : public AnyPlanner {
   Decision plan(py::handle state) override {
     const PyState s = PyState::from(state);
     try {
-      return planner_->plan(s);
+      last_ = planner_->plan(s);
+      return *last_;
     } catch (...) {
       // The search stopped half-way (e.g. the simulator raised): start afresh next time.
       reset();
@@ -216,8 +218,14 @@ class PythonPlanner final : public AnyPlanner {
   }
 
   void reset() override {
+    last_.reset();
     planner_.reset();
     planner_.emplace(model_, config_);
+  }
+
+  nlohmann::ordered_json last_graph() const override {
+    return last_graph_json(model_, *planner_, last_,
+                           [](const PyState& s) { return nlohmann::ordered_json{{"text", state_repr(s.value)}}; });
   }
 
   nlohmann::json config() const override { return config_.to_json(); }
@@ -232,6 +240,7 @@ class PythonPlanner final : public AnyPlanner {
   PyModel model_;
   Config config_;
   std::optional<Planner> planner_;
+  std::optional<Decision> last_;  // of the last plan(), for last_graph()
 };
 
 std::unique_ptr<AnyPlanner> make_python_planner(PlannerKind kind, py::object model, const nlohmann::json& json) {
@@ -264,6 +273,10 @@ class PlannerHandle {
     impl_->reset();
   }
   py::object config() const { return from_json(impl_->config()); }
+  py::object last_graph() {
+    const Busy busy(*this);
+    return from_json(impl_->last_graph());
+  }
   const py::object& model() const noexcept { return model_; }
 
  private:
@@ -417,6 +430,15 @@ environment's time_limit (or max_steps) steps or until a terminal state. Returns
 episode metrics (total_reward, steps, reef_steps, initial_distance, final_distance,
 min_distance, first_step_at_goal, terminal) plus seed, actions, rewards and positions.)doc")
       .def("reset", &PlannerHandle::reset, "Back to the freshly constructed planner.")
+      .def("last_graph", &PlannerHandle::last_graph,
+           R"doc(The decision graph of the last plan(state) as a dict (schema_version 1, docs/INSPECT.md).
+
+Every node (id, depth, state summary, L, U, visits, terminal) and edge (action, count N,
+known, Q-, Q+, value, successors with counts and mean rewards, and for AAGS the focal sets
+and masses of its belief function with the frame mass). States of a Python simulator are
+summarised by repr() (at most 500 bytes), those of the built-in environments by their pose.
+json.dump it to a file and run `aags inspect FILE.json --html OUT.html` to browse it.
+Raises ValueError before the first plan() and after reset() or run_episode().)doc")
       .def_property_readonly("config", &PlannerHandle::config, "The full configuration, as a dict of JSON keys.")
       .def_property_readonly("model", &PlannerHandle::model);
 

@@ -9,6 +9,8 @@
 #include "aags/env/episode.hpp"
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
+#include "aags/inspect.hpp"
+#include "graph.hpp"
 #include "planners.hpp"
 #if AAGS_PYTHON_HAVE_RUNNER
 #include <filesystem>
@@ -49,10 +51,18 @@ class EnvironmentPlanner final : public AnyPlanner {
   Decision plan(py::handle state) override {
     const State s = state_from<State>(state);
     py::gil_scoped_release release;
-    return planner_->plan(s);
+    last_ = planner_->plan(s);
+    return *last_;
   }
 
-  void reset() override { planner_.emplace(env_, config_); }
+  void reset() override {
+    last_.reset();
+    planner_.emplace(env_, config_);
+  }
+
+  nlohmann::ordered_json last_graph() const override {
+    return last_graph_json(env_, *planner_, last_, position_summary(env_), environment_view());
+  }
 
   nlohmann::json config() const override { return config_.to_json(); }
 
@@ -62,6 +72,7 @@ class EnvironmentPlanner final : public AnyPlanner {
     std::vector<double> rewards;
     std::vector<Cell> positions;
     std::optional<EpisodeMetrics> metrics;
+    last_.reset();  // the episode's decisions are not kept
     {
       py::gil_scoped_release release;
       Rng rng(seed);
@@ -91,9 +102,18 @@ class EnvironmentPlanner final : public AnyPlanner {
   }
 
  private:
+  nlohmann::ordered_json environment_view() const {
+    if constexpr (std::is_same_v<Env, Sailing>) {
+      return inspect::environment_view(env_);
+    } else {
+      return inspect::environment_view(env_, "grid_world");  // the tunnel is a grid world with a trap
+    }
+  }
+
   const Env& env_;
   Config config_;
   std::optional<Planner> planner_;
+  std::optional<Decision> last_;  // of the last plan(), for last_graph()
 };
 
 }  // namespace
