@@ -38,7 +38,9 @@ std::size_t occurrences(std::string_view text, std::string_view needle) {
   return n;
 }
 
-bool is_id(const json& value, std::size_t size) { return value.is_number_unsigned() && value.get<std::uint64_t>() < size; }
+bool is_id(const json& value, std::size_t size) {
+  return value.is_number_integer() && value.get<std::int64_t>() >= 0 && value.get<std::uint64_t>() < size;
+}
 
 void check_belief(const json& belief, std::size_t outcomes) {
   if (belief.is_null()) return;

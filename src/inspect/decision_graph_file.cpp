@@ -65,12 +65,16 @@ class Validator {
     if (v < low || v > high) fail(path, value, allowed);
     return v;
   }
+  // A JSON integer >= 0 (parsed text gives unsigned, a document built in code may hold signed).
+  static bool whole(const json& value) {
+    return value.is_number_unsigned() || (value.is_number_integer() && value.get<std::int64_t>() >= 0);
+  }
   std::uint64_t count(const json& value, const std::string& path) const {
-    if (!value.is_number_unsigned()) fail(path, value, "expected a whole number >= 0");
+    if (!whole(value)) fail(path, value, "expected a whole number >= 0");
     return value.get<std::uint64_t>();
   }
   std::size_t id(const json& value, const std::string& path, std::size_t size, const char* what) const {
-    if (!value.is_number_unsigned() || value.get<std::uint64_t>() >= size) {
+    if (!whole(value) || value.get<std::uint64_t>() >= size) {
       fail(path, value, std::string("expected ") + what + " id in [0, " + std::to_string(size) + ")");
     }
     return static_cast<std::size_t>(value.get<std::uint64_t>());

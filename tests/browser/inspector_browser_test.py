@@ -9,7 +9,8 @@ chromedriver and Debian's python3-selenium; docs/INSPECT.md).
    test checks the DOM: one row per root action with its Q- .. Q+ interval, expanding a node
    shows its edges and their successors, "Expand next level" opens the next level, and
    clicking a sampled edge shows a belief function whose masses (with the frame) sum to 1.
-   The console must have no errors. A screenshot goes to OUT/inspector.png.
+   The console must have no errors. A screenshot goes to OUT/inspector.png. GBOP's and UCT's
+   graphs (grid tunnel) render without console errors too.
 2. Escaping: a graph whose state texts hold `</script>` and `<img src=x onerror=alert(1)>`
    (a Python simulator's reprs, through aags.AAGS(...).last_graph(), when the module is
    importable; otherwise the same texts put into the CLI's graph) renders them as text:
@@ -62,7 +63,7 @@ def start_browser(profile):
     options.binary_location = CHROMIUM
     for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                  "--disable-background-networking", "--disable-component-update", "--disable-sync",
-                 f"--user-data-dir={profile}", "--window-size=1400,1000"):
+                 f"--user-data-dir={profile}", "--window-size=1400,1400"):
         options.add_argument(flag)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
     return webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
@@ -145,6 +146,34 @@ def check_sailing_page(driver, graph, page, screenshot):
     check(screenshot.stat().st_size > 10000, f"screenshot saved to {screenshot}")
     errors = console_errors(driver)
     check(not errors, f"no console errors ({errors})")
+    # Responsiveness, reported (not a pass/fail criterion): "Expand next level" until every
+    # node is open, timed in the page.
+    timing = driver.execute_script("""
+        const button = document.getElementById('expand-level'), t0 = performance.now();
+        let clicks = 0, rows = -1;
+        while (clicks < 200 && rows !== document.querySelectorAll('#tree li.node').length) {
+          rows = document.querySelectorAll('#tree li.node').length; button.click(); ++clicks;
+        }
+        return [performance.now() - t0, clicks, document.querySelectorAll('#tree li.node').length];""")
+    print(f"info: expanding every level took {timing[0]:.0f} ms in {timing[1]} clicks, {timing[2]} node rows")
+    check(not console_errors(driver), "no console errors after expanding everything")
+
+
+def check_other_planners(driver, cli, out):
+    """GBOP's and UCT's graphs (no belief functions; UCT has no bounds) render too."""
+    from selenium.webdriver.common.by import By
+    for planner in ("gbop", "uct"):
+        graph_path, page = out / f"{planner}.json", out / f"{planner}.html"
+        run([cli, "plan", "--env", "grid_tunnel", "--planner", planner, "--budget", "200", "--graph", str(graph_path)])
+        run([cli, "inspect", str(graph_path), "--html", str(page)])
+        graph = json.loads(graph_path.read_text())
+        driver.get(page.as_uri())
+        rows = driver.find_elements(By.CSS_SELECTOR, "#root-actions .root-action")
+        check(len(rows) == len(graph["nodes"][graph["root"]]["edges"]), f"{planner}: one row per root action")
+        driver.find_element(By.ID, "expand-level").click()
+        rows[0].click()
+        check(driver.find_element(By.ID, "details").get_attribute("data-edge") is not None, f"{planner}: an edge's details")
+        check(not console_errors(driver), f"{planner}: no console errors")
 
 
 def evil_graph_from_python(path):
@@ -233,6 +262,7 @@ def main():
     driver = start_browser(profile)
     try:
         check_sailing_page(driver, graph, page, out / "inspector.png")
+        check_other_planners(driver, args.cli, out)
         check_escaping(driver, args.cli, out, graph_path)
     except Failure as failure:
         print(f"FAILED: {failure}")
