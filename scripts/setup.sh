@@ -14,6 +14,7 @@ packages=(
   python3-pip python3-venv python3-setuptools python3-wheel  # pip install . (pyproject.toml)
   clang-14 libclang-rt-14-dev                       # sanitizers and libFuzzer harnesses
   slurm-wlm munge                                   # the real-cluster test of aags submit
+  chromium chromium-driver python3-selenium         # the inspector page's browser test (docs/INSPECT.md)
 )
 
 missing=()
