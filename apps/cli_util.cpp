@@ -74,4 +74,17 @@ void print_json_line(const nlohmann::json& value) {
   std::cout << value.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
+void with_flag_names(FlagNames flags, const std::function<void()>& body) {
+  try {
+    body();
+  } catch (const InvalidArgument& error) {
+    const std::string_view message = error.what();
+    for (const auto& [field, flag] : flags) {
+      const std::string prefix = std::string(field) + " = ";
+      if (message.starts_with(prefix)) throw InvalidArgument(std::string(flag) + std::string(message.substr(field.size())));
+    }
+    throw;
+  }
+}
+
 }  // namespace aags::cli

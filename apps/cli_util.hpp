@@ -2,8 +2,11 @@
 // Small helpers shared by the subcommands: parsing list arguments with messages that name
 // the argument, and JSON input that may be given inline or as a file.
 
+#include <functional>
+#include <initializer_list>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -22,5 +25,12 @@ nlohmann::json parse_json_argument(std::string_view field, const std::string& te
 
 // Prints one JSON value on one line of stdout.
 void print_json_line(const nlohmann::json& value);
+
+// The library names its own fields in messages ("epsilon = 0 is invalid: ..."); the command
+// line's messages name its flags. Runs `body`; an InvalidArgument whose message starts
+// with "<field> = " for one of the `flags` pairs {field, flag} is rethrown as
+// "<flag> = ..." (the rest of the message unchanged); anything else passes through.
+using FlagNames = std::initializer_list<std::pair<std::string_view, std::string_view>>;
+void with_flag_names(FlagNames flags, const std::function<void()>& body);
 
 }  // namespace aags::cli

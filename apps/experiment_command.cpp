@@ -1,4 +1,4 @@
-// `aags experiment CONFIG.json --out DIR`: runs a study (issue 5; DESIGN §9). See
+// `aags experiment CONFIG.json --out DIR`: runs a study (DESIGN §9). See
 // include/aags/experiment/runner.hpp for the files it writes and how seeds are derived.
 #include <iostream>
 #include <optional>
@@ -32,10 +32,11 @@ void run_experiment(const ExperimentArguments& args) {
   }
   const experiment::StudyConfig config = experiment::StudyConfig::from_json(input);
   experiment::RunOptions options;
+  options.names = {.out_dir = "--out", .resume = "--resume", .shard = "--shard", .threads = "--threads"};
   options.out_dir = args.out;
   options.threads = args.threads;  // checked by run_study before anything is written
   options.resume = args.resume;
-  std::tie(options.shard_index, options.shard_count) = experiment::parse_shard(args.shard);
+  std::tie(options.shard_index, options.shard_count) = experiment::parse_shard(args.shard, "--shard");
   options.record_episodes = args.record_episodes;
   options.progress = !args.quiet;
   const experiment::RunSummary summary = experiment::run_study(config, options);

@@ -94,6 +94,9 @@ int main(int argc, char** argv) {
   } catch (const aags::InvalidArgument& e) {
     std::cerr << "aags: error: " << e.what() << '\n';
     return 2;
+  } catch (const aags::IoError& e) {
+    std::cerr << "aags: error: " << e.what() << '\n';  // a full disk, an unwritable output
+    return 2;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "aags: error: " << e.what() << '\n';  // a path the user gave
     return 2;

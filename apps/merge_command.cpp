@@ -1,4 +1,4 @@
-// `aags merge OUT DIR...`: merges the shard directories of one study (issue 5).
+// `aags merge OUT DIR...`: merges the shard directories of one study.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -21,7 +21,7 @@ void add_merge_command(CLI::App& app) {
   command->add_option("DIR", args->dirs, "Shard directories written by `aags experiment --shard I/N`")->required();
   command->callback([args] {
     std::vector<std::filesystem::path> dirs(args->dirs.begin(), args->dirs.end());
-    const std::size_t records = experiment::merge_studies(args->out, dirs);
+    const std::size_t records = experiment::merge_studies(args->out, dirs, {.out_dir = "OUT", .dirs = "DIR"});
     print_json_line({{"out", args->out}, {"records", records}, {"merged_dirs", dirs.size()}});
   });
 }

@@ -1,4 +1,4 @@
-// `aags plan`: one decision of a planner from an environment's start state (issue 4).
+// `aags plan`: one decision of a planner from an environment's start state.
 //   --json: {"action", "samples", "nodes", "trajectories", "seconds", "node_limit_reached",
 //            "actions": [{"action", "lower", "upper", "value", "count"}, ...]}
 //   otherwise a short report and a table of the root actions.
@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 
+#include "aags/planners/decision_json.hpp"
 #include "commands.hpp"
 #include "planner_options.hpp"
 
@@ -16,8 +17,9 @@ namespace {
 void run_plan(const PlannerArguments& args) {
   // Everything is validated before anything is printed.
   const std::uint64_t seed = parse_seed(args.seed);
-  const AnyEnvironment env = make_episode_env(args, seed);
-  const nlohmann::json config = make_planner_config(args, seed);
+  const experiment::TrialSeeds seeds = episode_seeds(args, seed, 0);
+  const AnyEnvironment env = make_episode_env(args, seeds.trial);
+  const nlohmann::json config = make_planner_config(args, seeds.planner);
   const Decision decision = plan_from_start(env, args.planner, config);
   if (args.json) {
     std::cout << to_json(decision).dump() << '\n';
@@ -44,7 +46,7 @@ void add_plan_command(CLI::App& app) {
       app.add_subcommand("plan", "One decision of a planner (aags, gbop, uct) from an environment's start state");
   add_planner_options(*command, *args);
   command->add_option("--seed", args->seed,
-                      "seed S (default 0): the env's seed unless its config has one; planner seed derived from S");
+                      "master seed S (default 0): the first decision of episode 0 of `aags run --seed S`");
   command->callback([args] { run_plan(*args); });
 }
 

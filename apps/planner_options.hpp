@@ -2,12 +2,15 @@
 // The options `aags plan` and `aags run` share (apps/plan_command.cpp, apps/run_command.cpp):
 // the environment, the planner and its config, and the seeds.
 //
-// Seeds. An episode seed E fixes a whole problem: the environment config's "seed" (random
-// start, goal, wind field) is E unless the config gives one, the dynamics draw from
-// Rng(derive_seed(E, {1})) (as in `aags simulate --seed E`), and the planner's "seed" is
-// derive_seed(E, {2}) unless the planner config gives one. `aags plan --seed S` plans with
-// E = S; `aags run --seed S` runs episode i with E_i = derive_seed(S, {i}) and reports E_i,
-// so `aags plan --seed E_i` reproduces the first decision of episode i.
+// Seeds: the study's scheme (include/aags/experiment/study.hpp, trial_seeds), with the
+// planner's name as the entry label: episode i of `aags run --seed S` is trial i of a study
+// with master_seed S and an entry labelled by the planner's name ("aags", "gbop", "uct"):
+//   environment "seed" t_i = derive_seed(S, {i})   (unless --env-config gives one)
+//   dynamics   Rng(derive_seed(t_i, {"STEPS"}))
+//   planner "seed" derive_seed(S, {i, FNV-1a(name)}) (unless --planner-config gives one).
+// So every planner meets the same problems for one S (the paired design of a study), and an
+// episode is reproduced by `aags experiment` with master_seed S and that label.
+// `aags plan --seed S` is the first decision of episode 0.
 //
 // Flags override planner-config keys: --alpha A -> "alpha", --budget N -> "budget",
 // --horizon D -> "horizon". A planner without such a key rejects it (its from_json lists the
@@ -24,7 +27,8 @@
 
 #include "aags/env/factory.hpp"
 #include "aags/error.hpp"
-#include "aags/planners/planner_factory.hpp"
+#include "aags/experiment/study.hpp"
+#include "aags/planners/planner_registry.hpp"
 #include "aags/rng.hpp"
 #include "cli_util.hpp"
 
@@ -67,17 +71,22 @@ inline std::uint64_t parse_seed(const std::string& text) {
   return parse_whole("--seed", text, "expected a whole number in [0, 2^64 - 1]");
 }
 
-// The environment of episode seed E.
-inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64_t episode_seed) {
+// The seeds of episode i of `aags run --seed S` (the header comment).
+inline experiment::TrialSeeds episode_seeds(const PlannerArguments& args, std::uint64_t master, std::uint64_t episode) {
+  return experiment::trial_seeds(master, static_cast<int>(episode), args.planner);
+}
+
+// The environment of an episode whose trial seed is `trial_seed`.
+inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64_t trial_seed) {
   nlohmann::json config = args.env_config.empty() ? nlohmann::json::object()
                                                   : parse_json_argument("--env-config", args.env_config);
-  if (config.is_object() && !config.contains("seed")) config["seed"] = episode_seed;
+  if (config.is_object() && !config.contains("seed")) config["seed"] = trial_seed;
   return make_env(args.env, config);
 }
 
-// The planner config of episode seed E: the --planner-config object, the flags over it, and
-// the derived seed unless one is given. Checked by the planner's from_json.
-inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uint64_t episode_seed) {
+// The planner config of an episode: the --planner-config object, the flags over it, and
+// `planner_seed` unless it gives a seed. Checked by the planner's from_json.
+inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uint64_t planner_seed) {
   check_planner_name(args.planner, "--planner");
   nlohmann::json config = args.planner_config.empty()
                               ? nlohmann::json::object()
@@ -101,7 +110,7 @@ inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uin
     if (error != std::errc() || ptr != end) throw_invalid(flag, *text, "expected a whole number >= 1");
     config[key] = value;  // the range is the planner's to check
   }
-  if (!config.contains("seed")) config["seed"] = derive_seed(episode_seed, {2});
+  if (!config.contains("seed")) config["seed"] = planner_seed;
   resolved_planner_config(args.planner, config);  // validates: throws InvalidArgument naming the key
   return config;
 }

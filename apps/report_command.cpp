@@ -37,7 +37,7 @@ void add_report_command(CLI::App& app) {
     const std::filesystem::path dir = args->dir;
     const nlohmann::json config = experiment::read_config_file(dir);
     const auto records = experiment::read_trials(dir);
-    const experiment::StudyReport report = experiment::summarize(config, records, args->baseline);
+    const experiment::StudyReport report = experiment::summarize(config, records, args->baseline, "--baseline");
     if (args->csv) {
       experiment::write_file_atomically("--csv", dir / "summary.csv", experiment::format_csv(report));
     }

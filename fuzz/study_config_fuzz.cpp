@@ -26,7 +26,7 @@
 #include "aags/error.hpp"
 #include "aags/experiment/files.hpp"
 #include "aags/experiment/study.hpp"
-#include "aags/planners/planner_factory.hpp"
+#include "aags/planners/planner_registry.hpp"
 #include "fuzz_input.hpp"
 
 namespace {

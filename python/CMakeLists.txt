@@ -34,12 +34,6 @@ set_target_properties(aags_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   CXX_VISIBILITY_PRESET hidden
   VISIBILITY_INLINES_HIDDEN ON)
-if(EXISTS ${PROJECT_SOURCE_DIR}/include/aags/planners/gbop.hpp)
-  target_compile_definitions(aags_python PRIVATE AAGS_PYTHON_HAVE_GBOP=1)
-endif()
-if(EXISTS ${PROJECT_SOURCE_DIR}/include/aags/experiment/runner.hpp)
-  target_compile_definitions(aags_python PRIVATE AAGS_PYTHON_HAVE_RUNNER=1)
-endif()
 
 # The trivial model of bench_overhead.py as a C++ model (the planners' own cost on it);
 # built on request only: cmake --build build --target aags_ring_reference

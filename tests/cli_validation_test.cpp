@@ -437,12 +437,12 @@ TEST(Files, WriteFileAtomicallyKeepsTheOldContentOnFailure) {
   EXPECT_EQ(read_file(path), "third\n");
   // No space: the error names the field and the path; no temporary file is left.
   fs::create_symlink("/dev/full", dir / "full");
-  EXPECT_THROW(aags::experiment::write_file_atomically("--out", dir / "full", "x"), aags::InvalidArgument);
+  EXPECT_THROW(aags::experiment::write_file_atomically("--out", dir / "full", "x"), aags::IoError);
   EXPECT_TRUE(fs::is_character_file("/dev/full"));
   try {
     aags::experiment::write_file_atomically("--out", dir / "out.txt" / "sub", "x");
     ADD_FAILURE() << "writing under a regular file succeeded";
-  } catch (const aags::InvalidArgument& error) {
+  } catch (const aags::IoError& error) {
     EXPECT_THAT(error.what(), HasSubstr("--out = " + (dir / "out.txt" / "sub").string()));
     EXPECT_THAT(error.what(), HasSubstr("Not a directory"));
   }

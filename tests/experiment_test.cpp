@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <sys/file.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -31,7 +32,9 @@
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using testing::AllOf;
 using testing::HasSubstr;
+using testing::StartsWith;
 
 namespace {
 
@@ -394,6 +397,98 @@ TEST_F(ExperimentTest, ConfigErrorsExitTwoWithAMessageNamingTheField) {
   const Result shard = aags({"experiment", smoke_, "--out", (scratch_ / "x").string(), "--shard", "3/3"});
   EXPECT_EQ(shard.exit_code, 2);
   EXPECT_THAT(shard.err, HasSubstr("--shard"));
+}
+
+// The library names its own inputs (the RunOptions members, as Python's keywords), never the
+// command line's flags; the command line passes its flags (tested in cli_validation_test).
+TEST_F(ExperimentTest, LibraryMessagesNameTheRunOptionsFields) {
+  const aags::experiment::StudyConfig config = aags::experiment::StudyConfig::from_json(json::parse(std::ifstream(smoke_)));
+  const auto message_of = [&](const aags::experiment::RunOptions& options) -> std::string {
+    try {
+      aags::experiment::run_study(config, options);
+    } catch (const aags::InvalidArgument& error) {
+      return error.what();
+    }
+    return "(no error)";
+  };
+  aags::experiment::RunOptions options;
+  options.progress = false;
+  options.out_dir = scratch_ / "study";
+  options.threads = 5000;
+  EXPECT_THAT(message_of(options), StartsWith("threads = 5000 is invalid"));
+  options.threads = 1;
+  options.shard_index = 3, options.shard_count = 3;
+  EXPECT_THAT(message_of(options), StartsWith("shard = 3/3 is invalid"));
+  EXPECT_THAT([] {
+    try {
+      aags::experiment::parse_shard("1/0");
+    } catch (const aags::InvalidArgument& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  }(), StartsWith("shard = 1/0 is invalid"));
+  options.shard_index = 0, options.shard_count = 1;
+  options.out_dir = "";
+  EXPECT_THAT(message_of(options), StartsWith("out_dir = \"\" is invalid"));
+  options.out_dir = scratch_ / "study";
+  ASSERT_EQ(message_of(options), "(no error)");
+  EXPECT_THAT(message_of(options), AllOf(StartsWith("out_dir = " + options.out_dir.string() + " is invalid"),
+                                         HasSubstr("use resume or another directory")));
+  aags::experiment::StudyConfig other = config;
+  other.master_seed += 1;
+  options.resume = true;
+  try {
+    aags::experiment::run_study(other, options);
+    ADD_FAILURE() << "resumed another study";
+  } catch (const aags::InvalidArgument& error) {
+    EXPECT_THAT(error.what(), StartsWith("resume = " + options.out_dir.string() + " is invalid"));
+  }
+  // A front end's names replace the library's in every message.
+  options.resume = false;
+  options.names = {.out_dir = "--out", .resume = "--resume", .shard = "--shard", .threads = "--threads"};
+  EXPECT_THAT(message_of(options), AllOf(StartsWith("--out = "), HasSubstr("use --resume or another directory")));
+}
+
+// An output that cannot be written is an IoError (Python: OSError), not an InvalidArgument:
+// a file-size limit (RLIMIT_FSIZE, as in cli_validation_test) stands in for a full disk, in
+// a child process so the limit does not reach this one.
+TEST_F(ExperimentTest, ARecordThatCannotBeWrittenIsAnIoError) {
+  const aags::experiment::StudyConfig config = aags::experiment::StudyConfig::from_json(json::parse(std::ifstream(smoke_)));
+  const fs::path dir = scratch_ / "limited";
+  const fs::path report = scratch_ / "report.txt";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::string outcome = "no error";
+    {
+      std::ofstream(report) << "";  // created before the limit
+      signal(SIGXFSZ, SIG_IGN);
+      rlimit cap{};
+      getrlimit(RLIMIT_FSIZE, &cap);
+      cap.rlim_cur = 2000;  // config.json and two records fit
+      setrlimit(RLIMIT_FSIZE, &cap);
+      aags::experiment::RunOptions options;
+      options.out_dir = dir;
+      options.threads = 1;
+      options.progress = false;
+      try {
+        aags::experiment::run_study(config, options);
+      } catch (const aags::IoError& error) {
+        outcome = std::string("IoError: ") + error.what();
+      } catch (const std::exception& error) {
+        outcome = std::string("other: ") + error.what();
+      }
+      std::ofstream(report) << outcome.substr(0, 1000);  // below the limit
+    }
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  std::ifstream in(report);
+  const std::string outcome((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_THAT(outcome, StartsWith("IoError: out_dir = " + dir.string() + " is invalid: cannot append to " +
+                                  (dir / "trials.jsonl").string() + ": File too large"));
 }
 
 TEST(StudyConfig, SweepsExpandToLabelledEntriesAndRoundTrip) {

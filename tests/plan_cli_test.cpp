@@ -1,5 +1,5 @@
-// `aags plan` and `aags run` through the built binary (AAGS_CLI_PATH): the JSON shapes of
-// issue 4, agreement with the library (same seed scheme, same decision), flag overrides, and
+// `aags plan` and `aags run` through the built binary (AAGS_CLI_PATH): the JSON shapes,
+// agreement with the library (same seed scheme, same decision, same episode), flag overrides, and
 // user errors (exit 2, one line on stderr naming the problem, nothing on stdout).
 #include <sys/wait.h>
 
@@ -13,7 +13,10 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "aags/planners/planner_factory.hpp"
+#include "aags/experiment/episode_runner.hpp"
+#include "aags/experiment/runner.hpp"
+#include "aags/experiment/study.hpp"
+#include "aags/planners/planner_registry.hpp"
 
 #include "cli_runner.hpp"
 
@@ -58,12 +61,14 @@ TEST(PlanCli, JsonShapeForEveryPlanner) {
 }
 
 TEST(PlanCli, AgreesWithTheLibrary) {
-  // `plan --seed S`: the env's seed is S, the planner's derive_seed(S, {2}) (planner_options.hpp).
+  // `plan --seed S`: episode 0 of `run --seed S`, i.e. trial 0 of a study with master seed S
+  // and the planner's name as label (planner_options.hpp).
   const CliRun run = run_cli("plan --env sailing --seed 5 --planner uct --budget 200 --json");
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const json cli = json_lines(run.out).at(0);
-  const AnyEnvironment env = make_env("sailing", {{"seed", 5}});
-  const Decision d = plan_from_start(env, "uct", {{"budget", 200}, {"seed", derive_seed(5, {2})}});
+  const experiment::TrialSeeds seeds = experiment::trial_seeds(5, 0, "uct");
+  const AnyEnvironment env = make_env("sailing", {{"seed", seeds.trial}});
+  const Decision d = plan_from_start(env, "uct", {{"budget", 200}, {"seed", seeds.planner}});
   EXPECT_EQ(cli.at("action"), d.action);
   EXPECT_EQ(cli.at("samples"), d.samples);
   EXPECT_EQ(cli.at("nodes"), d.nodes);
@@ -99,10 +104,13 @@ TEST(RunCli, OneJsonLinePerEpisode) {
   for (std::size_t i = 0; i < lines.size(); ++i) {
     const json& e = lines[i];
     EXPECT_EQ(e.at("episode"), i);
-    EXPECT_EQ(e.at("seed"), derive_seed(9, {i}));
+    // The study's seeds (study.hpp): trial i of master seed 9, entry label "uct".
+    const experiment::TrialSeeds seeds = experiment::trial_seeds(9, static_cast<int>(i), "uct");
+    EXPECT_EQ(e.at("seeds"), json({{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}}));
+    EXPECT_EQ(seeds.trial, derive_seed(9, {i}));
     EXPECT_EQ(e.at("planner"), "uct");
     EXPECT_EQ(e.at("planner_config").at("budget"), 300);
-    EXPECT_EQ(e.at("planner_config").at("seed"), derive_seed(derive_seed(9, {i}), {2}));
+    EXPECT_EQ(e.at("planner_config").at("seed"), seeds.planner);
     for (const char* key : {"total_reward", "steps", "reef_steps", "initial_distance", "final_distance",
                             "min_distance", "first_step_at_goal", "terminal", "decisions"}) {
       EXPECT_TRUE(e.contains(key)) << key;
@@ -110,9 +118,11 @@ TEST(RunCli, OneJsonLinePerEpisode) {
     EXPECT_EQ(e.at("decisions"), e.at("steps"));
     EXPECT_LE(e.at("steps").get<int>(), 12);
     EXPECT_DOUBLE_EQ(e.at("initial_distance").get<double>(), 3.0);
-    const json& seconds = e.at("seconds_per_decision");
+    // The decision statistics in the schema of a study record.
+    const json& seconds = e.at("decision_seconds");
     EXPECT_LE(seconds.at("median").get<double>(), seconds.at("max").get<double>());
-    EXPECT_LE(e.at("samples_per_decision").at("max").get<int>(), 300);
+    EXPECT_LE(e.at("samples").at("per_decision_max").get<int>(), 300);
+    EXPECT_LE(e.at("samples").at("total").get<int>(), 300 * e.at("steps").get<int>());
   }
   // The same command gives the same episodes (timings aside).
   const std::vector<json> again = json_lines(
@@ -123,6 +133,29 @@ TEST(RunCli, OneJsonLinePerEpisode) {
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(again[i].at("total_reward"), lines[i].at("total_reward"));
     EXPECT_EQ(again[i].at("steps"), lines[i].at("steps"));
+  }
+}
+
+// One seed scheme: episode i of `aags run --seed S --planner P` is trial i of a study with
+// master seed S and an entry labelled P (its record, timing aside).
+TEST(RunCli, EpisodesAreTheTrialsOfTheEquivalentStudy) {
+  const CliRun run = run_cli("run --env sailing --env-config '{\"size\": 10, \"time_limit\": 20}' --planner gbop "
+                             "--budget 60 --episodes 2 --seed 7 --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<json> lines = json_lines(run.out);
+  ASSERT_EQ(lines.size(), 2u);
+  const experiment::StudyConfig study = experiment::StudyConfig::from_json(
+      {{"env", "sailing"}, {"env_config", {{"size", 10}, {"time_limit", 20}}}, {"trials", 2}, {"master_seed", 7},
+       {"planners", {{{"label", "gbop"}, {"planner", "gbop"}, {"params", {{"budget", 60}}}}}}});
+  for (int i = 0; i < 2; ++i) {
+    const json record = experiment::run_job(study, i, 0, false, nullptr);
+    const json& line = lines[static_cast<std::size_t>(i)];
+    EXPECT_EQ(line.at("seeds"), record.at("seeds"));
+    EXPECT_EQ(line.at("planner_config"), record.at("params"));
+    for (const char* key : {"total_reward", "steps", "reef_steps", "initial_distance", "final_distance",
+                            "min_distance", "first_step_at_goal", "terminal", "decisions", "samples"}) {
+      EXPECT_EQ(line.at(key), record.at(key)) << key << " of episode " << i;
+    }
   }
 }
 

@@ -1,7 +1,7 @@
 // All three planners (AAGS, GBOP, UCT) through one set of tests: each finds the unique
 // optimal first action of small deterministic problems whose optimal values are known by
 // hand, spends exactly the budget it is given at most, and is reproducible; plus the
-// by-name factory (planner_factory.hpp) on the environments of make_env.
+// by-name registry (planner_registry.hpp) on the environments of make_env.
 //
 // Problems (γ = 0.95):
 //   chain   0 → 1 → 2 → 3 → 4, "quit" pays 0.5 and ends, the last "advance" pays 1 and ends:
@@ -10,7 +10,7 @@
 //           E (action 3) reaches it after 3 steps, V = γ²/(1-γ) = 18.05; S, W, N, stay all
 //           stay in place and are worth γ·18.05 = 17.15 (no other action is optimal).
 //   tunnel  a 4×3 grid, start (0,1), goal (3,1): again only E is optimal.
-#include "aags/planners/planner_factory.hpp"
+#include "aags/planners/planner_registry.hpp"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -21,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "aags/error.hpp"
+#include "aags/planners/decision_json.hpp"
 #include "test_models.hpp"
 
 namespace aags {
@@ -64,7 +65,7 @@ class AllPlanners : public ::testing::TestWithParam<std::string> {};
 TEST_P(AllPlanners, FindsTheOptimalFirstActionOnAChain) {
   const TabularModel chain = make_chain(4, 0.5);
   for (std::uint64_t seed : {1, 2, 3}) {
-    const Decision d = with_planner(chain, GetParam(), config_for(GetParam(), 2000, 10, seed),
+    const Decision d = with_named_planner(chain, GetParam(), config_for(GetParam(), 2000, 10, seed),
                                     [](auto& planner) { return planner.plan(0); });
     EXPECT_EQ(d.action, kAdvance) << GetParam() << " seed " << seed;
     EXPECT_LE(d.samples, 2000u);
@@ -74,7 +75,7 @@ TEST_P(AllPlanners, FindsTheOptimalFirstActionOnAChain) {
 TEST_P(AllPlanners, FindsTheOptimalFirstActionOnAGridRow) {
   const GridModel row(4, 1, {3, 0});
   for (std::uint64_t seed : {1, 2, 3}) {
-    const Decision d = with_planner(row, GetParam(), config_for(GetParam(), 3000, 20, seed),
+    const Decision d = with_named_planner(row, GetParam(), config_for(GetParam(), 3000, 20, seed),
                                     [](auto& planner) { return planner.plan(GridState{0, 0}); });
     EXPECT_EQ(d.action, kEast) << GetParam() << " seed " << seed;
   }
@@ -83,7 +84,7 @@ TEST_P(AllPlanners, FindsTheOptimalFirstActionOnAGridRow) {
 TEST_P(AllPlanners, FindsTheOptimalFirstActionInASmallGrid) {
   const GridModel grid(4, 3, {3, 1});
   for (std::uint64_t seed : {1, 2, 3}) {
-    const Decision d = with_planner(grid, GetParam(), config_for(GetParam(), 3000, 20, seed),
+    const Decision d = with_named_planner(grid, GetParam(), config_for(GetParam(), 3000, 20, seed),
                                     [](auto& planner) { return planner.plan(GridState{0, 1}); });
     EXPECT_EQ(d.action, kEast) << GetParam() << " seed " << seed;
   }
@@ -93,7 +94,7 @@ TEST_P(AllPlanners, NeverExceedsTheBudget) {
   const GridModel grid(5, 5, {4, 4});
   for (std::uint64_t budget : {1, 5, 64, 500}) {
     const CountingModel<GridModel> counted(grid);
-    const Decision d = with_planner(counted, GetParam(), config_for(GetParam(), budget, 50, 7),
+    const Decision d = with_named_planner(counted, GetParam(), config_for(GetParam(), budget, 50, 7),
                                     [](auto& planner) { return planner.plan(GridState{0, 0}); });
     EXPECT_EQ(counted.calls(), d.samples) << GetParam();
     EXPECT_LE(d.samples, budget) << GetParam();
@@ -104,7 +105,7 @@ TEST_P(AllPlanners, NeverExceedsTheBudget) {
 TEST_P(AllPlanners, SameSeedSameDecision) {
   const TabularModel stochastic = testing::make_stochastic();
   auto run = [&] {
-    return with_planner(stochastic, GetParam(), config_for(GetParam(), 300, 10, 11),
+    return with_named_planner(stochastic, GetParam(), config_for(GetParam(), 300, 10, 11),
                         [](auto& planner) { return planner.plan(0); });
   };
   const Decision a = run();
@@ -123,7 +124,7 @@ TEST_P(AllPlanners, SameSeedSameDecision) {
 
 TEST_P(AllPlanners, ReportsConsistentRootStatistics) {
   const TabularModel chain = make_chain(4, 0.5);
-  const Decision d = with_planner(chain, GetParam(), config_for(GetParam(), 500, 10, 3),
+  const Decision d = with_named_planner(chain, GetParam(), config_for(GetParam(), 500, 10, 3),
                                   [](auto& planner) { return planner.plan(0); });
   ASSERT_EQ(d.actions.size(), 2u);
   std::uint64_t root_counts = 0;
@@ -140,13 +141,13 @@ TEST_P(AllPlanners, ReportsConsistentRootStatistics) {
 
 INSTANTIATE_TEST_SUITE_P(Planners, AllPlanners, ::testing::Values("aags", "gbop", "uct"));
 
-// ---- The factory --------------------------------------------------------------------------
+// ---- The registry --------------------------------------------------------------------------
 
-TEST(PlannerFactory, NamesAndErrors) {
+TEST(PlannerRegistry, NamesAndErrors) {
   EXPECT_THAT(planner_names(), ::testing::ElementsAre("aags", "gbop", "uct"));
   const TabularModel chain = make_chain(3, 0.5);
   try {
-    with_planner(chain, "mcts", nlohmann::json::object(), [](auto& planner) { return planner.plan(0); });
+    with_named_planner(chain, "mcts", nlohmann::json::object(), [](auto& planner) { return planner.plan(0); });
     FAIL() << "unknown planner accepted";
   } catch (const InvalidArgument& e) {
     EXPECT_THAT(e.what(), ::testing::HasSubstr("mcts"));
@@ -162,7 +163,7 @@ TEST(PlannerFactory, NamesAndErrors) {
   EXPECT_EQ(resolved_planner_config("uct", nlohmann::json::object()).at("c"), 8.0);  // the paper's default
 }
 
-TEST(PlannerFactory, PlansOnMadeEnvironments) {
+TEST(PlannerRegistry, PlansOnMadeEnvironments) {
   // A grid world whose goal is 3 cells east of the start, rewarded only on arrival
   // (goal_radius 1: reward 1 at the goal, which ends the episode, −0.01 elsewhere): every
   // planner heads east (GridWorld actions 0 S, 1 W, 2 N, 3 E, 4 stay).
@@ -181,40 +182,6 @@ TEST(PlannerFactory, PlansOnMadeEnvironments) {
   const Decision d = plan_from_start(sailing, "uct", {{"budget", 200}});
   EXPECT_EQ(d.samples, 200u);
   EXPECT_EQ(d.actions.size(), 3u);  // the broken rudder: turn 0, 1 or 2
-}
-
-TEST(PlannerFactory, EpisodesReachTheGoal) {
-  // Deterministic grid world, goal 4 cells away, rewarded only on arrival (terminal): each
-  // planner gets there in exactly 4 steps and the metrics say so.
-  const AnyEnvironment env = make_env(
-      "grid_world", {{"size", 9}, {"start", {1, 1}}, {"goal", {5, 1}}, {"slip_prob", 0.0}, {"goal_radius", 1.0}, {"time_limit", 30}});
-  for (const char* planner : {"aags", "gbop", "uct"}) {
-    const PlannedEpisode episode = run_planned_episode(env, planner, terminal_goal_config_for(planner, 1500, 10, 2), 99);
-    EXPECT_EQ(episode.metrics.first_step_at_goal, 4) << planner;
-    EXPECT_TRUE(episode.metrics.terminal) << planner;
-    EXPECT_EQ(episode.metrics.steps, 4) << planner;
-    EXPECT_DOUBLE_EQ(episode.metrics.initial_distance, 4.0);
-    EXPECT_EQ(episode.decision_seconds.size(), 4u);
-    const nlohmann::ordered_json summary = planning_summary(episode);
-    EXPECT_EQ(summary.at("decisions"), 4u);
-    EXPECT_LE(summary.at("samples_per_decision").at("max").get<std::uint64_t>(), 1500u);
-    EXPECT_LE(summary.at("seconds_per_decision").at("median").get<double>(),
-              summary.at("seconds_per_decision").at("max").get<double>());
-  }
-}
-
-TEST(PlannerFactory, PlanningSummaryStatistics) {
-  PlannedEpisode episode;
-  episode.decision_seconds = {0.004, 0.001, 0.003, 0.002};
-  episode.decision_samples = {10, 20, 30, 500};
-  const nlohmann::ordered_json summary = planning_summary(episode);
-  EXPECT_EQ(summary.at("decisions"), 4u);
-  EXPECT_DOUBLE_EQ(summary.at("seconds_per_decision").at("mean").get<double>(), 0.0025);
-  EXPECT_DOUBLE_EQ(summary.at("seconds_per_decision").at("median").get<double>(), 0.0025);
-  EXPECT_DOUBLE_EQ(summary.at("seconds_per_decision").at("max").get<double>(), 0.004);
-  EXPECT_DOUBLE_EQ(summary.at("samples_per_decision").at("mean").get<double>(), 140.0);
-  EXPECT_EQ(summary.at("samples_per_decision").at("max"), 500u);
-  EXPECT_EQ(planning_summary(PlannedEpisode{}).at("decisions"), 0u);
 }
 
 }  // namespace

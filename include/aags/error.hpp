@@ -1,8 +1,13 @@
 #pragma once
 // User-facing errors. Anything a user can cause (a bad argument, a bad config value, an
 // impossible parameter) is reported by throwing InvalidArgument with a message that names
-// the field, the value given and what is allowed; the command line turns it into one line
-// on stderr and exit code 2. Internal invariants are assertions, not exceptions.
+// the field, the value given and what is allowed; an output that cannot be written (a full
+// disk, a file size limit, a directory that cannot be created, permissions) is an IoError
+// with a message of the same form, naming the field, the path and the reason (strerror).
+// Fields are the library's own names (e.g. "out_dir", the RunOptions member); a front end
+// maps them to its own (the command line's flags) and turns either error into one line on
+// stderr and exit code 2; Python raises ValueError for InvalidArgument and OSError for
+// IoError. Internal invariants are assertions, not exceptions.
 
 #include <sstream>
 #include <stdexcept>
@@ -17,13 +22,30 @@ class InvalidArgument : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-// Formats "<field> = <value> is invalid: <allowed>" and throws it.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// "<field> = <value> is invalid: <allowed>", the one form of every user-facing message.
 template <class Value>
-[[noreturn]] void throw_invalid(std::string_view field, const Value& value, std::string_view allowed) {
+std::string error_message(std::string_view field, const Value& value, std::string_view allowed) {
   std::ostringstream message;
   message.precision(17);
   message << field << " = " << value << " is invalid: " << allowed;
-  throw InvalidArgument(message.str());
+  return message.str();
+}
+
+// Throws InvalidArgument(error_message(field, value, allowed)).
+template <class Value>
+[[noreturn]] void throw_invalid(std::string_view field, const Value& value, std::string_view allowed) {
+  throw InvalidArgument(error_message(field, value, allowed));
+}
+
+// Throws IoError(error_message(field, path, reason)): `reason` says what failed and why,
+// e.g. system_error_text("cannot write", path, errno) (aags/experiment/files.hpp).
+[[noreturn]] inline void throw_io_error(std::string_view field, std::string_view path, std::string_view reason) {
+  throw IoError(error_message(field, path, reason));
 }
 
 // " (did you mean \"x\"?)" for the allowed word nearest to `word` when it is a near miss

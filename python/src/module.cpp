@@ -20,10 +20,13 @@ Belief functions: aags.dist2belief, aags.MassFunction; confidence models:
 aags.confidence, aags.samples_needed, aags.ConfidenceModel; the criterion: aags.hurwicz.
 Environments: aags.Sailing, aags.GridWorld, aags.GridTunnel. Parameter names are those of
 the command line's JSON configs; a bad value raises aags.InvalidArgument (a ValueError)
-with the command line's message. See docs/PYTHON.md.)doc";
+with the command line's message, an output that cannot be written aags.IoError (an
+OSError). See docs/PYTHON.md.)doc";
 
-  // User errors of the library (aags::InvalidArgument) are ValueErrors in Python.
+  // User errors of the library (aags::InvalidArgument) are ValueErrors in Python; outputs
+  // that cannot be written (aags::IoError: a full disk, permissions) are OSErrors.
   py::register_exception<aags::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
+  py::register_exception<aags::IoError>(m, "IoError", PyExc_OSError);
 
   aags::python::bind_core(m);
   aags::python::bind_environments(m);

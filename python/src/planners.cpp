@@ -453,7 +453,6 @@ min_distance, first_step_at_goal, terminal) plus seed, actions, rewards and posi
                    {"horizon", "tree depth limit, >= 1"},
                    {"seed", "seed of the planner's generator"},
                    {"max_nodes", "node cap of the tree"}}));
-#if AAGS_PYTHON_HAVE_GBOP
   bind_planner<GbopHandle>(
       m, "GBOP", PlannerKind::kGbop,
       planner_doc("GBOP(model, config=None, **parameters): Monte-Carlo Graph Search, stochastic GBOP (Leurent & "
@@ -467,7 +466,6 @@ min_distance, first_step_at_goal, terminal) plus seed, actions, rewards and posi
                    {"max_nodes", "node cap of the graph"},
                    {"reuse_graph", "keep the graph between decisions"},
                    {"tolerance", "value-iteration tolerance, > 0"}}));
-#endif
 
   m.def(
       "run_episode",

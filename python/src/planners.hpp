@@ -2,13 +2,13 @@
 // The planners' configs by kind, shared by planners.cpp (Python simulators) and
 // planners_env.cpp (built-in environments).
 
+#include <stdexcept>
+
 #include <nlohmann/json.hpp>
 
 #include "aags/planners/aags.hpp"
-#include "aags/planners/uct.hpp"
-#if AAGS_PYTHON_HAVE_GBOP
 #include "aags/planners/gbop.hpp"
-#endif
+#include "aags/planners/uct.hpp"
 #include "bindings.hpp"
 
 namespace aags::python {
@@ -21,14 +21,9 @@ auto visit_config(PlannerKind kind, const nlohmann::json& json, Visitor&& visito
   switch (kind) {
     case PlannerKind::kAags: return visitor(AagsConfig::from_json(json));
     case PlannerKind::kUct: return visitor(UctConfig::from_json(json));
-    case PlannerKind::kGbop:
-#if AAGS_PYTHON_HAVE_GBOP
-      return visitor(GbopConfig::from_json(json));
-#else
-      break;
-#endif
+    case PlannerKind::kGbop: return visitor(GbopConfig::from_json(json));
   }
-  throw py::value_error("GBOP is not available in this build");
+  throw std::logic_error("visit_config: unknown PlannerKind");
 }
 
 template <class Config, class M>
@@ -41,11 +36,9 @@ template <class M>
 struct PlannerOf<UctConfig, M> {
   using type = UctPlanner<M>;
 };
-#if AAGS_PYTHON_HAVE_GBOP
 template <class M>
 struct PlannerOf<GbopConfig, M> {
   using type = GbopPlanner<M>;
 };
-#endif
 
 }  // namespace aags::python

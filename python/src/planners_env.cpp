@@ -9,13 +9,11 @@
 #include "aags/env/episode.hpp"
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
-#include "planners.hpp"
-#if AAGS_PYTHON_HAVE_RUNNER
-#include <filesystem>
-
+#include "aags/error.hpp"
+#include "aags/experiment/episode_runner.hpp"
 #include "aags/experiment/runner.hpp"
 #include "aags/experiment/study.hpp"
-#endif
+#include "planners.hpp"
 
 namespace aags::python {
 namespace {
@@ -56,31 +54,26 @@ class EnvironmentPlanner final : public AnyPlanner {
 
   nlohmann::json config() const override { return config_.to_json(); }
 
+  // The library's episode loop (aags/experiment/episode_runner.hpp) with this planner
+  // object, dynamics from Rng(seed); the observer collects what the dict returns.
   py::dict run_episode(std::uint64_t seed, std::optional<int> max_steps) override {
-    const int limit = max_steps.value_or(env_.time_limit());
+    if (max_steps && *max_steps < 0) throw_invalid("max_steps", *max_steps, "expected a whole number >= 0 (or None)");
     std::vector<Action> actions;
     std::vector<double> rewards;
-    std::vector<Cell> positions;
-    std::optional<EpisodeMetrics> metrics;
+    std::vector<Cell> positions{env_.position(env_.initial_state())};
+    experiment::EpisodeResult episode;
     {
       py::gil_scoped_release release;
       Rng rng(seed);
-      State state = env_.initial_state();
-      EpisodeTracker<Env> tracker(env_, state);
-      positions.push_back(env_.position(state));
-      for (int t = 0; t < limit; ++t) {
-        const Decision decision = planner_->plan(state);
-        Transition<State> transition = env_.step(state, decision.action, rng);
-        tracker.record(transition);
-        actions.push_back(decision.action);
-        rewards.push_back(transition.reward);
-        positions.push_back(env_.position(transition.next));
-        state = std::move(transition.next);
-        if (transition.terminal) break;
-      }
-      metrics = tracker.metrics();
+      episode = experiment::run_episode(
+          env_, *planner_, rng, {.steps = max_steps.value_or(-1)},
+          [&](const Decision& decision, const Transition<State>& transition) {
+            actions.push_back(decision.action);
+            rewards.push_back(transition.reward);
+            positions.push_back(env_.position(transition.next));
+          });
     }
-    py::dict result = from_json(to_json(*metrics)).cast<py::dict>();
+    py::dict result = from_json(to_json(episode.metrics)).cast<py::dict>();
     result["seed"] = seed;
     result["actions"] = actions;
     result["rewards"] = rewards;
@@ -109,8 +102,7 @@ std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handl
   });
 }
 
-void bind_experiment([[maybe_unused]] py::module_& m) {
-#if AAGS_PYTHON_HAVE_RUNNER
+void bind_experiment(py::module_& m) {
   m.def(
       "run_experiment",
       [](py::handle config, const std::string& out_dir, int threads, bool resume, std::optional<std::string> shard,
@@ -146,8 +138,9 @@ config: the study config as a dict (the JSON of configs/*.json); out_dir: where 
 and trials.jsonl (one record per finished (trial, planner)) are written; threads (0: all
 cores), resume, shard ("I/N"), record_episodes as on the command line. The GIL is released
 while the study runs. Returns {"jobs_total", "jobs_skipped", "jobs_run", "seconds",
-"records"}, records being every line of trials.jsonl as a dict.)doc");
-#endif
+"records"}, records being every line of trials.jsonl as a dict. A bad config or option
+raises ValueError (aags.InvalidArgument) naming the keyword; an output that cannot be
+written (a full disk, a file size limit, permissions) raises OSError (aags.IoError).)doc");
 }
 
 }  // namespace aags::python

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "aags/env/describe.hpp"
 #include "aags/error.hpp"
 
 namespace aags {
@@ -114,5 +115,13 @@ nlohmann::json GridWorld::to_json() const {
   }
   return out;
 }
+
+nlohmann::json GridWorld::trace_header() const {
+  nlohmann::json header = {{"width", config_.width}, {"height", config_.height}};
+  if (config_.trap) header["trap"] = {config_.trap->x, config_.trap->y};
+  return header;
+}
+
+static_assert(HasTraceHeader<GridWorld>);
 
 }  // namespace aags

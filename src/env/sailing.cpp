@@ -7,6 +7,7 @@
 #include <cstring>
 #include <string>
 
+#include "aags/env/describe.hpp"
 #include "aags/error.hpp"
 
 namespace aags {
@@ -222,5 +223,17 @@ nlohmann::json Sailing::to_json() const {
   }
   return out;
 }
+
+nlohmann::json Sailing::pose_json(const State& state) const { return {state.x(), state.y(), state.heading()}; }
+
+nlohmann::json Sailing::state_json(const State& state) const {
+  std::string wind(static_cast<std::size_t>(cells()), '0');
+  for (int c = 0; c < cells(); ++c) wind[static_cast<std::size_t>(c)] = static_cast<char>('0' + state.wind(c));
+  return {{"x", state.x()}, {"y", state.y()}, {"heading", state.heading()}, {"wind", std::move(wind)}};
+}
+
+nlohmann::json Sailing::trace_header() const { return {{"width", config_.width}, {"height", config_.height}}; }
+
+static_assert(HasPoseJson<Sailing> && HasStateJson<Sailing> && HasTraceHeader<Sailing>);
 
 }  // namespace aags

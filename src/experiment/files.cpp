@@ -1,4 +1,4 @@
-// Checked file input and output (include/aags/experiment/files.hpp; issue 7).
+// Checked file input and output (include/aags/experiment/files.hpp).
 #include "aags/experiment/files.hpp"
 
 #include <fcntl.h>
@@ -42,7 +42,7 @@ fs::path resolve_link(const fs::path& path) {
 }
 
 [[noreturn]] void fail_write(std::string_view field, const fs::path& path, int error_number) {
-  throw_invalid(field, path.string(), system_error_text("cannot write", path, error_number));
+  throw_io_error(field, path.string(), system_error_text("cannot write", path, error_number));
 }
 
 }  // namespace
@@ -60,9 +60,9 @@ std::string read_text_file(std::string_view field, const fs::path& path, std::si
     const ssize_t got = ::read(fd, buffer, sizeof buffer);
     if (got < 0) {
       if (errno == EINTR) continue;
-      const int error_number = errno;
+      const int error_number = errno;  // the file opened: a failing read is the device's, not the user's
       ::close(fd);
-      throw_invalid(field, path.string(), system_error_text("cannot read", path, error_number));
+      throw_io_error(field, path.string(), system_error_text("cannot read", path, error_number));
     }
     if (got == 0) break;
     if (text.size() + static_cast<std::size_t>(got) > max_bytes) {

@@ -45,15 +45,16 @@ Interval bootstrap_mean(std::span<const double> values, std::uint64_t seed, int 
 namespace {
 
 StudyReport summarize_checked(const json& config, const std::vector<json>& records,
-                              const std::optional<std::string>& baseline);
+                              const std::optional<std::string>& baseline, std::string_view baseline_field);
 
 }  // namespace
 
-StudyReport summarize(const json& config, const std::vector<json>& records, const std::optional<std::string>& baseline) {
+StudyReport summarize(const json& config, const std::vector<json>& records, const std::optional<std::string>& baseline,
+                      std::string_view baseline_field) {
   // config.json and trials.jsonl are written by `aags experiment`; a hand-edited file with a
   // missing field or a wrong type is reported, not an internal error.
   try {
-    return summarize_checked(config, records, baseline);
+    return summarize_checked(config, records, baseline, baseline_field);
   } catch (const json::exception& error) {
     throw_invalid("study", "config.json / trials.jsonl",
                   std::string("expected the files written by aags experiment: ") + error.what());
@@ -63,7 +64,7 @@ StudyReport summarize(const json& config, const std::vector<json>& records, cons
 namespace {
 
 StudyReport summarize_checked(const json& config, const std::vector<json>& records,
-                              const std::optional<std::string>& baseline) {
+                              const std::optional<std::string>& baseline, std::string_view baseline_field) {
   StudyReport report;
   report.expected_trials = config.at("trials").get<std::size_t>();
   std::vector<std::pair<std::string, std::string>> entries;  // label, planner
@@ -76,7 +77,7 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
       std::string list;
       std::vector<std::string_view> labels;
       for (const auto& e : entries) list += (list.empty() ? "\"" : ", \"") + e.first + "\"", labels.push_back(e.first);
-      throw_invalid("--baseline", *baseline, "expected the label of an entry: " + list + did_you_mean(*baseline, labels));
+      throw_invalid(baseline_field, *baseline, "expected the label of an entry: " + list + did_you_mean(*baseline, labels));
     }
     report.baseline = baseline;
   } else {

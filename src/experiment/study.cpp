@@ -10,7 +10,7 @@
 
 #include "aags/env/factory.hpp"
 #include "aags/experiment/runner.hpp"
-#include "aags/planners/planner_factory.hpp"
+#include "aags/planners/planner_registry.hpp"
 #include "aags/error.hpp"
 #include "aags/rng.hpp"
 
@@ -107,7 +107,7 @@ std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
   }
   for (const PlannerEntry& entry : expanded) {
     try {
-      resolve_planner_params(entry.planner, entry.params);
+      resolved_planner_config(entry.planner, entry.params);
     } catch (const InvalidArgument& error) {
       throw InvalidArgument(where + "params (entry \"" + entry.label + "\"): " + error.what());
     }

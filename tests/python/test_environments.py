@@ -94,7 +94,7 @@ def test_episode_tracker_by_hand():
     assert m["first_step_at_goal"] == 5 and m["terminal"] and m["reef_steps"] == 0
 
 
-@pytest.mark.parametrize("make", [aags.AAGS, aags.UCT] + ([aags.GBOP] if hasattr(aags, "GBOP") else []))
+@pytest.mark.parametrize("make", [aags.AAGS, aags.UCT, aags.GBOP])
 def test_run_episode_replays_and_reproduces(make):
     env = aags.GridWorld(size=12, slip_prob=0.1, start=[2, 2], goal=[8, 7], time_limit=30)
     result = make(env, budget=200, seed=5).run_episode(seed=9)

@@ -14,9 +14,8 @@ PLANNERS = {
     "aags": lambda model, **kw: aags.AAGS(model, alpha=0.5, **kw),
     "aags-optimistic": lambda model, **kw: aags.AAGS(model, alpha=1.0, **kw),
     "uct": lambda model, **kw: aags.UCT(model, **kw),
+    "gbop": lambda model, **kw: aags.GBOP(model, **kw),
 }
-if hasattr(aags, "GBOP"):
-    PLANNERS["gbop"] = lambda model, **kw: aags.GBOP(model, **kw)
 
 
 class TwoRooms:

@@ -79,6 +79,9 @@ class GridWorld {
   // The resolved configuration (drawn start and goal included) with make_env's keys.
   nlohmann::json to_json() const;
 
+  // The world of a trace (aags/env/describe.hpp): {"width", "height"[, "trap": [x, y]]}.
+  nlohmann::json trace_header() const;
+
  private:
   GridConfig config_;
   Cell start_;

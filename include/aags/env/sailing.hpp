@@ -180,6 +180,13 @@ class Sailing {
   // make_env accepts.
   nlohmann::json to_json() const;
 
+  // Records and traces (aags/env/describe.hpp): the pose [x, y, heading]; a state
+  // {"x", "y", "heading", "wind"}, wind being W·H digits 0..7, cell index y·W + x; the
+  // world {"width", "height"}.
+  nlohmann::json pose_json(const State& state) const;
+  nlohmann::json state_json(const State& state) const;
+  nlohmann::json trace_header() const;
+
  private:
   void update_wind(State& state, Rng& rng) const;
 

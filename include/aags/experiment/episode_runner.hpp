@@ -1,100 +1,132 @@
 #pragma once
-// One episode of a planner on an environment (DESIGN §8 episode metrics; issue 5): the
-// closed loop
-//   s_0 = env.initial_state();  for t = 0 .. steps-1:
-//     a_t = planner.plan(s_t).action;  (s_{t+1}, r_t, terminal) = env.step(s_t, a_t, env_rng)
-//     stop after a terminal transition.
-// The metrics come from EpisodeTracker (aags/env/episode.hpp), the one home of the
-// study's metrics; this loop adds the decision statistics (wall time, samples) and, on
-// request, a per-step trace for plots (the paper's Fig. 1 paths and Fig. 3 episode).
+// The episode runner: the one episode loop of the project (`aags run`, `aags experiment`,
+// Python's Planner.run_episode and run_experiment all use it; docs/ALGORITHMS.md §8 for the
+// episode metrics):
 //
-// run_planner_episode() is the by-name entry point (planner name + JSON params on an
-// AnyEnvironment): the experiment runner uses it, and `aags run` can too.
+//   s_0 = env.initial_state();  for t = 0 .. steps-1 (default env.time_limit()):
+//     d_t = planner.plan(s_t);  (s_{t+1}, r_t, terminal) = env.step(s_t, d_t.action, env_rng);
+//     stop after a terminal transition.
+//
+// One planner object serves the whole episode (its own seeding contract decides what a
+// decision draws). The metrics come from EpisodeTracker (aags/env/episode.hpp), the one home
+// of the study's metrics; the loop adds the per-decision statistics (wall time, samples),
+// the start pose and goal, and on request a per-step trace for plots (the paper's Fig. 1
+// paths and Fig. 3 episode), described by the environment's optional members of
+// aags/env/describe.hpp.
 
-#include <algorithm>
 #include <cstdint>
-#include <string>
-#include <type_traits>
+#include <optional>
+#include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "aags/env/describe.hpp"
 #include "aags/env/episode.hpp"
 #include "aags/env/factory.hpp"
-#include "aags/env/sailing.hpp"
 #include "aags/planners/decision.hpp"
-#include "aags/planners/planner_factory.hpp"
 #include "aags/rng.hpp"
 
 namespace aags::experiment {
 
-struct EpisodeOutcome {
+struct EpisodeOptions {
+  int steps = -1;             // negative: the environment's time_limit()
+  bool record_trace = false;  // fill EpisodeResult::trace
+};
+
+struct EpisodeResult {
   EpisodeMetrics metrics;
-  nlohmann::json start;  // [x, y] or, for sailing, [x, y, heading]
+  std::vector<double> decision_seconds;         // wall time of each decision, in order
+  std::vector<std::uint64_t> decision_samples;  // generative-model calls of each decision
+  nlohmann::json start;  // describe_pose(s_0): [x, y], for sailing [x, y, heading]
   nlohmann::json goal;   // [x, y]
-  std::vector<double> decision_seconds;  // one per decision
-  std::vector<std::uint64_t> decision_samples;
-  // With record_trace: {"env", "width", "height", "goal", "states": [{"x","y"[,"heading",
-  // "wind"]}...] (s_0..s_T), "actions": [...], "rewards": [...][, "trap": [x, y]]}; wind is
-  // W·H digits 0..7, cell index y·W + x. Otherwise null.
+  // With record_trace: describe_world(env) plus {"goal", "states": [describe_state(s_0), ...,
+  // describe_state(s_T)], "actions": [a_0, ...], "rewards": [r_0, ...]}. Otherwise null.
   nlohmann::json trace;
+};
+
+// The per-decision statistics of an episode, the one schema of study records and of
+// `aags run --json`: {"decisions": n, "decision_seconds": {"median", "mean", "max"},
+// "samples": {"total", "per_decision_mean", "per_decision_max"}} (zeros when n = 0).
+nlohmann::json decision_statistics_json(const EpisodeResult& result);
+
+// Does nothing with a step: the default observer of run_episode.
+struct IgnoreSteps {
+  template <class State>
+  void operator()(const Decision&, const Transition<State>&) const noexcept {}
 };
 
 namespace detail {
 
-template <class E>
-nlohmann::json state_json(const E& env, const typename E::State& state) {
-  const Cell p = env.position(state);
-  nlohmann::json out = {{"x", p.x}, {"y", p.y}};
-  if constexpr (std::is_same_v<E, Sailing>) {
-    out["heading"] = state.heading();
-    std::string wind(static_cast<std::size_t>(env.cells()), '0');
-    for (int c = 0; c < env.cells(); ++c) wind[static_cast<std::size_t>(c)] = static_cast<char>('0' + state.wind(c));
-    out["wind"] = std::move(wind);
+// The trace of EpisodeResult::trace, one step at a time.
+template <Environment E>
+class TraceRecorder {
+ public:
+  TraceRecorder(const E& env, const typename E::State& start) : env_(env) {
+    states_.push_back(describe_state(env, start));
   }
-  return out;
-}
+  void record(const Decision& decision, const Transition<typename E::State>& transition) {
+    actions_.push_back(decision.action);
+    rewards_.push_back(transition.reward);
+    states_.push_back(describe_state(env_, transition.next));
+  }
+  nlohmann::json finish(const nlohmann::json& goal) && {
+    nlohmann::json trace = describe_world(env_);
+    trace["goal"] = goal;
+    trace["states"] = std::move(states_);
+    trace["actions"] = std::move(actions_);
+    trace["rewards"] = std::move(rewards_);
+    return trace;
+  }
+
+ private:
+  const E& env_;
+  nlohmann::json states_ = nlohmann::json::array();
+  nlohmann::json actions_ = nlohmann::json::array();
+  nlohmann::json rewards_ = nlohmann::json::array();
+};
 
 }  // namespace detail
 
-// The episode loop is the planner factory's run_planned_episode (the one loop of the
-// project); this adds the start, the goal and, on request, the per-step trace.
-template <Environment E, class Planner>
-EpisodeOutcome run_episode(const E& env, Planner& planner, int steps, Rng& env_rng, bool record_trace) {
+// One episode (the loop of the header comment) with `planner`, already built for `env`; the
+// environment's randomness comes from `env_rng`. `on_step(decision, transition)` sees every
+// step in order (Python collects its actions and positions so).
+template <Environment E, class Planner, class OnStep = IgnoreSteps>
+EpisodeResult run_episode(const E& env, Planner& planner, Rng& env_rng, const EpisodeOptions& options = {},
+                          OnStep&& on_step = {}) {
   using State = typename E::State;
-  EpisodeOutcome outcome;
-  const State& initial = env.initial_state();
-  const Cell start = env.position(initial);
-  outcome.start = {start.x, start.y};
-  if constexpr (std::is_same_v<E, Sailing>) outcome.start.push_back(initial.heading());
-  outcome.goal = {env.goal().x, env.goal().y};
-  nlohmann::json states = nlohmann::json::array(), actions = nlohmann::json::array(), rewards = nlohmann::json::array();
-  if (record_trace) states.push_back(detail::state_json(env, initial));
-  PlannedEpisode episode = run_planned_episode(
-      env, planner, env_rng, steps, [&](const Decision& decision, const Transition<State>& transition) {
-        if (!record_trace) return;
-        actions.push_back(decision.action);
-        rewards.push_back(transition.reward);
-        states.push_back(detail::state_json(env, transition.next));
-      });
-  outcome.metrics = episode.metrics;
-  outcome.decision_seconds = std::move(episode.decision_seconds);
-  outcome.decision_samples = std::move(episode.decision_samples);
-  if (record_trace) {
-    outcome.trace = {{"width", env.config().width}, {"height", env.config().height}, {"goal", outcome.goal},
-                     {"states", std::move(states)}, {"actions", std::move(actions)}, {"rewards", std::move(rewards)}};
-    if constexpr (requires { env.trap(); }) {
-      if (const auto trap = env.trap()) outcome.trace["trap"] = {trap->x, trap->y};
-    }
+  const int steps = options.steps < 0 ? env.time_limit() : options.steps;
+  State state = env.initial_state();
+  EpisodeTracker<E> tracker(env, state);
+  EpisodeResult result;
+  result.start = describe_pose(env, state);
+  result.goal = {env.goal().x, env.goal().y};
+  std::optional<detail::TraceRecorder<E>> trace;
+  if (options.record_trace) trace.emplace(env, state);
+  result.decision_seconds.reserve(static_cast<std::size_t>(steps));
+  result.decision_samples.reserve(static_cast<std::size_t>(steps));
+  for (int t = 0; t < steps; ++t) {
+    const Decision decision = planner.plan(state);
+    result.decision_seconds.push_back(decision.seconds);
+    result.decision_samples.push_back(decision.samples);
+    Transition<State> transition = env.step(state, decision.action, env_rng);
+    tracker.record(transition);
+    if (trace) trace->record(decision, transition);
+    on_step(decision, transition);
+    if (transition.terminal) break;
+    state = std::move(transition.next);
   }
-  return outcome;
+  result.metrics = tracker.metrics();
+  if (trace) result.trace = std::move(*trace).finish(result.goal);
+  return result;
 }
 
-// Builds the planner `planner` ("uct", "gbop", "aags") from its JSON config `params`
-// (checked by the planner's from_json; "seed" included) for the concrete environment held
-// by `env`, and runs one episode of `steps` steps whose environment randomness comes from
-// Rng(env_seed).
-EpisodeOutcome run_planner_episode(const AnyEnvironment& env, const std::string& planner, const nlohmann::json& params,
-                                   int steps, std::uint64_t env_seed, bool record_trace);
+// One episode of the planner `planner` ("aags", "gbop", "uct"; aags/planners/
+// planner_registry.hpp) built from its JSON config (checked by its from_json; "seed"
+// included) for the concrete environment held by `env`; the environment's randomness
+// comes from Rng(env_step_seed).
+EpisodeResult run_episode_by_name(const AnyEnvironment& env, std::string_view planner, const nlohmann::json& config,
+                                  std::uint64_t env_step_seed, const EpisodeOptions& options = {});
 
 }  // namespace aags::experiment

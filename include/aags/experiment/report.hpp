@@ -14,6 +14,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -57,9 +58,10 @@ struct StudyReport {
 
 // `config` is DIR/config.json; `baseline` a label, or none for the first "uct" entry (no
 // differences if there is none). Throws InvalidArgument for an unknown baseline label, a
-// (trial, label) recorded twice, or files that lack a field aags experiment writes.
+// (trial, label) recorded twice, or files that lack a field aags experiment writes; an
+// unknown baseline's message names `baseline_field` (the command line passes its flag).
 StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::json>& records,
-                      const std::optional<std::string>& baseline);
+                      const std::optional<std::string>& baseline, std::string_view baseline_field = "baseline");
 
 std::string format_table(const StudyReport& report);
 std::string format_csv(const StudyReport& report);

@@ -1,32 +1,37 @@
 #pragma once
-// The experiment runner (issue 5): runs the (trial, entry) jobs of a StudyConfig on a pool
-// of threads and appends one JSON line per finished job to DIR/trials.jsonl.
+// The experiment runner: runs the (trial, entry) jobs of a StudyConfig on a pool of threads
+// and appends one JSON line per finished job to DIR/trials.jsonl.
 //
 // Files in DIR:
 //   config.json    the resolved StudyConfig (StudyConfig::to_json), written before any job;
 //   trials.jsonl   one record per finished (trial, entry), in completion order; each line is
 //                  written whole by one write(2) on an O_APPEND descriptor, so a killed run
-//                  leaves complete lines and at most one partial last line, which --resume
-//                  drops; the file is fdatasync'ed before a run reports success;
+//                  leaves complete lines and at most one partial last line, which a resumed
+//                  run drops; the file is fdatasync'ed before a run reports success;
 //   episodes/      with record_episodes: one per-step trace per job,
 //                  trial-<i>_<label slug>.json (written to a temporary name, then renamed).
 // A record: label, planner, params (the resolved planner config, seed included), trial,
 // seeds {trial, env_steps, planner}, start, goal, every EpisodeMetrics field (to_json),
-// decisions, decision_seconds {median, mean, max}, samples {total, per_decision_mean,
+// and the decision statistics of decision_statistics_json (episode_runner.hpp): decisions,
+// decision_seconds {median, mean, max}, samples {total, per_decision_mean,
 // per_decision_max}. Everything but decision_seconds is a function of the config alone.
 //
 // Resume: the jobs whose key (trial, label) is already in trials.jsonl are skipped; a
 // config.json that differs from the given config is refused. A run holds an exclusive
 // flock on DIR, so a second run into the same directory is refused instead of duplicating
 // records. Nothing is written before the directory and any study already in it check out;
-// every write is checked (a full disk or an unwritable DIR is an InvalidArgument naming
-// --out, and the CLI exits 2). Shard I/N: only trials i with
-// i mod N = I. Any thread count and any shard split give the same records (seeds: study.hpp).
+// every write is checked (a full disk or an unwritable DIR is an IoError naming out_dir).
+// Shard I/N: only trials i with i mod N = I. Any thread count and any shard split give the
+// same records (seeds: study.hpp).
+//
+// Messages name the inputs by RunOptionNames / MergeNames: the library's field names by
+// default (Python's keyword arguments), the command line's flags when it passes them.
 
 #include <cstdint>
 #include <filesystem>
 #include <set>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,6 +43,14 @@ namespace aags::experiment {
 
 inline constexpr int kMaxThreads = 1024;
 
+// The names of RunOptions' inputs in user-facing messages.
+struct RunOptionNames {
+  std::string out_dir = "out_dir";
+  std::string resume = "resume";
+  std::string shard = "shard";
+  std::string threads = "threads";
+};
+
 struct RunOptions {
   std::filesystem::path out_dir;
   int threads = 0;  // 0: std::thread::hardware_concurrency(); at most kMaxThreads
@@ -46,6 +59,7 @@ struct RunOptions {
   int shard_count = 1;
   bool record_episodes = false;
   bool progress = true;  // progress lines on stderr
+  RunOptionNames names;
 };
 
 struct RunSummary {
@@ -61,8 +75,8 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options);
 nlohmann::json run_job(const StudyConfig& config, int trial, std::size_t entry, bool record_trace,
                        nlohmann::json* trace_out);
 
-// "I/N" -> {I, N} with 0 <= I < N; throws InvalidArgument naming --shard.
-std::pair<int, int> parse_shard(const std::string& text);
+// "I/N" -> {I, N} with 0 <= I < N; throws InvalidArgument naming `field`.
+std::pair<int, int> parse_shard(const std::string& text, std::string_view field = "shard");
 
 // Reads DIR/config.json (InvalidArgument if missing or not JSON).
 nlohmann::json read_config_file(const std::filesystem::path& dir);
@@ -70,11 +84,18 @@ nlohmann::json read_config_file(const std::filesystem::path& dir);
 // trailing partial line (no final newline) is ignored; a malformed complete line throws.
 std::vector<nlohmann::json> read_trials(const std::filesystem::path& dir);
 
+// The names of merge_studies' inputs in user-facing messages.
+struct MergeNames {
+  std::string out_dir = "out_dir";
+  std::string dirs = "dirs";
+};
+
 // Merges the shard directories into out_dir: same config.json in all (InvalidArgument
 // otherwise), no (trial, label) twice; writes out_dir/config.json and out_dir/trials.jsonl
 // sorted by (trial, entry order), and copies episodes/. config.json is written last, so a
 // failed merge leaves no study in out_dir. Returns the number of records.
-std::size_t merge_studies(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& dirs);
+std::size_t merge_studies(const std::filesystem::path& out_dir, const std::vector<std::filesystem::path>& dirs,
+                          const MergeNames& names = {});
 
 // File-name-safe form of a label ("AAGS alpha=0.5" -> "AAGS_alpha_0.5").
 std::string label_slug(const std::string& label);

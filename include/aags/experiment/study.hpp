@@ -63,10 +63,6 @@ struct StudyConfig {
   nlohmann::json to_json() const;
 };
 
-// Checks planner params (without "seed") by the planner's from_json and returns the fully
-// resolved planner config as JSON (every field, "seed" included as given).
-nlohmann::json resolve_planner_params(const std::string& planner, const nlohmann::json& params);
-
 // 64-bit FNV-1a of a label: the stable planner-entry id of the seed derivation.
 std::uint64_t label_id(const std::string& label) noexcept;
 

@@ -1,0 +1,47 @@
+// The episode runner's non-template parts (include/aags/experiment/episode_runner.hpp): the
+// per-decision statistics and the by-name entry point.
+#include "aags/experiment/episode_runner.hpp"
+
+#include <algorithm>
+
+#include "aags/planners/planner_registry.hpp"
+
+namespace aags::experiment {
+namespace {
+
+double median_of(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+nlohmann::json decision_statistics_json(const EpisodeResult& result) {
+  const std::vector<double>& times = result.decision_seconds;
+  double sum = 0.0, max_time = 0.0;
+  for (double t : times) sum += t, max_time = std::max(max_time, t);
+  std::uint64_t total_samples = 0, max_samples = 0;
+  for (std::uint64_t s : result.decision_samples) total_samples += s, max_samples = std::max(max_samples, s);
+  const std::size_t n = result.decision_samples.size();
+  return {{"decisions", times.size()},
+          {"decision_seconds",
+           {{"median", median_of(times)},
+            {"mean", times.empty() ? 0.0 : sum / static_cast<double>(times.size())},
+            {"max", max_time}}},
+          {"samples",
+           {{"total", total_samples},
+            {"per_decision_mean", n == 0 ? 0.0 : static_cast<double>(total_samples) / static_cast<double>(n)},
+            {"per_decision_max", max_samples}}}};
+}
+
+EpisodeResult run_episode_by_name(const AnyEnvironment& env, std::string_view planner, const nlohmann::json& config,
+                                  std::uint64_t env_step_seed, const EpisodeOptions& options) {
+  return with_env_and_named_planner(env, planner, config, [&](const auto& concrete, auto& instance) {
+    Rng env_rng(env_step_seed);
+    return run_episode(concrete, instance, env_rng, options);
+  });
+}
+
+}  // namespace aags::experiment

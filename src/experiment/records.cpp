@@ -1,0 +1,57 @@
+// The record of one job of a study (the line of trials.jsonl) and its episode trace
+// (include/aags/experiment/runner.hpp lists the fields; seeds: study.hpp).
+#include <cctype>
+
+#include "aags/env/factory.hpp"
+#include "aags/experiment/episode_runner.hpp"
+#include "aags/experiment/runner.hpp"
+#include "aags/planners/planner_registry.hpp"
+
+namespace aags::experiment {
+using nlohmann::json;
+
+std::string label_slug(const std::string& label) {
+  std::string slug;
+  for (unsigned char c : label) {
+    if (std::isalnum(c) || c == '.' || c == '-') {
+      slug += static_cast<char>(c);
+    } else if (!slug.empty() && slug.back() != '_') {
+      slug += '_';
+    }
+  }
+  while (!slug.empty() && slug.back() == '_') slug.pop_back();
+  return slug.empty() ? "entry" : slug;
+}
+
+json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool record_trace, json* trace_out) {
+  const PlannerEntry& entry = config.entries.at(entry_index);
+  const TrialSeeds seeds = trial_seeds(config.master_seed, trial, entry.label);
+  json env_config = config.env_config;
+  env_config["seed"] = seeds.trial;
+  const AnyEnvironment env = make_env(config.env, env_config);
+  json params = entry.params;
+  params["seed"] = seeds.planner;
+  const json resolved = resolved_planner_config(entry.planner, params);
+  EpisodeResult episode = run_episode_by_name(env, entry.planner, resolved, seeds.env_steps,
+                                              {.steps = config.steps, .record_trace = record_trace});
+
+  json record = {{"label", entry.label},
+                 {"planner", entry.planner},
+                 {"params", resolved},
+                 {"trial", trial},
+                 {"seeds", {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}}},
+                 {"start", episode.start},
+                 {"goal", episode.goal}};
+  for (const auto& [key, value] : to_json(episode.metrics).items()) record[key] = value;
+  for (const auto& [key, value] : decision_statistics_json(episode).items()) record[key] = value;
+  if (record_trace && trace_out) {
+    episode.trace["env"] = config.env;
+    episode.trace["label"] = entry.label;
+    episode.trace["trial"] = trial;
+    episode.trace["start"] = episode.start;
+    *trace_out = std::move(episode.trace);
+  }
+  return record;
+}
+
+}  // namespace aags::experiment
