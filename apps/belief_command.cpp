@@ -46,94 +46,88 @@ std::string set_label(const std::vector<int>& members) {
   return label + "}";
 }
 
-void run_belief(const BeliefArguments& args) {
-  // Validate everything before printing anything.
+// The outcome values of --values and the bounds V_min, V_max of the phantom outcomes L, U
+// (Lemma 1 needs every value inside [V_min, V_max]); none without --values.
+struct OutcomeValues {
+  std::vector<double> values;
+  double v_min = 0.0;
+  double v_max = 0.0;
+};
+
+OutcomeValues parse_values(const BeliefArguments& args, std::size_t count) {
+  for (const auto& [flag, bound] : {std::pair{"--vmin", args.vmin}, std::pair{"--vmax", args.vmax}}) {
+    if (bound && !std::isfinite(*bound)) throw_invalid(flag, *bound, "expected a finite number");
+  }
+  OutcomeValues out;
+  if (args.values.empty()) {
+    if (args.vmin || args.vmax) {
+      throw_invalid(args.vmin ? "--vmin" : "--vmax", args.vmin ? *args.vmin : *args.vmax, "only allowed together with --values");
+    }
+    return out;
+  }
+  out.values = parse_number_list("--values", args.values);
+  if (out.values.size() != count) {
+    throw_invalid("--values", args.values,
+                  "expected one value per count (" + std::to_string(count) + " counts, " +
+                      std::to_string(out.values.size()) + " values)");
+  }
+  const auto [low, high] = std::minmax_element(out.values.begin(), out.values.end());
+  out.v_min = args.vmin.value_or(*low);
+  out.v_max = args.vmax.value_or(*high);
+  if (out.v_min > out.v_max) throw_invalid("--vmin", out.v_min, "expected --vmin <= --vmax (" + std::to_string(out.v_max) + ")");
+  if (out.v_min > *low) throw_invalid("--vmin", out.v_min, "expected --vmin <= every value (smallest " + std::to_string(*low) + ")");
+  if (out.v_max < *high) throw_invalid("--vmax", out.v_max, "expected --vmax >= every value (largest " + std::to_string(*high) + ")");
+  return out;
+}
+
+// The counts, checked to add up to 1..2^64-1 (named by the whole --counts text).
+std::vector<std::uint64_t> parse_counts(const BeliefArguments& args, std::uint64_t& total) {
   const std::vector<std::uint64_t> counts = parse_count_list("--counts", args.counts);
-  std::uint64_t total = 0;
+  total = 0;
   for (std::uint64_t count : counts) {
     if (__builtin_add_overflow(total, count, &total)) {
       throw_invalid("--counts", args.counts, "the counts must add up to at most 2^64 - 1");
     }
   }
   if (total == 0) throw_invalid("--counts", args.counts, "the counts must add up to more than 0");
-  if (!(args.epsilon > 0.0 && args.epsilon <= 1.0)) throw_invalid("--epsilon", args.epsilon, "expected a number in (0, 1]");
-  const ConfidenceModel model = ConfidenceModel::from_name(args.model, "--confidence-model");
-  if (args.confidence && !(*args.confidence >= 0.0 && *args.confidence <= 1.0)) {
-    throw_invalid("--confidence", *args.confidence, "expected a number in [0, 1]");
-  }
-  if (args.method != "nonneg" && args.method != "pinv") {
-    throw_invalid("--dist2belief", args.method, "expected nonneg (default) or pinv");
-  }
-  if (args.k_max < 2 || args.k_max > 16) throw_invalid("--k-max", args.k_max, "expected a whole number in 2..16");
+  return counts;
+}
 
-  std::vector<double> values;
-  double v_min = 0.0;
-  double v_max = 0.0;
-  for (const auto& [flag, bound] : {std::pair{"--vmin", args.vmin}, std::pair{"--vmax", args.vmax}}) {
-    if (bound && !std::isfinite(*bound)) throw_invalid(flag, *bound, "expected a finite number");
-  }
-  if (!args.values.empty()) {
-    values = parse_number_list("--values", args.values);
-    if (values.size() != counts.size()) {
-      throw_invalid("--values", args.values,
-                    "expected one value per count (" + std::to_string(counts.size()) + " counts, " +
-                        std::to_string(values.size()) + " values)");
-    }
-    const auto [low, high] = std::minmax_element(values.begin(), values.end());
-    v_min = args.vmin.value_or(*low);
-    v_max = args.vmax.value_or(*high);
-    if (v_min > v_max) throw_invalid("--vmin", v_min, "expected --vmin <= --vmax (" + std::to_string(v_max) + ")");
-    // Lemma 1 needs every outcome value inside [V_min, V_max].
-    if (v_min > *low) throw_invalid("--vmin", v_min, "expected --vmin <= every value (smallest " + std::to_string(*low) + ")");
-    if (v_max < *high) throw_invalid("--vmax", v_max, "expected --vmax >= every value (largest " + std::to_string(*high) + ")");
-  } else if (args.vmin || args.vmax) {
-    throw_invalid(args.vmin ? "--vmin" : "--vmax", args.vmin ? *args.vmin : *args.vmax, "only allowed together with --values");
-  }
-
-  Dist2BeliefOptions options;
-  options.epsilon = args.epsilon;
-  options.k_max = args.k_max;
-  options.method = args.method == "pinv" ? Dist2BeliefMethod::kPseudoInverse : Dist2BeliefMethod::kNonNegative;
-  Dist2Belief to_belief(options, model, args.confidence);
-  const BeliefFunction& belief = to_belief(counts);
+void print_json(const BeliefFunction& belief, std::size_t outcomes, const std::optional<Interval>& bounds) {
   const MassFunction& mass = belief.mass();
-  const FocalSet frame = mass.frame();
-
-  std::optional<Interval> bounds;
-  if (!values.empty()) bounds = belief.expectation(values, v_min, v_max);
-
-  if (args.json) {
-    nlohmann::json out;
-    out["confidence"] = belief.confidence();
-    nlohmann::json focal = nlohmann::json::array();
-    for (std::size_t j = 0; j < mass.focal_sets().size(); ++j) {
-      const FocalSet set = mass.focal_sets()[j];
-      nlohmann::json entry;
-      if (set == frame) {
-        entry["outcomes"] = "frame";
-      } else {
-        entry["outcomes"] = members_of(belief, set);
-      }
-      entry["mass"] = mass.masses()[j];
-      focal.push_back(entry);
+  nlohmann::json out;
+  out["confidence"] = belief.confidence();
+  nlohmann::json focal = nlohmann::json::array();
+  for (std::size_t j = 0; j < mass.focal_sets().size(); ++j) {
+    const FocalSet set = mass.focal_sets()[j];
+    nlohmann::json entry;
+    if (set == mass.frame()) {
+      entry["outcomes"] = "frame";
+    } else {
+      entry["outcomes"] = members_of(belief, set);
     }
-    out["focal_sets"] = focal;
-    nlohmann::json bel = nlohmann::json::array();
-    nlohmann::json pl = nlohmann::json::array();
-    for (std::size_t i = 0; i < counts.size(); ++i) {
-      bel.push_back(belief.belief_of(i));
-      pl.push_back(belief.plausibility_of(i));
-    }
-    out["bel"] = bel;
-    out["pl"] = pl;
-    if (bounds) {
-      out["lower"] = bounds->lower;
-      out["upper"] = bounds->upper;
-    }
-    print_json_line(out);
-    return;
+    entry["mass"] = mass.masses()[j];
+    focal.push_back(entry);
   }
+  out["focal_sets"] = focal;
+  nlohmann::json bel = nlohmann::json::array();
+  nlohmann::json pl = nlohmann::json::array();
+  for (std::size_t i = 0; i < outcomes; ++i) {
+    bel.push_back(belief.belief_of(i));
+    pl.push_back(belief.plausibility_of(i));
+  }
+  out["bel"] = bel;
+  out["pl"] = pl;
+  if (bounds) {
+    out["lower"] = bounds->lower;
+    out["upper"] = bounds->upper;
+  }
+  print_json_line(out);
+}
 
+void print_table(const BeliefArguments& args, const BeliefFunction& belief, const std::vector<std::uint64_t>& counts,
+                 std::uint64_t total, const OutcomeValues& values, const std::optional<Interval>& bounds) {
+  const MassFunction& mass = belief.mass();
   std::printf("dist2belief: k = %zu outcomes, N = %llu samples, epsilon = %g, %s solution\n", counts.size(),
               static_cast<unsigned long long>(total), args.epsilon,
               args.method == "pinv" ? "pseudo-inverse" : "non-negative minimum-norm");
@@ -143,7 +137,7 @@ void run_belief(const BeliefArguments& args) {
   std::printf("%-28s %12s\n", "focal set", "mass");
   for (std::size_t j = 0; j < mass.focal_sets().size(); ++j) {
     const FocalSet set = mass.focal_sets()[j];
-    const std::string label = set == frame ? "frame (all outcomes, L, U)" : set_label(members_of(belief, set));
+    const std::string label = set == mass.frame() ? "frame (all outcomes, L, U)" : set_label(members_of(belief, set));
     std::printf("%-28s %12.6f\n", label.c_str(), mass.masses()[j]);
   }
   std::printf("\n%-8s %10s %10s %10s %10s\n", "outcome", "count", "p_hat", "Bel", "Pl");
@@ -154,7 +148,36 @@ void run_belief(const BeliefArguments& args) {
   }
   if (bounds) {
     std::printf("\nlower expectation %.6f, upper expectation %.6f (V_min = %g, V_max = %g)\n", bounds->lower,
-                bounds->upper, v_min, v_max);
+                bounds->upper, values.v_min, values.v_max);
+  }
+}
+
+void run_belief(const BeliefArguments& args) {
+  // Validate everything before printing anything. The options are checked by the library
+  // (Dist2BeliefOptions::validate, the Dist2Belief constructor), its field names mapped to
+  // the flags.
+  std::uint64_t total = 0;
+  const std::vector<std::uint64_t> counts = parse_counts(args, total);
+  if (args.method != "nonneg" && args.method != "pinv") {
+    throw_invalid("--dist2belief", args.method, "expected nonneg (default) or pinv");
+  }
+  Dist2BeliefOptions options;
+  options.epsilon = args.epsilon;
+  options.k_max = args.k_max;
+  options.method = args.method == "pinv" ? Dist2BeliefMethod::kPseudoInverse : Dist2BeliefMethod::kNonNegative;
+  const ConfidenceModel model = ConfidenceModel::from_name(args.model, "--confidence-model");
+  std::optional<Dist2Belief> to_belief;
+  with_flag_names({{"epsilon", "--epsilon"}, {"k_max", "--k-max"}, {"confidence", "--confidence"}},
+                  [&] { to_belief.emplace(options, model, args.confidence); });
+  const OutcomeValues values = parse_values(args, counts.size());
+
+  const BeliefFunction& belief = (*to_belief)(counts);
+  std::optional<Interval> bounds;
+  if (!values.values.empty()) bounds = belief.expectation(values.values, values.v_min, values.v_max);
+  if (args.json) {
+    print_json(belief, counts.size(), bounds);
+  } else {
+    print_table(args, belief, counts, total, values, bounds);
   }
 }
 

@@ -105,105 +105,132 @@ struct ErrorSummary {
   }
 };
 
-void run_report(const CalibrateArguments& args) {
-  const std::uint64_t seed = args.seed.empty() ? calibration::kDefaultReportSeed : parse_whole("--seed", args.seed, 0);
-  const std::uint64_t trials =
-      args.trials.empty() ? calibration::kDefaultReportTrials : parse_whole("--trials", args.trials, 1);
-  // The table the library was built with (absent: the calibrated model is skipped below).
-  std::optional<calibration::ConfidenceTable> table;
-  try {
-    table = calibration::parse_table_csv(detail::calibrated_confidence_csv());
-  } catch (const std::runtime_error&) {
-  }
-  if (seed == (table ? table->seed : calibration::kDefaultTableSeed)) {
-    throw_invalid("--seed", seed, "the report needs a fresh estimate: any seed but the table's");
-  }
-  const std::vector<int> ks{2, 3, 4, 8};
-  const std::vector<double> epsilons{0.1, 0.2, 0.3, 0.5};
-  constexpr std::uint64_t kMaxSamples = 200;
-
-  const auto& names = ConfidenceModel::names();
+// The report's grid and results: every model's error against a fresh estimate.
+struct CalibrationReport {
+  std::uint64_t seed = 0;
+  std::uint64_t trials = 0;
+  std::vector<int> ks{2, 3, 4, 8};
+  std::vector<double> epsilons{0.1, 0.2, 0.3, 0.5};
+  static constexpr std::uint64_t kMaxSamples = 200;
+  std::optional<calibration::ConfidenceTable> table;  // the one the library was built with
   std::vector<ConfidenceModel> models;
-  std::string calibrated_note;
-  for (const std::string& name : names) {
+  std::string calibrated_note;  // why the calibrated model was skipped, if it was
+  // Overall and per-k summaries, [model][0] overall, [model][1 + ki] per k.
+  std::vector<std::vector<ErrorSummary>> summaries;
+  double max_standard_error = 0.0;
+  double seconds = 0.0;
+};
+
+// Every confidence model, the calibrated one only if its table loads.
+void add_models(CalibrationReport& report) {
+  for (const std::string& name : ConfidenceModel::names()) {
     const ConfidenceModel model = ConfidenceModel::from_name(name);
     if (model.kind() == ConfidenceModel::Kind::kCalibrated) {
       try {
         model.confidence(0.5, 1.0, 2);
       } catch (const std::runtime_error& error) {
-        calibrated_note = error.what();
+        report.calibrated_note = error.what();
         continue;
       }
     }
-    models.push_back(model);
+    report.models.push_back(model);
   }
-  // Overall and per-k summaries, [model][0] overall, [model][1 + ki] per k.
-  std::vector<std::vector<ErrorSummary>> summaries(models.size(), std::vector<ErrorSummary>(ks.size() + 1));
-  double max_standard_error = 0.0;
+}
+
+void compute_errors(CalibrationReport& report) {
+  const auto& ks = report.ks;
+  const auto& epsilons = report.epsilons;
+  report.summaries.assign(report.models.size(), std::vector<ErrorSummary>(ks.size() + 1));
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t ki = 0; ki < ks.size(); ++ki) {
-    for (std::uint64_t n = 1; n <= kMaxSamples; ++n) {
-      const std::vector<double> fresh = calibration::estimate_confidence(ks[ki], n, epsilons, trials, seed);
+    for (std::uint64_t n = 1; n <= CalibrationReport::kMaxSamples; ++n) {
+      const std::vector<double> fresh = calibration::estimate_confidence(ks[ki], n, epsilons, report.trials, report.seed);
       for (std::size_t ei = 0; ei < epsilons.size(); ++ei) {
-        max_standard_error = std::max(max_standard_error, std::sqrt(fresh[ei] * (1.0 - fresh[ei]) / static_cast<double>(trials)));
-        for (std::size_t m = 0; m < models.size(); ++m) {
-          const double error = models[m].confidence(epsilons[ei], static_cast<double>(n), ks[ki]) - fresh[ei];
-          summaries[m][0].add(error, ks[ki], epsilons[ei], n);
-          summaries[m][1 + ki].add(error, ks[ki], epsilons[ei], n);
+        report.max_standard_error = std::max(report.max_standard_error,
+                                             std::sqrt(fresh[ei] * (1.0 - fresh[ei]) / static_cast<double>(report.trials)));
+        for (std::size_t m = 0; m < report.models.size(); ++m) {
+          const double error = report.models[m].confidence(epsilons[ei], static_cast<double>(n), ks[ki]) - fresh[ei];
+          report.summaries[m][0].add(error, ks[ki], epsilons[ei], n);
+          report.summaries[m][1 + ki].add(error, ks[ki], epsilons[ei], n);
         }
       }
     }
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
-  if (args.json) {
-    nlohmann::json out;
-    out["reference"] = {{"seed", seed},
-                        {"trials", trials},
-                        {"max_standard_error", max_standard_error},
-                        {"outcomes", ks},
-                        {"epsilons", epsilons},
-                        {"samples", {{"min", 1}, {"max", kMaxSamples}}}};
-    out["error"] = "model confidence minus Monte-Carlo estimate";
-    nlohmann::json list = nlohmann::json::array();
-    for (std::size_t m = 0; m < models.size(); ++m) {
-      nlohmann::json entry = summaries[m][0].to_json();
-      entry["model"] = std::string(models[m].name());
-      nlohmann::json by_k = nlohmann::json::array();
-      for (std::size_t ki = 0; ki < ks.size(); ++ki) {
-        nlohmann::json row = summaries[m][1 + ki].to_json();
-        row["outcomes"] = ks[ki];
-        by_k.push_back(row);
-      }
-      entry["by_outcomes"] = by_k;
-      list.push_back(entry);
+void print_report_json(const CalibrationReport& report) {
+  nlohmann::json out;
+  out["reference"] = {{"seed", report.seed},
+                      {"trials", report.trials},
+                      {"max_standard_error", report.max_standard_error},
+                      {"outcomes", report.ks},
+                      {"epsilons", report.epsilons},
+                      {"samples", {{"min", 1}, {"max", CalibrationReport::kMaxSamples}}}};
+  out["error"] = "model confidence minus Monte-Carlo estimate";
+  nlohmann::json list = nlohmann::json::array();
+  for (std::size_t m = 0; m < report.models.size(); ++m) {
+    nlohmann::json entry = report.summaries[m][0].to_json();
+    entry["model"] = std::string(report.models[m].name());
+    nlohmann::json by_k = nlohmann::json::array();
+    for (std::size_t ki = 0; ki < report.ks.size(); ++ki) {
+      nlohmann::json row = report.summaries[m][1 + ki].to_json();
+      row["outcomes"] = report.ks[ki];
+      by_k.push_back(row);
     }
-    out["models"] = list;
-    if (table) out["table"] = {{"seed", table->seed}, {"trials", table->trials}};
-    if (!calibrated_note.empty()) out["skipped"] = {{"calibrated", calibrated_note}};
-    print_json_line(out);
-    return;
+    entry["by_outcomes"] = by_k;
+    list.push_back(entry);
   }
-  std::cout << "Calibration error = model c minus a fresh Monte-Carlo estimate (seed " << seed << ", " << trials
-            << " trials per (k, N), standard error <= " << format(max_standard_error) << ")\n"
-            << "grid: k in {2, 3, 4, 8}, eps in {0.1, 0.2, 0.3, 0.5}, every N in 1.." << kMaxSamples << " ("
-            << ks.size() * epsilons.size() * kMaxSamples << " points); " << format(seconds, "%.1f")
-            << " s\n";
-  if (table) std::cout << "calibrated table: seed " << table->seed << ", " << table->trials << " trials per (k, N)\n";
+  out["models"] = list;
+  if (report.table) out["table"] = {{"seed", report.table->seed}, {"trials", report.table->trials}};
+  if (!report.calibrated_note.empty()) out["skipped"] = {{"calibrated", report.calibrated_note}};
+  print_json_line(out);
+}
+
+void print_report_table(const CalibrationReport& report) {
+  std::cout << "Calibration error = model c minus a fresh Monte-Carlo estimate (seed " << report.seed << ", "
+            << report.trials << " trials per (k, N), standard error <= " << format(report.max_standard_error) << ")\n"
+            << "grid: k in {2, 3, 4, 8}, eps in {0.1, 0.2, 0.3, 0.5}, every N in 1.." << CalibrationReport::kMaxSamples
+            << " (" << report.ks.size() * report.epsilons.size() * CalibrationReport::kMaxSamples << " points); "
+            << format(report.seconds, "%.1f") << " s\n";
+  if (report.table) {
+    std::cout << "calibrated table: seed " << report.table->seed << ", " << report.table->trials << " trials per (k, N)\n";
+  }
   std::cout << '\n';
   std::printf("%-11s %-4s %10s %10s %10s   %s\n", "model", "k", "mean|err|", "max|err|", "mean err", "max at (k, eps, N)");
-  for (std::size_t m = 0; m < models.size(); ++m) {
-    for (std::size_t row = 0; row <= ks.size(); ++row) {
-      const ErrorSummary& s = summaries[m][row];
-      const std::string k_label = row == 0 ? "all" : std::to_string(ks[row - 1]);
-      std::printf("%-11s %-4s %10.4f %10.4f %+10.4f   (%d, %.1f, %llu)\n", row == 0 ? std::string(models[m].name()).c_str() : "",
-                  k_label.c_str(), s.sum_abs / static_cast<double>(s.points), s.max_abs,
-                  s.sum_signed / static_cast<double>(s.points), s.max_k, s.max_epsilon,
-                  static_cast<unsigned long long>(s.max_samples));
+  for (std::size_t m = 0; m < report.models.size(); ++m) {
+    for (std::size_t row = 0; row <= report.ks.size(); ++row) {
+      const ErrorSummary& s = report.summaries[m][row];
+      const std::string k_label = row == 0 ? "all" : std::to_string(report.ks[row - 1]);
+      std::printf("%-11s %-4s %10.4f %10.4f %+10.4f   (%d, %.1f, %llu)\n",
+                  row == 0 ? std::string(report.models[m].name()).c_str() : "", k_label.c_str(),
+                  s.sum_abs / static_cast<double>(s.points), s.max_abs, s.sum_signed / static_cast<double>(s.points),
+                  s.max_k, s.max_epsilon, static_cast<unsigned long long>(s.max_samples));
     }
   }
   std::fflush(stdout);
-  if (!calibrated_note.empty()) std::cout << "\ncalibrated skipped: " << calibrated_note << '\n';
+  if (!report.calibrated_note.empty()) std::cout << "\ncalibrated skipped: " << report.calibrated_note << '\n';
+}
+
+void run_report(const CalibrateArguments& args) {
+  CalibrationReport report;
+  report.seed = args.seed.empty() ? calibration::kDefaultReportSeed : parse_whole("--seed", args.seed, 0);
+  report.trials = args.trials.empty() ? calibration::kDefaultReportTrials : parse_whole("--trials", args.trials, 1);
+  try {
+    report.table = calibration::parse_table_csv(detail::calibrated_confidence_csv());
+  } catch (const std::runtime_error&) {
+    // absent: the calibrated model is skipped (add_models)
+  }
+  if (report.seed == (report.table ? report.table->seed : calibration::kDefaultTableSeed)) {
+    throw_invalid("--seed", report.seed, "the report needs a fresh estimate: any seed but the table's");
+  }
+  add_models(report);
+  compute_errors(report);
+  if (args.json) {
+    print_report_json(report);
+  } else {
+    print_report_table(report);
+  }
 }
 
 }  // namespace

@@ -87,12 +87,10 @@ void print_grid_picture(const GridWorld& env, const std::vector<Cell>& path) {
   for (int y = h - 1; y >= 0; --y) std::cout << rows[static_cast<std::size_t>(y)] << '\n';
 }
 
+// Every given action must be one of the environment's (from its start state).
 template <Environment E>
-void simulate(const E& env, const SimulateArguments& args, std::uint64_t seed, const std::vector<Action>& given,
-              int steps) {
-  using State = typename E::State;
-  const State start = env.initial_state();
-  const auto allowed = env.actions(start);
+void check_given_actions(const E& env, const SimulateArguments& args, const std::vector<Action>& given) {
+  const auto allowed = env.actions(env.initial_state());
   for (std::size_t i = 0; i < given.size(); ++i) {
     if (std::find(allowed.begin(), allowed.end(), given[i]) == allowed.end()) {
       throw_invalid("--actions", args.actions,
@@ -100,67 +98,60 @@ void simulate(const E& env, const SimulateArguments& args, std::uint64_t seed, c
                         args.env + "; allowed: " + action_list(allowed));
     }
   }
-  Rng dynamics(derive_seed(seed, {1}));
-  Rng chooser(derive_seed(seed, {2}));
-  const Cell goal = env.goal();
-  EpisodeTracker<E> tracker(env, start);
-  std::vector<Cell> path = {env.position(start)};
+}
 
+// The first line (JSON) or the header and column titles (table).
+template <Environment E>
+void print_start(const E& env, const SimulateArguments& args, const typename E::State& start, int steps) {
   const Cell p0 = env.position(start);
+  const Cell goal = env.goal();
   if (args.json) {
     OrderedJson first = {{"t", 0}, {"x", p0.x}, {"y", p0.y}};
     if constexpr (kIsSailing<E>) first["heading"] = start.heading();
     first["goal"] = {goal.x, goal.y};
     print_ordered_line(first);
-  } else {
-    std::cout << args.env << ": start (" << p0.x << ", " << p0.y;
-    if constexpr (kIsSailing<E>) std::cout << ", heading " << start.heading();
-    std::cout << "), goal (" << goal.x << ", " << goal.y << "), " << steps << " steps\n";
-    std::cout << std::setw(5) << "t" << std::setw(8) << "action" << std::setw(5) << "x" << std::setw(5) << "y";
-    if constexpr (kIsSailing<E>) std::cout << std::setw(9) << "heading";
-    std::cout << std::setw(12) << "reward";
-    if constexpr (kIsSailing<E>) std::cout << std::setw(6) << "reef";
-    std::cout << std::setw(10) << "distance" << std::setw(10) << "terminal" << '\n';
+    return;
   }
+  std::cout << args.env << ": start (" << p0.x << ", " << p0.y;
+  if constexpr (kIsSailing<E>) std::cout << ", heading " << start.heading();
+  std::cout << "), goal (" << goal.x << ", " << goal.y << "), " << steps << " steps\n";
+  std::cout << std::setw(5) << "t" << std::setw(8) << "action" << std::setw(5) << "x" << std::setw(5) << "y";
+  if constexpr (kIsSailing<E>) std::cout << std::setw(9) << "heading";
+  std::cout << std::setw(12) << "reward";
+  if constexpr (kIsSailing<E>) std::cout << std::setw(6) << "reef";
+  std::cout << std::setw(10) << "distance" << std::setw(10) << "terminal" << '\n';
+}
 
-  State state = start;
-  for (int t = 1; t <= steps; ++t) {
-    Action action = 0;
-    if (!given.empty()) {
-      action = given[static_cast<std::size_t>(t - 1)];
-    } else {
-      const auto choices = env.actions(state);
-      const auto n = static_cast<std::uint64_t>(std::ranges::distance(choices));
-      action = *std::ranges::next(choices.begin(), static_cast<std::ptrdiff_t>(chooser.integer(n)));
-    }
-    const Transition<State> transition = env.step(state, action, dynamics);
-    tracker.record(transition);
-    state = transition.next;
-    const Cell p = env.position(state);
-    path.push_back(p);
-    const double distance = euclidean_distance(p, goal);
-    if (args.json) {
-      OrderedJson line = {{"t", t}, {"action", action}, {"x", p.x}, {"y", p.y}};
-      if constexpr (kIsSailing<E>) line["heading"] = state.heading();
-      line["reward"] = transition.reward;
-      if constexpr (kIsSailing<E>) line["reef"] = env.on_reef(state);
-      line["distance"] = distance;
-      line["terminal"] = transition.terminal;
-      print_ordered_line(line);
-    } else {
-      std::cout << std::setw(5) << t << std::setw(8) << action << std::setw(5) << p.x << std::setw(5) << p.y;
-      if constexpr (kIsSailing<E>) std::cout << std::setw(9) << state.heading();
-      std::cout << std::setw(12) << std::fixed << std::setprecision(4) << transition.reward;
-      if constexpr (kIsSailing<E>) std::cout << std::setw(6) << (env.on_reef(state) ? "yes" : "no");
-      std::cout << std::setw(10) << std::setprecision(3) << distance << std::setw(10)
-                << (transition.terminal ? "yes" : "no") << '\n';
-      std::cout.unsetf(std::ios::fixed);
-      std::cout << std::setprecision(6);
-    }
-    if (transition.terminal) break;
+// One step: a JSON line or a table row.
+template <Environment E>
+void print_step(const E& env, const SimulateArguments& args, int t, Action action,
+                const Transition<typename E::State>& transition) {
+  const auto& state = transition.next;
+  const Cell p = env.position(state);
+  const double distance = euclidean_distance(p, env.goal());
+  if (args.json) {
+    OrderedJson line = {{"t", t}, {"action", action}, {"x", p.x}, {"y", p.y}};
+    if constexpr (kIsSailing<E>) line["heading"] = state.heading();
+    line["reward"] = transition.reward;
+    if constexpr (kIsSailing<E>) line["reef"] = env.on_reef(state);
+    line["distance"] = distance;
+    line["terminal"] = transition.terminal;
+    print_ordered_line(line);
+    return;
   }
+  std::cout << std::setw(5) << t << std::setw(8) << action << std::setw(5) << p.x << std::setw(5) << p.y;
+  if constexpr (kIsSailing<E>) std::cout << std::setw(9) << state.heading();
+  std::cout << std::setw(12) << std::fixed << std::setprecision(4) << transition.reward;
+  if constexpr (kIsSailing<E>) std::cout << std::setw(6) << (env.on_reef(state) ? "yes" : "no");
+  std::cout << std::setw(10) << std::setprecision(3) << distance << std::setw(10) << (transition.terminal ? "yes" : "no")
+            << '\n';
+  std::cout.unsetf(std::ios::fixed);
+  std::cout << std::setprecision(6);
+}
 
-  const EpisodeMetrics& m = tracker.metrics();
+// The episode metrics: a {"summary": ...} line or a paragraph (and the grid's picture).
+template <Environment E>
+void print_summary(const E& env, const SimulateArguments& args, const EpisodeMetrics& m, const std::vector<Cell>& path) {
   if (args.json) {
     const nlohmann::json metrics = to_json(m);
     OrderedJson summary;
@@ -178,6 +169,37 @@ void simulate(const E& env, const SimulateArguments& args, std::uint64_t seed, c
             << (m.first_step_at_goal ? std::to_string(*m.first_step_at_goal) : std::string("never"))
             << (m.terminal ? " (episode ended in a terminal state)" : "") << '\n';
   if constexpr (std::is_same_v<E, GridWorld>) print_grid_picture(env, path);
+}
+
+template <Environment E>
+void simulate(const E& env, const SimulateArguments& args, std::uint64_t seed, const std::vector<Action>& given,
+              int steps) {
+  using State = typename E::State;
+  check_given_actions(env, args, given);
+  Rng dynamics(derive_seed(seed, {1}));
+  Rng chooser(derive_seed(seed, {2}));
+  const State start = env.initial_state();
+  EpisodeTracker<E> tracker(env, start);
+  std::vector<Cell> path = {env.position(start)};
+  print_start(env, args, start, steps);
+  State state = start;
+  for (int t = 1; t <= steps; ++t) {
+    Action action = 0;
+    if (!given.empty()) {
+      action = given[static_cast<std::size_t>(t - 1)];
+    } else {
+      const auto choices = env.actions(state);
+      const auto n = static_cast<std::uint64_t>(std::ranges::distance(choices));
+      action = *std::ranges::next(choices.begin(), static_cast<std::ptrdiff_t>(chooser.integer(n)));
+    }
+    const Transition<State> transition = env.step(state, action, dynamics);
+    tracker.record(transition);
+    state = transition.next;
+    path.push_back(env.position(state));
+    print_step(env, args, t, action, transition);
+    if (transition.terminal) break;
+  }
+  print_summary(env, args, tracker.metrics(), path);
 }
 
 void run_simulate(const SimulateArguments& args, bool have_actions, bool have_steps) {

@@ -163,33 +163,70 @@ void superset_sums(std::array<T, std::size_t{1} << L>& f) noexcept {
   }
 }
 
-template <int L>
-void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& point, double* x_out) noexcept {
-  constexpr int kSize = 1 << L;
-  const int n = k + 1;
-  const int high_bits = k - L;
-  const std::size_t blocks = std::size_t{1} << high_bits;
-  double magnitude = 0.0;
-  for (int i = 0; i < n; ++i) magnitude += std::abs(lambda[i]);
-  const double zero = 4.0 * std::numeric_limits<double>::epsilon() * magnitude;
+// The steps of evaluate_dual below are separate functions for reading only: each is
+// forced inline, so the evaluation compiles to the one loop nest it was written as (it is
+// the hot path of every AAGS backup; bench/belief_bench.cpp).
+#define AAGS_DUAL_STEP [[gnu::always_inline]] inline
 
-  const SortedLow<L> low(lambda);
-  std::array<double, (std::size_t{1} << (kMaxSolveOutcomes - 4))> t_high;  // blocks <= 2^(16-L)
+// |t| below this is 0 (rounding of λ_0 + Σ λ_i; the comment above).
+AAGS_DUAL_STEP double dual_zero(int k, const double* lambda) noexcept {
+  double magnitude = 0.0;
+  for (int i = 0; i < k + 1; ++i) magnitude += std::abs(lambda[i]);
+  return 4.0 * std::numeric_limits<double>::epsilon() * magnitude;
+}
+
+using HighSums = std::array<double, (std::size_t{1} << (kMaxSolveOutcomes - 4))>;  // blocks <= 2^(16-L)
+
+// t_high[h] = λ_0 + Σ_{e ∈ h} λ_e over the high elements (block h), subset sums by doubling.
+template <int L>
+AAGS_DUAL_STEP void high_sums(int k, const double* lambda, HighSums& t_high) noexcept {
   t_high[0] = lambda[0];
-  for (int b = 0; b < high_bits; ++b) {
+  for (int b = 0; b < k - L; ++b) {
     const std::size_t half = std::size_t{1} << b;
     for (std::size_t j = 0; j < half; ++j) t_high[half + j] = t_high[j] + lambda[L + b + 1];
   }
+}
 
+// Histograms over the prefix lengths: blocks with m_h = m; blocks with m_x = m, their
+// Σ t_high and Σ t_high².
+template <int L>
+struct BlockHistograms {
+  std::array<std::uint32_t, (1 << L) + 1> hessian_blocks{};
+  std::array<double, (1 << L) + 1> x_blocks{};
+  std::array<double, (1 << L) + 1> x_offset{};
+  std::array<double, (1 << L) + 1> x_offset_square{};
+};
+
+// One block's share of the high elements' rows: Σ x (`total`) into cover, and its
+// `sets` = m_h active sets into the Hessian counts of each high element e (with λ_0, with
+// itself, with the low elements through the prefix counts, with the other high elements).
+template <int L>
+AAGS_DUAL_STEP void add_block_to_high_rows(std::size_t block, const SortedLow<L>& low, std::size_t mh, double total,
+                                           std::array<double, kMaxDual>& cover, DualPoint& point) noexcept {
   auto& c = point.counts;
-  for (int i = 0; i < n; ++i) std::fill_n(c[static_cast<std::size_t>(i)].begin() + i, n - i, 0u);
-  std::array<double, kMaxDual> cover{};
-  // Histograms over the prefix lengths: blocks with m_h = m; blocks with m_x = m, their
-  // Σ t_high and Σ t_high².
-  std::array<std::uint32_t, kSize + 1> hessian_blocks{};
-  std::array<double, kSize + 1> x_blocks{};
-  std::array<double, kSize + 1> x_offset{};
-  std::array<double, kSize + 1> x_offset_square{};
+  const auto sets = static_cast<std::uint32_t>(mh);
+  for (std::size_t high = block; high != 0; high &= high - 1) {
+    const auto e = static_cast<std::size_t>(std::countr_zero(high)) + L + 1;  // dual index
+    cover[e] += total;
+    c[0][e] += sets;
+    c[e][e] += sets;
+    const std::uint64_t with = low.with[mh];
+    for (std::size_t a = 0; a < static_cast<std::size_t>(L); ++a) c[a + 1][e] += (with >> (8 * a)) & 0xFFu;
+    for (std::size_t other = high & (high - 1); other != 0; other &= other - 1) {
+      c[e][static_cast<std::size_t>(std::countr_zero(other)) + L + 1] += sets;
+    }
+  }
+}
+
+// The pass over the blocks: each block's active prefix (m_h for the Hessian, m_x <= m_h for
+// x > 0) by binary search, its rows of the high elements, the histograms the low elements
+// need, and x(λ) of the block when asked for.
+template <int L>
+AAGS_DUAL_STEP void accumulate_blocks(int k, const SortedLow<L>& low, const HighSums& t_high, double zero,
+                                      std::array<double, kMaxDual>& cover, BlockHistograms<L>& histograms,
+                                      DualPoint& point, double* x_out) noexcept {
+  constexpr int kSize = 1 << L;
+  const std::size_t blocks = std::size_t{1} << (k - L);
   for (std::size_t block = 0; block < blocks; ++block) {
     const double offset = t_high[block];
     double* x_block = x_out != nullptr ? x_out + (block << L) : nullptr;
@@ -202,31 +239,27 @@ void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& po
     while (positive > 0 && !(low.value[static_cast<std::size_t>(positive) - 1] > zero - offset)) --positive;
     const auto mh = static_cast<std::size_t>(in_hessian);
     const auto mx = static_cast<std::size_t>(positive);
-    ++hessian_blocks[mh];
-    x_blocks[mx] += 1.0;
-    x_offset[mx] += offset;
-    x_offset_square[mx] += offset * offset;
+    ++histograms.hessian_blocks[mh];
+    histograms.x_blocks[mx] += 1.0;
+    histograms.x_offset[mx] += offset;
+    histograms.x_offset_square[mx] += offset * offset;
     const double total = static_cast<double>(positive) * offset + low.sum[mx];
-    const auto sets = static_cast<std::uint32_t>(in_hessian);
-    for (std::size_t high = block; high != 0; high &= high - 1) {
-      const auto e = static_cast<std::size_t>(std::countr_zero(high)) + L + 1;  // dual index
-      cover[e] += total;
-      c[0][e] += sets;
-      c[e][e] += sets;
-      const std::uint64_t with = low.with[mh];
-      for (std::size_t a = 0; a < static_cast<std::size_t>(L); ++a) c[a + 1][e] += (with >> (8 * a)) & 0xFFu;
-      for (std::size_t other = high & (high - 1); other != 0; other &= other - 1) {
-        c[e][static_cast<std::size_t>(std::countr_zero(other)) + L + 1] += sets;
-      }
-    }
+    add_block_to_high_rows<L>(block, low, mh, total, cover, point);
     if (x_block != nullptr) {
       for (std::size_t m = 0; m < static_cast<std::size_t>(kSize); ++m) {
         x_block[low.position[m]] = m < mx ? offset + low.value[m] : 0.0;
       }
     }
   }
+}
 
-  // Per low position: the blocks in which it is active (suffix sums of the histograms).
+// The low elements' rows: per sorted index, the blocks whose prefix covers it (suffix sums
+// of the histograms), stored by position, then one superset-sum transform; returns Σ x².
+template <int L>
+AAGS_DUAL_STEP double add_low_rows(const SortedLow<L>& low, const BlockHistograms<L>& histograms,
+                                   std::array<double, kMaxDual>& cover, DualPoint& point) noexcept {
+  constexpr int kSize = 1 << L;
+  auto& c = point.counts;
   std::array<std::uint32_t, kSize> hessian_at{};  // by position
   std::array<double, kSize> x_at{};               // Σ x over blocks, by position
   double square = 0.0;
@@ -236,10 +269,10 @@ void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& po
   double offset_square_running = 0.0;
   for (int i = kSize - 1; i >= 0; --i) {
     const auto index = static_cast<std::size_t>(i);
-    hessian_running += hessian_blocks[index + 1];
-    count_running += x_blocks[index + 1];
-    offset_running += x_offset[index + 1];
-    offset_square_running += x_offset_square[index + 1];
+    hessian_running += histograms.hessian_blocks[index + 1];
+    count_running += histograms.x_blocks[index + 1];
+    offset_running += histograms.x_offset[index + 1];
+    offset_square_running += histograms.x_offset_square[index + 1];
     const double v = low.value[index];
     hessian_at[low.position[index]] = hessian_running;
     x_at[low.position[index]] = count_running * v + offset_running;
@@ -257,9 +290,16 @@ void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& po
     }
   }
   // (x_at[0] and hessian_at[0] sum over every block and position: Σ x and |S|.)
+  return square;
+}
 
-  // Take out the empty set and the singletons (dual index i, 0 for the empty set), deciding
-  // their activity by the same comparisons as the blocks.
+// Takes out the empty set and the singletons (dual index i, 0 for the empty set), which
+// are not unknowns of Eq. 6, deciding their activity by the same comparisons as the blocks.
+template <int L>
+AAGS_DUAL_STEP void remove_empty_and_singletons(int k, const double* lambda, const HighSums& t_high, double zero,
+                                                double& square, std::array<double, kMaxDual>& cover, DualPoint& point,
+                                                double* x_out) noexcept {
+  auto& c = point.counts;
   for (int i = 0; i <= k; ++i) {
     const std::size_t mask = i == 0 ? 0 : std::size_t{1} << (i - 1);
     const double offset = t_high[mask >> L];
@@ -276,7 +316,23 @@ void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& po
     }
     if (x_out != nullptr) x_out[mask] = 0.0;
   }
+}
 
+template <int L>
+void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& point, double* x_out) noexcept {
+  const int n = k + 1;
+  const double zero = dual_zero(k, lambda);
+  const SortedLow<L> low(lambda);
+  HighSums t_high;
+  high_sums<L>(k, lambda, t_high);
+  for (int i = 0; i < n; ++i) std::fill_n(point.counts[static_cast<std::size_t>(i)].begin() + i, n - i, 0u);
+  std::array<double, kMaxDual> cover{};
+  BlockHistograms<L> histograms;
+  accumulate_blocks<L>(k, low, t_high, zero, cover, histograms, point, x_out);
+  double square = add_low_rows<L>(low, histograms, cover, point);
+  remove_empty_and_singletons<L>(k, lambda, t_high, zero, square, cover, point, x_out);
+
+  // g(λ) = Bᵀλ - ½ Σ x², its gradient B - A x and the residual max |B - A x|.
   double value = -0.5 * square;
   double residual = 0.0;
   for (int i = 0; i < n; ++i) {
@@ -288,6 +344,7 @@ void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& po
   point.value = value;
   point.residual = residual;
 }
+#undef AAGS_DUAL_STEP
 
 // Evaluates the dual at λ (k >= 4); with x_out, also writes x(λ) by mask (2^k entries).
 void evaluate_dual(int k, const double* lambda, const double* rhs, DualPoint& point, double* x_out) noexcept {

@@ -1,22 +1,24 @@
 #pragma once
-// dist2belief: sampled outcome counts -> belief function (paper Alg. 1, Eq. 6; DESIGN §3).
+// dist2belief: sampled outcome counts -> belief function (paper Alg. 1, Eq. 6;
+// docs/ALGORITHMS.md §3, whose step numbers these are, as in src/dist2belief.cpp).
 //
 //   1. p_i = n_i / N,  Bel_i = max(0, p_i - ε/2),  Pl_i = min(1, p_i + ε/2).
 //   2. m({ω_i}) = Bel_i.
 //   3. Masses x_θ of the sets |θ| >= 2 solve Eq. 6:  Σ_{θ ∋ ω_i} x_θ = Pl_i - Bel_i  for
 //      every i, and Σ_θ x_θ = 1 - Σ_i Bel_i.
-//      [R] Default: the non-negative minimum-norm solution, min ||x||² s.t. Ax = B, x >= 0
+//   4. [R] Default: the non-negative minimum-norm solution, min ||x||² s.t. Ax = B, x >= 0
 //      (the paper's A^{-1}B / the released code's pseudo-inverse has negative masses for
 //      every k >= 4). Option kPseudoInverse keeps the literal pseudo-inverse to show it.
-//   4. k = 1: the mass 1 - Bel_1 goes to the frame Θ ∪ {L, U}.
-//   5. [R] k > K_max: the K_max - 1 most frequent outcomes (ties: lower index first) are
+//   5. k = 1: the mass 1 - Bel_1 goes to the frame Θ ∪ {L, U}.
+//   6. [R] k > K_max: the K_max - 1 most frequent outcomes (ties: lower index first) are
 //      kept, in index order, and the rest merged into one cell whose count is the sum of
 //      its members'; its value is the min (lower) / max (upper) of its members. That is
 //      outer with respect to which member holds the cell's mass, but NOT with respect to
 //      the unmerged belief function: the merged cell gets one interval p_M ± ε/2, narrower
 //      than its members' intervals together, so the bounds can be tighter than unmerged
 //      (tests/dist2belief_test.cpp shows a case).
-//   6. Shafer discounting by the confidence c: masses times c, the frame gets 1 - c.
+//   7. Shafer discounting by the confidence c: masses times c, the frame gets 1 - c.
+//   8. The structure depends on the counts alone: Dist2Belief (below) memoises it.
 
 #include <cstdint>
 #include <optional>

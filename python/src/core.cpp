@@ -302,7 +302,7 @@ outside a planner. The numbers are identical on every platform.)doc")
       "Seed of an independent stream, derive_seed(master, [i, j, ...]) (aags/rng.hpp; at most 3 indices).");
 }
 
-void bind_mass_functions(py::module_& m) {
+void bind_mass_function(py::module_& m) {
   py::class_<MassFunction>(m, "MassFunction", R"doc(Dempster–Shafer mass function (DESIGN §2).
 
 Frame: outcomes 0..n-1 plus the phantoms "L" (value V_min) and "U" (value V_max). A focal
@@ -367,7 +367,9 @@ Pl({0}) = 0.7.)doc")
         }
         return text + "})";
       });
+}
 
+void bind_belief_function(py::module_& m) {
   py::class_<BeliefFunction>(m, "BeliefFunction", R"doc(The belief function dist2belief builds from outcome counts.
 
 focal_sets are tuples of observed outcome indices (outcomes merged beyond k_max appear
@@ -437,7 +439,9 @@ pl hold Bel({i}) and Pl({i}) of every observed outcome.)doc")
         }
         return text + "})";
       });
+}
 
+void bind_dist2belief(py::module_& m) {
   m.def(
       "dist2belief",
       [](py::handle counts, double epsilon, const std::string& confidence_model, std::optional<double> confidence,
@@ -460,6 +464,12 @@ solution, the default; "pinv": the paper's literal pseudo-inverse, which has neg
 for k >= 4); beyond k_max outcomes the least frequent are merged; finally Shafer discounting
 by the confidence c = confidence_model(ε, N, k), or by `confidence` if given.
 The same computation as `aags belief --counts ... --json`.)doc");
+}
+
+void bind_mass_functions(py::module_& m) {
+  bind_mass_function(m);
+  bind_belief_function(m);
+  bind_dist2belief(m);
 }
 
 void bind_confidence(py::module_& m) {
