@@ -1,5 +1,9 @@
 #!/usr/bin/env bash
-# Installs every Debian package aags needs (idempotent) and builds Release into build/.
+# Installs every Debian package aags needs (idempotent) and builds Release into build/ what
+# the main job needs: the library, the CLI (build/aags) and the Python module (build/python).
+# A fresh build/ is configured without the test programs, benchmarks and fuzzers (most of a
+# full build's time); scripts/test.sh turns them on in the same build/ and builds them. An
+# existing build/ keeps its options, and only the three targets are built either way.
 #   scripts/setup.sh             install what is missing, then configure and build
 #   scripts/setup.sh --deps-only install what is missing, build nothing
 set -euo pipefail
@@ -27,5 +31,9 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 [ "${1:-}" = "--deps-only" ] && exit 0
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release >&2
-cmake --build build >&2
+if [ -f build/CMakeCache.txt ]; then
+  cmake -S . -B build >&2
+else
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DAAGS_BUILD_TESTS=OFF -DAAGS_BUILD_BENCHMARKS=OFF >&2
+fi
+cmake --build build --target aags_cli aags_python >&2

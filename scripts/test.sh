@@ -9,7 +9,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 scripts/setup.sh --deps-only
-[ -f build/CMakeCache.txt ] || cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+# The same build/ as scripts/setup.sh, with the tests and benchmarks turned on (setup.sh
+# configures a fresh build/ without them); on a build/ that has them this changes nothing.
+if [ -f build/CMakeCache.txt ]; then
+  cmake -S . -B build -DAAGS_BUILD_TESTS=ON -DAAGS_BUILD_BENCHMARKS=ON
+else
+  cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DAAGS_BUILD_TESTS=ON -DAAGS_BUILD_BENCHMARKS=ON
+fi
 cmake --build build
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 600
 
