@@ -42,8 +42,11 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
                  {"seeds", {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}}},
                  {"start", episode.start},
                  {"goal", episode.goal}};
-  for (const auto& [key, value] : to_json(episode.metrics).items()) record[key] = value;
-  for (const auto& [key, value] : decision_statistics_json(episode).items()) record[key] = value;
+  // (each JSON object named: items() of a temporary would dangle in the range-for)
+  const json metrics = to_json(episode.metrics);
+  for (const auto& [key, value] : metrics.items()) record[key] = value;
+  const json statistics = decision_statistics_json(episode);
+  for (const auto& [key, value] : statistics.items()) record[key] = value;
   if (record_trace && trace_out) {
     episode.trace["env"] = config.env;
     episode.trace["label"] = entry.label;
