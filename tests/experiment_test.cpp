@@ -26,6 +26,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "aags/error.hpp"
 #include "aags/experiment/runner.hpp"
 #include "aags/experiment/study.hpp"
 #include "aags/rng.hpp"
@@ -402,16 +403,16 @@ TEST_F(ExperimentTest, ConfigErrorsExitTwoWithAMessageNamingTheField) {
 // The library names its own inputs (the RunOptions members, as Python's keywords), never the
 // command line's flags; the command line passes its flags (tested in cli_validation_test).
 TEST_F(ExperimentTest, LibraryMessagesNameTheRunOptionsFields) {
-  const aags::experiment::StudyConfig config = aags::experiment::StudyConfig::from_json(json::parse(std::ifstream(smoke_)));
-  const auto message_of = [&](const aags::experiment::RunOptions& options) -> std::string {
+  const ::aags::experiment::StudyConfig config = ::aags::experiment::StudyConfig::from_json(json::parse(std::ifstream(smoke_)));
+  const auto message_of = [&](const ::aags::experiment::RunOptions& options) -> std::string {
     try {
-      aags::experiment::run_study(config, options);
-    } catch (const aags::InvalidArgument& error) {
+      ::aags::experiment::run_study(config, options);
+    } catch (const ::aags::InvalidArgument& error) {
       return error.what();
     }
     return "(no error)";
   };
-  aags::experiment::RunOptions options;
+  ::aags::experiment::RunOptions options;
   options.progress = false;
   options.out_dir = scratch_ / "study";
   options.threads = 5000;
@@ -421,8 +422,8 @@ TEST_F(ExperimentTest, LibraryMessagesNameTheRunOptionsFields) {
   EXPECT_THAT(message_of(options), StartsWith("shard = 3/3 is invalid"));
   EXPECT_THAT([] {
     try {
-      aags::experiment::parse_shard("1/0");
-    } catch (const aags::InvalidArgument& error) {
+      ::aags::experiment::parse_shard("1/0");
+    } catch (const ::aags::InvalidArgument& error) {
       return std::string(error.what());
     }
     return std::string();
@@ -434,13 +435,13 @@ TEST_F(ExperimentTest, LibraryMessagesNameTheRunOptionsFields) {
   ASSERT_EQ(message_of(options), "(no error)");
   EXPECT_THAT(message_of(options), AllOf(StartsWith("out_dir = " + options.out_dir.string() + " is invalid"),
                                          HasSubstr("use resume or another directory")));
-  aags::experiment::StudyConfig other = config;
+  ::aags::experiment::StudyConfig other = config;
   other.master_seed += 1;
   options.resume = true;
   try {
-    aags::experiment::run_study(other, options);
+    ::aags::experiment::run_study(other, options);
     ADD_FAILURE() << "resumed another study";
-  } catch (const aags::InvalidArgument& error) {
+  } catch (const ::aags::InvalidArgument& error) {
     EXPECT_THAT(error.what(), StartsWith("resume = " + options.out_dir.string() + " is invalid"));
   }
   // A front end's names replace the library's in every message.
@@ -453,7 +454,7 @@ TEST_F(ExperimentTest, LibraryMessagesNameTheRunOptionsFields) {
 // a file-size limit (RLIMIT_FSIZE, as in cli_validation_test) stands in for a full disk, in
 // a child process so the limit does not reach this one.
 TEST_F(ExperimentTest, ARecordThatCannotBeWrittenIsAnIoError) {
-  const aags::experiment::StudyConfig config = aags::experiment::StudyConfig::from_json(json::parse(std::ifstream(smoke_)));
+  const ::aags::experiment::StudyConfig config = ::aags::experiment::StudyConfig::from_json(json::parse(std::ifstream(smoke_)));
   const fs::path dir = scratch_ / "limited";
   const fs::path report = scratch_ / "report.txt";
   const pid_t pid = fork();
@@ -467,13 +468,13 @@ TEST_F(ExperimentTest, ARecordThatCannotBeWrittenIsAnIoError) {
       getrlimit(RLIMIT_FSIZE, &cap);
       cap.rlim_cur = 2000;  // config.json and two records fit
       setrlimit(RLIMIT_FSIZE, &cap);
-      aags::experiment::RunOptions options;
+      ::aags::experiment::RunOptions options;
       options.out_dir = dir;
       options.threads = 1;
       options.progress = false;
       try {
-        aags::experiment::run_study(config, options);
-      } catch (const aags::IoError& error) {
+        ::aags::experiment::run_study(config, options);
+      } catch (const ::aags::IoError& error) {
         outcome = std::string("IoError: ") + error.what();
       } catch (const std::exception& error) {
         outcome = std::string("other: ") + error.what();
