@@ -444,13 +444,11 @@ Raises ValueError before the first plan() and after reset() or run_episode().)do
       m, "UCT", PlannerKind::kUct,
       planner_doc("UCT(model, config=None, **parameters): Upper Confidence bounds applied to Trees (Kocsis & "
                   "Szepesvári 2006; DESIGN §7), the ambiguity-neutral baseline.", "uct"));
-#if AAGS_PYTHON_HAVE_GBOP
   bind_planner<GbopHandle>(
       m, "GBOP", PlannerKind::kGbop,
       planner_doc("GBOP(model, config=None, **parameters): Monte-Carlo Graph Search, stochastic GBOP (Leurent & "
                   "Maillard 2020; DESIGN §7): KL-ball confidence regions on the search graph, recommendation "
                   "argmax Q⁻.", "gbop"));
-#endif
 
   m.def(
       "run_episode",

@@ -33,7 +33,7 @@
 #include "aags/planners/aags.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/planners/gbop.hpp"
-#include "aags/planners/planner_factory.hpp"  // to_json(Decision)
+#include "aags/planners/decision_json.hpp"  // to_json(Decision)
 #include "aags/planners/search_graph.hpp"
 #include "aags/planners/uct.hpp"
 #include "aags/planners/value_bounds.hpp"
