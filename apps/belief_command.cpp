@@ -1,5 +1,5 @@
-// `aags belief`: counts -> belief function (dist2belief, DESIGN §3) and, given outcome
-// values, its lower and upper expectation (DESIGN §2).
+// `aags belief`: counts -> belief function (dist2belief, docs/ALGORITHMS.md §3) and, given outcome
+// values, its lower and upper expectation (docs/ALGORITHMS.md §2).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // `aags calibrate`: generates the calibrated confidence table (data/calibrated_confidence.csv)
 // by Monte-Carlo, or reports every confidence model's calibration error against a fresh
-// Monte-Carlo estimate (DESIGN §4, docs/CONFIDENCE.md).
+// Monte-Carlo estimate (docs/ALGORITHMS.md §4, docs/CONFIDENCE.md).
 #include <chrono>
 #include <cmath>
 #include <cstdint>

@@ -1,5 +1,5 @@
 // `aags confidence`: the confidence c(ε, N, k) of a confidence model, or the smallest whole
-// number of samples at which it reaches a required confidence (DESIGN §4, docs/CONFIDENCE.md).
+// number of samples at which it reaches a required confidence (docs/ALGORITHMS.md §4, docs/CONFIDENCE.md).
 #include <charconv>
 #include <cmath>
 #include <cstdint>

@@ -1,4 +1,4 @@
-// `aags experiment CONFIG.json --out DIR`: runs a study (DESIGN §9). See
+// `aags experiment CONFIG.json --out DIR`: runs a study (docs/ALGORITHMS.md §9). See
 // include/aags/experiment/runner.hpp for the files it writes and how seeds are derived.
 #include <iostream>
 #include <optional>

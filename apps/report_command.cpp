@@ -1,5 +1,5 @@
 // `aags report DIR [--baseline LABEL] [--csv] [--json]`: the summary table of a study
-// (issue 5): per entry mean and 95% bootstrap CI of total reward and reef steps, and the
+// per entry: mean and 95% bootstrap CI of total reward and reef steps, and the
 // paired difference to the baseline (the first UCT entry by default).
 #include <filesystem>
 #include <iostream>

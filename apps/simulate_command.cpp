@@ -1,5 +1,5 @@
 // `aags simulate`: runs one episode of an environment with given or uniformly random
-// actions and prints it (DESIGN §8, docs/ENVIRONMENTS.md):
+// actions and prints it (docs/ALGORITHMS.md §8, docs/ENVIRONMENTS.md):
 //   --json: {"t": 0, "x", "y", "heading" (sailing), "goal": [gx, gy]}, then per step
 //   {"t", "action", "x", "y", "heading" (sailing), "reward", "reef" (sailing), "distance",
 //   "terminal"}, then {"summary": {episode metrics}}; otherwise a table (and, for grids, an

@@ -1,4 +1,4 @@
-// Benchmarks of the belief-function core (DESIGN §2-§3):
+// Benchmarks of the belief-function core (docs/ALGORITHMS.md §2-§3):
 //   * dist2belief from counts, k = 2, 3, 4, 8, 12, non-negative and pseudo-inverse
 //     (targets: <= 1 µs for k <= 4, <= 100 µs for k = 12, Release);
 //   * lower + upper expectation of a cached belief function, k <= 4 (target <= 50 ns).

@@ -1,4 +1,4 @@
-// Environment speed (issue 3 targets: sailing 40x40 step <= 2 µs, state hash <= 200 ns).
+// Environment speed (targets: sailing 40x40 step <= 2 µs, state hash <= 200 ns).
 // Run: build/bench/env_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 

@@ -11,7 +11,7 @@ The river path: positions 0..8, the goal at 8 (reward 1, terminal), -0.02 per ot
 Jumping is optimal where the expected gain beats the risk (value iteration below prints
 the optimal policy, close to a tie at position 0); whether a planner jumps depends on how it
 treats the ambiguity of what it has only sampled a few times. Note what dist2belief makes of
-the sure walk: one observed outcome (k = 1) keeps ε/2 of its mass on the frame (DESIGN §3
+the sure walk: one observed outcome (k = 1) keeps ε/2 of its mass on the frame (docs/ALGORITHMS.md §3
 step 5), more ambiguity than the two-outcome jump has once both outcomes are seen, so here
 robust AAGS (α = 0) tends to jump and optimistic AAGS (α = 1) to walk. A run (budget 500,
 10 episodes) printed:

@@ -1,4 +1,4 @@
-// libFuzzer harness: dist2belief (paper Alg. 1, Eq. 6; DESIGN §3) on arbitrary counts.
+// libFuzzer harness: dist2belief (paper Alg. 1, Eq. 6; docs/ALGORITHMS.md §3) on arbitrary counts.
 //
 // Input layout (ByteReader, little-endian; fuzz/make_seeds.py writes the seeds):
 //   u8  flags   bits 0-1 confidence model (paper, logistic, hoeffding, calibrated)

@@ -1,5 +1,5 @@
 // libFuzzer harness: the KL-ball maximiser and minimiser (aags/planners/kl_ball.hpp,
-// Filippi, Cappé & Garivier 2010, App. A), the backup of GBOP (DESIGN §7).
+// Filippi, Cappé & Garivier 2010, App. A), the backup of GBOP (docs/ALGORITHMS.md §7).
 //
 // Input layout (ByteReader, little-endian; fuzz/make_seeds.py writes the seeds):
 //   u8  flags   bit 1 p̂ entries are raw doubles (else weights u16, normalised)

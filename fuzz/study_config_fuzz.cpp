@@ -1,4 +1,4 @@
-// libFuzzer harness: the config readers a user reaches with a JSON file (issue 7).
+// libFuzzer harness: the config readers a user reaches with a JSON file.
 //
 // The input is the bytes of a config file. They are parsed as JSON the way the CLI does
 // (aags::experiment::parse_json_text: malformed JSON is an InvalidArgument with line and

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures of a study directory written by `aags experiment` (issue 5; paper Figs. 1, 3-5).
+"""Figures of a study directory written by `aags experiment` (paper Figs. 1, 3-5).
 
 Usage: /usr/bin/python3 scripts/plot_results.py DIR [--out FIGDIR] [--window W]
                                                 [--episode-label LABEL] [--episode-trial I]

@@ -290,7 +290,7 @@ std::string format_number(double value, const char* format) {
 
 std::string table_to_csv(const ConfidenceTable& table) {
   std::string out;
-  out += "# aags calibrated confidence table (DESIGN section 4, docs/CONFIDENCE.md)\n";
+  out += "# aags calibrated confidence table (docs/ALGORITHMS.md §4, docs/CONFIDENCE.md)\n";
   out += "# c(eps, N, k) = P(max_i |phat_i - p_i| < eps/2), p ~ Dirichlet(1_k), N phat ~ Multinomial(N, p)\n";
   out += "# command: aags calibrate --out data/calibrated_confidence.csv --seed " + std::to_string(table.seed) +
          " --trials " + std::to_string(table.trials) + "\n";

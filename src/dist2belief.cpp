@@ -450,7 +450,7 @@ const DualMatrix& gram_pseudo_inverse(int k);
 // singular). Leaves x in w.x, A x in w.cover and λ in lambda[0..k].
 SolveStats solve_nonnegative(int k, const double* rhs, Workspace& w, double* lambda) {
   const int n = k + 1;
-  // Start. Without clipping (Σ_i d_i = 2r for the intervals of DESIGN §3 step 1, k >= 3:
+  // Start. Without clipping (Σ_i d_i = 2r for the intervals of docs/ALGORITHMS.md §3 step 1, k >= 3:
   // every feasible x lives on pairs) the solution is x_pair = c = 2r / (k (k-1)), whose dual
   // λ_0 = 3c, λ_i = -c gives t_pair = c, t_triple = 0, t_larger < 0: exact at once. Otherwise
   // the dual of the minimum-norm solution without the sign constraint, (A Aᵀ)⁺ B, which is
@@ -556,7 +556,7 @@ SolveStats solve_eq6(std::span<const double> bel, std::span<const double> pl, Di
     rhs[i + 1] = pl[static_cast<std::size_t>(i)] - bel[static_cast<std::size_t>(i)];
   }
   if (k == 1) {
-    // No unknowns: the mass Eq. 6 cannot place goes to the frame (DESIGN §3 step 5).
+    // No unknowns: the mass Eq. 6 cannot place goes to the frame (docs/ALGORITHMS.md §3 step 5).
     std::fill_n(w.x.begin(), masks, 0.0);
     SolveStats stats;
     stats.residual = std::max(std::abs(rhs[0]), std::abs(rhs[1]));
@@ -589,7 +589,7 @@ SolveStats solve_eq6(std::span<const double> bel, std::span<const double> pl, Di
   }
 
   if (stats.residual > kEq6Tolerance) {
-    // Guard (never reached for intervals built as in DESIGN §3 step 1, see the tests):
+    // Guard (never reached for intervals built as in docs/ALGORITHMS.md §3 step 1, see the tests):
     // scale x down until no row exceeds its right-hand side, and give the mass that is
     // then missing from the total to the frame, so masses stay >= 0 and sum to 1.
     double scale = 1.0;
@@ -680,7 +680,7 @@ BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2Bel
   }
   if (total == 0) throw_invalid("counts total", 0, "at least one sample is needed");
 
-  // Cells (DESIGN §3 step 6): the outcomes themselves, or for k > K_max the K_max - 1 most
+  // Cells (docs/ALGORITHMS.md §3 step 6): the outcomes themselves, or for k > K_max the K_max - 1 most
   // frequent outcomes (ties: lower index first) in index order and one cell of the rest.
   const std::size_t k = counts.size();
   std::array<std::uint64_t, kMaxSolveOutcomes> cell_counts{};

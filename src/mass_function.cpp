@@ -85,7 +85,7 @@ double MassFunction::plausibility(FocalSet b) const noexcept {
   return sum;
 }
 
-// The expectations below are the Choquet integrals of DESIGN §2: each focal set contributes
+// The expectations below are the Choquet integrals of docs/ALGORITHMS.md §2: each focal set contributes
 // its mass times the min (lower) or max (upper) value over its members, with q(L) = V_min
 // and q(U) = V_max. Members are visited by iterating the set bits of the outcome mask.
 

@@ -1,4 +1,4 @@
-// Tests of the AAGS planner (include/aags/planners/aags.hpp; DESIGN §6, paper Alg. 2).
+// Tests of the AAGS planner (include/aags/planners/aags.hpp; docs/ALGORITHMS.md §6, paper Alg. 2).
 #include "aags/planners/aags.hpp"
 
 #include <gtest/gtest.h>
@@ -265,7 +265,7 @@ TabularModel make_deep_attitude() {
 }
 
 TEST(Aags, AttitudeSwitchPointMatchesTheHandDerivation) {
-  // Hand derivation (DESIGN §3 facts, V_min = 0, V_max = W = 1/(1-γ)): a deterministic pair
+  // Hand derivation (docs/ALGORITHMS.md §3 steps 4, 5, 7, V_min = 0, V_max = W = 1/(1-γ)): a deterministic pair
   // sampled N times has one outcome with Bel = 1 - ε/2, the frame gets the rest, then
   // discounting by c = conf(ε, N): with c' = c(1 - ε/2),
   //   Q⁻ = c'·v,     Q⁺ = c'·v + (1 - c')·W.

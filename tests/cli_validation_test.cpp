@@ -1,4 +1,4 @@
-// Every user input of the `aags` tool is validated (issue 7; docs/INPUTS.md): one table of
+// Every user input of the `aags` tool is validated (docs/INPUTS.md): one table of
 // command line -> expected exit code and message parts, run through the real binary, plus
 // the output guarantees: a failing run never touches existing results, a write that fails
 // (full disk, file-size limit, closed pipe) is reported with exit 2 and resumes cleanly.

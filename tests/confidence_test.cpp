@@ -1,4 +1,4 @@
-// Tests of the confidence models (DESIGN §4, include/aags/confidence.hpp): the formulas at
+// Tests of the confidence models (docs/ALGORITHMS.md §4, include/aags/confidence.hpp): the formulas at
 // hand-computed points, monotonicity, the exact inverses against the closed forms, the
 // unreachable cases, argument validation, and the `aags confidence` command.
 #include "aags/confidence.hpp"
@@ -38,7 +38,7 @@ TEST(ConfidenceFormula, LogisticAtDesignPoints) {
   // ε = 0.2: k_l = 0.2·ln(1/((2/3)·0.8) + 1/2) = 0.2·ln(2.375). N = 5: k_l·N = ln 2.375, so
   // σ = 2.375/3.375 = 19/27 and c = 1.5·19/27 - 1/2 = 5/9.
   EXPECT_NEAR(kLogistic.confidence(0.2, 5), 5.0 / 9.0, 1e-14);
-  EXPECT_NEAR(kLogistic.confidence(0.2, 5), 0.556, 5e-4);  // DESIGN §4
+  EXPECT_NEAR(kLogistic.confidence(0.2, 5), 0.556, 5e-4);  // docs/ALGORITHMS.md §4
   // N = 20: e^{-k_l N} = 2.375^{-4}.
   EXPECT_NEAR(kLogistic.confidence(0.2, 20), 1.5 / (1.0 + std::pow(2.375, -4)) - 0.5, 1e-14);
   EXPECT_NEAR(kLogistic.confidence(0.2, 20), 0.954, 5e-4);
@@ -53,7 +53,7 @@ TEST(ConfidenceFormula, PaperAtDesignPoints) {
   // ε = 0.2: k_p = 0.2·ln(23/15)². N = 5: k_p N = ln(23/15)².
   const double l = std::log(23.0 / 15.0);
   EXPECT_NEAR(kPaper.confidence(0.2, 5), 1.0 - (std::exp(-l * l) + 1.0 / 6.0) / 1.25, 1e-14);
-  EXPECT_NEAR(kPaper.confidence(0.2, 5), 0.20, 5e-3);  // DESIGN §4
+  EXPECT_NEAR(kPaper.confidence(0.2, 5), 0.20, 5e-3);  // docs/ALGORITHMS.md §4
   EXPECT_NEAR(kPaper.confidence(0.2, 20), 1.0 - (std::exp(-4 * l * l) + 1.0 / 6.0) / 1.25, 1e-14);
   EXPECT_NEAR(kPaper.confidence(0.2, 20), 0.481, 5e-4);
   // Range [1/15, 13/15): c(ε, 0) = 1 - (7/6)/1.25 = 1/15; N → ∞ gives 1 - (1/6)/1.25 = 13/15.
@@ -85,7 +85,7 @@ TEST(ConfidenceFormula, CalibratedBasics) {
   // More outcomes, less confidence (a k-outcome estimate must hold for every outcome).
   EXPECT_GT(kCalibrated.confidence(0.2, 20, 2), kCalibrated.confidence(0.2, 20, 8));
   // k = 2, ε = 0.2: the exact integral (calibration_test) gives 0.4449 at N = 5 and 0.7444 at
-  // N = 20 (DESIGN §4 quotes a rougher MC: 0.43, 0.73). Tolerance 0.01 = 4.5 standard errors
+  // N = 20 (docs/ALGORITHMS.md §4 quotes a rougher MC: 0.43, 0.73). Tolerance 0.01 = 4.5 standard errors
   // of the 50000-trial table.
   EXPECT_NEAR(kCalibrated.confidence(0.2, 5, 2), 0.4449, 0.01);
   EXPECT_NEAR(kCalibrated.confidence(0.2, 20, 2), 0.7444, 0.01);
@@ -200,7 +200,7 @@ TEST(ConfidenceInverse, RoundTripAndSmallestWholeN) {
 }
 
 TEST(ConfidenceInverse, DesignThresholds) {
-  // DESIGN §4: ε = 0.2, c_req = 0.9. logistic: ln(1.4/0.1)/(0.2 ln 2.375) = 15.26 -> 16;
+  // docs/ALGORITHMS.md §4: ε = 0.2, c_req = 0.9. logistic: ln(1.4/0.1)/(0.2 ln 2.375) = 15.26 -> 16;
   // hoeffding (k = 2): 2 ln 40/0.04 = 184.4 -> 185; paper: 0.9 > 13/15, never.
   EXPECT_EQ(kLogistic.samples_needed(0.2, 0.9), 16u);
   EXPECT_EQ(kHoeffding.samples_needed(0.2, 0.9, 2), 185u);

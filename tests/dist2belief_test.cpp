@@ -1,4 +1,4 @@
-// Tests of src/dist2belief.cpp: counts -> belief function (paper Alg. 1, Eq. 6; DESIGN §3).
+// Tests of src/dist2belief.cpp: counts -> belief function (paper Alg. 1, Eq. 6; docs/ALGORITHMS.md §3).
 //
 // Independent truth used here: closed forms of Eq. 6 derived by hand (below, per test), the
 // KKT conditions of min ||x||² s.t. A x = B, x >= 0 checked from scratch, a second solver
@@ -36,7 +36,7 @@ Dist2BeliefOptions options_with(double epsilon, Dist2BeliefMethod method = Dist2
   return options;
 }
 
-// DESIGN §3 step 1, recomputed here.
+// docs/ALGORITHMS.md §3 step 1, recomputed here.
 struct Intervals {
   std::vector<double> bel, pl, p;
 };
@@ -197,7 +197,7 @@ TEST(Dist2Belief, DiscountingScalesMassesAndFillsTheFrame) {
 // ---- the pseudo-inverse option --------------------------------------------------------
 
 TEST(Dist2Belief, PseudoInverseHasNegativeMassForFourOutcomes) {
-  // DESIGN §3 step 4, k = 4 unclipped: A⁺B gives pairs 4ε/13, triples ε/13 and the full
+  // docs/ALGORITHMS.md §3 step 4, k = 4 unclipped: A⁺B gives pairs 4ε/13, triples ε/13 and the full
   // set -2ε/13. Check: per outcome 3·4ε/13 + 3·ε/13 - 2ε/13 = ε = d_i, and in total
   // 6·4ε/13 + 4·ε/13 - 2ε/13 = 2ε = r.
   const double epsilon = 0.2;
@@ -543,7 +543,7 @@ TEST(Dist2Belief, GuardPutsTheDeficitOnTheFrameForInconsistentIntervals) {
 // Pl({ω_i})] = [Bel_i, Pl_i] (Eq. 6 makes Pl({ω_i}) = Bel_i + d_i), so it lies inside the
 // interval set, and the interval set's bounds bracket the belief function's. But the
 // credal set also reaches the phantoms L, U whenever the frame Θ ∪ {L, U} has mass: for
-// k = 1 it holds 1 - Bel_1 (DESIGN §3 step 5), for k >= 2 none (Σ_i Bel_i + r = 1). So the
+// k = 1 it holds 1 - Bel_1 (docs/ALGORITHMS.md §3 step 5), for k >= 2 none (Σ_i Bel_i + r = 1). So the
 // interval set is taken over Θ ∪ {phantom} with the phantom in [0, m(frame)], m(frame) =
 // 1 - Bel_1 for k = 1 and 0 otherwise, recomputed here from the rules, not read from
 // the belief function; its value is V_min for the lower and V_max for the upper bound.
@@ -715,7 +715,7 @@ TEST(Dist2Belief, MergingMatchesTheBeliefFunctionOfTheMergedCounts) {
 }
 
 TEST(Dist2Belief, MergedCellValuesBoundEveryChoiceOfMemberValues) {
-  // What the [R] merge does guarantee (DESIGN §3 step 6): for the belief function over
+  // What the [R] merge does guarantee (docs/ALGORITHMS.md §3 step 6): for the belief function over
   // cells, taking the min (lower) / max (upper) of a cell's member values bounds the
   // expectation with any one member's value standing for the cell.
   Rng rng(31);
@@ -845,7 +845,7 @@ TEST(Dist2BeliefMemo, ValidatesItsOptions) {
 }
 
 TEST(Dist2BeliefMemo, LogisticConfidenceDiscounts) {
-  // DESIGN §4 logistic model: c = 1.5·σ(k_l(ε)·N) - 0.5, k_l(ε) = ε·ln(1/((2/3)(1-ε)) + 1/2).
+  // docs/ALGORITHMS.md §4 logistic model: c = 1.5·σ(k_l(ε)·N) - 0.5, k_l(ε) = ε·ln(1/((2/3)(1-ε)) + 1/2).
   const double epsilon = 0.2;
   Dist2Belief memo(options_with(epsilon), ConfidenceModel::Kind::kLogistic);
   for (std::uint64_t n : {1u, 4u, 10u, 40u}) {

@@ -1,4 +1,4 @@
-// make_env (aags/env/factory.hpp): names, defaults (DESIGN §8), every key's type and range
+// make_env (aags/env/factory.hpp): names, defaults (docs/ALGORITHMS.md §8), every key's type and range
 // checks with messages naming the key, the value and what is allowed, and seeding.
 #include "aags/env/factory.hpp"
 

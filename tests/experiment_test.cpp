@@ -1,5 +1,5 @@
-// The experiment runner end to end through the `aags` binary (issue 5): smoke study,
-// thread-count invariance, repeated SIGKILL + resume (issue 7: nothing lost), the directory
+// The experiment runner end to end through the `aags` binary: smoke study,
+// thread-count invariance, repeated SIGKILL + resume (docs/EXPERIMENTS.md "Nothing lost"), the directory
 // lock, shards + merge, config validation.
 #include <fcntl.h>
 #include <sys/file.h>
@@ -218,7 +218,7 @@ std::size_t check_killed_records(const fs::path& dir) {
   return complete;
 }
 
-// Nothing lost (issue 7): a study killed with SIGKILL at random moments, again and again,
+// Nothing lost (docs/EXPERIMENTS.md): a study killed with SIGKILL at random moments, again and again,
 // and resumed each time ends with exactly the records of an uninterrupted run.
 TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRun) {
   // 20 trials x 3 entries of 40 steps: long enough for kills to land mid-run.

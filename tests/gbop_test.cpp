@@ -1,4 +1,4 @@
-// Tests of the GBOP planner (include/aags/planners/gbop.hpp; DESIGN §7).
+// Tests of the GBOP planner (include/aags/planners/gbop.hpp; docs/ALGORITHMS.md §7).
 #include "aags/planners/gbop.hpp"
 
 #include <gtest/gtest.h>

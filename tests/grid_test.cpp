@@ -1,4 +1,4 @@
-// GridWorld and GridTunnel (DESIGN §8): moves, borders, terminal goal, the reward cases by
+// GridWorld and GridTunnel (docs/ALGORITHMS.md §8): moves, borders, terminal goal, the reward cases by
 // hand, the slip frequency by a fixed-seed count, determinism and the episode metrics.
 #include "aags/env/grid_world.hpp"
 

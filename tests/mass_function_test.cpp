@@ -1,4 +1,4 @@
-// Tests of src/mass_function.cpp: Dempster–Shafer mass functions (DESIGN §2).
+// Tests of src/mass_function.cpp: Dempster–Shafer mass functions (docs/ALGORITHMS.md §2).
 #include "aags/mass_function.hpp"
 
 #include <algorithm>
@@ -18,7 +18,7 @@ constexpr FocalSet kS1 = FocalSet::singleton(0);
 constexpr FocalSet kS2 = FocalSet::singleton(1);
 constexpr FocalSet kS12{0b11, 0};
 
-// The paper's worked example (§II, DESIGN §2): m({s1,s2}) = 0.6, m({s1}) = 0.1, m({s2}) = 0.3.
+// The paper's worked example (§II, docs/ALGORITHMS.md §2): m({s1,s2}) = 0.6, m({s1}) = 0.1, m({s2}) = 0.3.
 MassFunction paper_example() {
   MassFunction m(2);
   m.add(kS12, 0.6);

@@ -1,4 +1,4 @@
-// Numerical edge cases of the belief side (issue 7): dist2belief (DESIGN §3), mass
+// Numerical edge cases of the belief side: dist2belief (docs/ALGORITHMS.md §3), mass
 // functions (§2), confidence models (§4) and the α-Hurwicz criterion (§5) at ε → 0 (1e-12,
 // 1e-300, subnormal) and ε = 1, counts up to 1e9 and totals near 2^64, k = 1 and k ≫ K_max,
 // V_min = V_max, and values of mixed huge/tiny magnitude (1e300 with 1e-300, ±1e308).
@@ -313,7 +313,7 @@ TEST(NumericalEdgeBelief, HurwiczStaysWithinItsBounds) {
 // ---- mass functions -------------------------------------------------------------------------
 
 TEST(NumericalEdgeBelief, PhantomOnlyFocalSetsHaveTheirBoundValue) {
-  // {U} alone has the value V_max, {L} alone V_min (DESIGN §2: q(L) = V_min, q(U) = V_max),
+  // {U} alone has the value V_max, {L} alone V_min (docs/ALGORITHMS.md §2: q(L) = V_min, q(U) = V_max),
   // in the lower as in the upper expectation.
   MassFunction m(2);
   m.add(FocalSet::singleton(0), 0.5);

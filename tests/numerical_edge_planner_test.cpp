@@ -1,4 +1,4 @@
-// Numerical edge cases and resource limits of the three planners (issue 7): AAGS, GBOP and UCT
+// Numerical edge cases and resource limits of the three planners: AAGS, GBOP and UCT
 // on small models with γ close to 1, rewards of mixed huge and tiny magnitude, R_min = R_max,
 // a single action, a terminal root, and a node cap (max_nodes).
 //

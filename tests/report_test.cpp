@@ -1,4 +1,4 @@
-// `aags report` and its statistics (issue 5): means, percentile-bootstrap CIs and paired
+// `aags report` and its statistics: means, percentile-bootstrap CIs and paired
 // differences on hand-made data whose values are computed by hand below.
 #include <fcntl.h>
 #include <sys/wait.h>

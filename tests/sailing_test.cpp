@@ -1,4 +1,4 @@
-// Sailing dynamics (DESIGN §8) by hand-computed cases with a constant wind field and
+// Sailing dynamics (docs/ALGORITHMS.md §8) by hand-computed cases with a constant wind field and
 // p_wind = 0, then the wind process by fixed-seed statistics, determinism and the state's
 // equality and hash.
 #include "aags/env/sailing.hpp"

@@ -1,4 +1,4 @@
-// `aags simulate` through the built binary (AAGS_CLI_PATH): the JSON lines of issue 3,
+// `aags simulate` through the built binary (AAGS_CLI_PATH): the JSON lines of docs/ENVIRONMENTS.md,
 // values checked against the environment library and hand computation, the text output,
 // determinism of seeds, and user errors (exit 2, one line on stderr, nothing on stdout).
 #include <sys/wait.h>

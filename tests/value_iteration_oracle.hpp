@@ -2,7 +2,7 @@
 // Exact oracles for the graph planners: value iteration, run to convergence, on a finite MDP
 // whose (s, a) transition models are given as sets of models.
 //
-//   hurwicz_value_iteration  (AAGS, DESIGN §6): each sampled (s, a) has a belief function
+//   hurwicz_value_iteration  (AAGS, docs/ALGORITHMS.md §6): each sampled (s, a) has a belief function
 //     over its observed outcomes; with the current node bounds L, U
 //       Q⁻(s,a) = Σ_C m(C)·min_{ω∈C} (r̄_ω + γ L(s'_ω))   (phantom L: V_min)
 //       Q⁺(s,a) = Σ_C m(C)·max_{ω∈C} (r̄_ω + γ U(s'_ω))   (phantom U: V_max)
@@ -11,7 +11,7 @@
 //     greatest; 0 = first on exact ties), L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*).
 //     The expectations are computed here from the focal sets, independently of
 //     BeliefFunction's own lower/upper_expectation.
-//   kl_value_iteration (GBOP, DESIGN §7): Q± = max/min over the KL ball
+//   kl_value_iteration (GBOP, docs/ALGORITHMS.md §7): Q± = max/min over the KL ball
 //     KL(p̂‖p) ≤ radius(s,a) of Σ p_i (r̄_i + γ U_i / L_i), plus one unseen outcome worth
 //     V_max / V_min; U(s) = max_a Q⁺, L(s) = max_a Q⁻.
 //

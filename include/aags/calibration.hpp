@@ -1,5 +1,5 @@
 #pragma once
-// Monte-Carlo calibration of the confidence c(ε, N, k) (DESIGN §4, model `calibrated`;
+// Monte-Carlo calibration of the confidence c(ε, N, k) (docs/ALGORITHMS.md §4, model `calibrated`;
 // docs/CONFIDENCE.md says how the shipped table was made and how to regenerate it).
 //
 //   c(ε, N, k) = P( max_i |p̂_i - p_i| < ε/2 ),   p ~ Dirichlet(1_k),   N p̂ ~ Multinomial(N, p).

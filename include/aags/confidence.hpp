@@ -1,5 +1,5 @@
 #pragma once
-// Confidence models (paper Appendix; DESIGN §4 [R]).
+// Confidence models (paper Appendix; docs/ALGORITHMS.md §4, R4).
 //
 // The confidence c(ε, N, k) is the probability that every estimated outcome probability
 // p̂_i of a k-outcome multinomial sampled N times is within ε/2 of the true p_i. It is the

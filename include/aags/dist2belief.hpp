@@ -103,10 +103,10 @@ std::vector<double> solve_ambiguous_masses(std::span<const double> bel, std::spa
 //   conditions, so they certify optimality. For k <= 3 A has full column rank, Eq. 6 has
 //   one solution, and it is computed in closed form (dual left empty).
 //   If the constraints are not met within kEq6Tolerance after the solve (never for
-//   intervals built as in DESIGN §3 step 1; a guard for other input), the masses are scaled
+//   intervals built as in docs/ALGORITHMS.md §3 step 1; a guard for other input), the masses are scaled
 //   down so that Σ x <= 1 - Σ Bel and the deficit is reported in frame_mass.
 // kPseudoInverse: x = A⁺B = Aᵀ (A Aᵀ)⁺ B with (A Aᵀ)⁺, (k+1)×(k+1), computed once per k.
-// k = 1: there are no unknowns; frame_mass = 1 - Bel_1 (DESIGN §3 step 5).
+// k = 1: there are no unknowns; frame_mass = 1 - Bel_1 (docs/ALGORITHMS.md §3 step 5).
 struct AmbiguousMassSolution {
   std::vector<double> masses;  // x_θ by subset mask θ, size 2^k
   std::vector<double> dual;    // λ_0, λ_1..λ_k (kNonNegative with k >= 4; else empty)

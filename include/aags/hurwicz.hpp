@@ -1,5 +1,5 @@
 #pragma once
-// The α-Hurwicz criterion (paper Eq. 3; DESIGN §5):
+// The α-Hurwicz criterion (paper Eq. 3; docs/ALGORITHMS.md §5):
 //   H(s, a) = (1 - α) · Q⁻(s, a) + α · Q⁺(s, a),   α ∈ [0, 1],
 // α = 0 is robust (the lower bound decides), α = 1 optimistic (the upper bound decides).
 // [R] Alg. 2's last line swaps α and 1 - α; Eq. 3 and the text win.

@@ -1,5 +1,5 @@
 #pragma once
-// Dempster–Shafer mass functions (paper §II; DESIGN §2).
+// Dempster–Shafer mass functions (paper §II; docs/ALGORITHMS.md §2).
 //
 // The frame is the observed outcomes {ω_0 .. ω_{n-1}} (n <= 64) of one (s, a) pair plus
 // two phantom outcomes L and U whose values are the global bounds V_min and V_max. A focal
@@ -14,7 +14,7 @@
 // the upper expectation, provided outcome values lie in [V_min, V_max].
 //
 // Masses are normally non-negative; the literal pseudo-inverse option of dist2belief
-// (DESIGN §3 step 4) produces negative ones on purpose, so they are stored as given.
+// (docs/ALGORITHMS.md §3 step 4) produces negative ones on purpose, so they are stored as given.
 // Expectations are one pass over the focal sets, with no allocation.
 
 #include <cstdint>

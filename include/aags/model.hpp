@@ -1,5 +1,5 @@
 #pragma once
-// The generative-model interface (DESIGN §1, §8). Planners see a problem only through it,
+// The generative-model interface (docs/ALGORITHMS.md §1, §8). Planners see a problem only through it,
 // and so do users' own simulators: any type with the members below plugs in, and a type
 // without them fails to compile with the concept's name in the message.
 //

@@ -125,7 +125,7 @@ class Rng {
 // Exact sampler of Binomial(n, p) by inversion of a table of its distribution function,
 // built once (O(n)) and then sampled with one uniform and a binary search. Used where n and
 // p are fixed for a whole run, such as the number of wind cells that change in one sailing
-// step (DESIGN §8): given that count, which cells change is a uniform subset.
+// step (docs/ALGORITHMS.md §8): given that count, which cells change is a uniform subset.
 // The table is built from the mode outwards with the ratio
 //   P(k+1)/P(k) = (n-k)/(k+1) · p/(1-p),
 // using only +, *, / (no libm), so it is the same on every IEEE-754 platform and never

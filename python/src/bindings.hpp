@@ -1,5 +1,5 @@
 #pragma once
-// Shared pieces of the Python module `aags` (issue 6; docs/PYTHON.md): the conversions
+// Shared pieces of the Python module `aags` (docs/PYTHON.md): the conversions
 // between Python values and JSON (planner and environment configs are built as JSON from
 // keyword arguments and read by the library's own from_json, so validation and messages
 // are the command line's), the RNG object handed to Python simulators, and the entry

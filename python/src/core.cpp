@@ -1,4 +1,4 @@
-// Python bindings of the belief-function core: the RNG, mass functions (DESIGN §2),
+// Python bindings of the belief-function core: the RNG, mass functions (docs/ALGORITHMS.md §2),
 // dist2belief (§3), the confidence models (§4) and the α-Hurwicz criterion (§5); and the
 // Python <-> JSON conversions used for configs.
 #include <algorithm>
@@ -121,7 +121,7 @@ namespace {
 
 // ---- Focal sets as tuples -------------------------------------------------------------
 // A focal set is a tuple of outcome indices, ascending, followed by "L" and/or "U" for the
-// phantom outcomes worth V_min and V_max (DESIGN §2). The frame of n outcomes is
+// phantom outcomes worth V_min and V_max (docs/ALGORITHMS.md §2). The frame of n outcomes is
 // (0, ..., n-1, "L", "U").
 
 FocalSet focal_set_from(py::handle spec, int num_outcomes) {
@@ -310,7 +310,7 @@ outside a planner. The numbers are identical on every platform.)doc")
 }
 
 void bind_mass_function(py::module_& m) {
-  py::class_<MassFunction>(m, "MassFunction", R"doc(Dempster–Shafer mass function (DESIGN §2).
+  py::class_<MassFunction>(m, "MassFunction", R"doc(Dempster–Shafer mass function (docs/ALGORITHMS.md §2).
 
 Frame: outcomes 0..n-1 plus the phantoms "L" (value V_min) and "U" (value V_max). A focal
 set is a tuple of outcome indices and/or "L", "U", e.g. (0, 1) or (0, 1, 2, "L", "U").
@@ -463,7 +463,7 @@ void bind_dist2belief(py::module_& m) {
       },
       py::arg("counts"), py::arg("epsilon") = 0.2, py::arg("confidence_model") = "logistic",
       py::arg("confidence") = py::none(), py::arg("k_max") = 12, py::arg("method") = "nonneg",
-      R"doc(Outcome counts -> belief function (paper Alg. 1, Eq. 6; DESIGN §3).
+      R"doc(Outcome counts -> belief function (paper Alg. 1, Eq. 6; docs/ALGORITHMS.md §3).
 
 p_i = n_i/N; Bel_i = max(0, p_i - ε/2), Pl_i = min(1, p_i + ε/2) on the singletons; the
 masses of the larger sets solve Eq. 6 (method "nonneg": the non-negative minimum-norm
@@ -480,7 +480,7 @@ void bind_mass_functions(py::module_& m) {
 }
 
 void bind_confidence(py::module_& m) {
-  py::class_<ConfidenceModel>(m, "ConfidenceModel", R"doc(A confidence model c(ε, N, k) (paper Appendix; DESIGN §4).
+  py::class_<ConfidenceModel>(m, "ConfidenceModel", R"doc(A confidence model c(ε, N, k) (paper Appendix; docs/ALGORITHMS.md §4).
 
 c is the probability that every estimated outcome probability is within ε/2 of the truth
 after N samples of a k-outcome distribution. Names: "paper" (Eq. 7 verbatim), "logistic"

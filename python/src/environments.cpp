@@ -1,4 +1,4 @@
-// Python bindings of the built-in environments (DESIGN §8): aags.Sailing, aags.GridWorld,
+// Python bindings of the built-in environments (docs/ALGORITHMS.md §8): aags.Sailing, aags.GridWorld,
 // aags.GridTunnel, their states, and the episode metrics (aags/env/episode.hpp).
 #include <algorithm>
 #include <string>
@@ -235,7 +235,7 @@ rebuilds a state from its to_dict() record, e.g. one of a run_episode trace.)doc
 
   // pybind11 keeps the pointers: the texts must outlive the module.
   static const std::string sailing_doc =
-      "The sailing environment of the paper's main study (DESIGN §8).\n\naags.Sailing(**config): the keys of "
+      "The sailing environment of the paper's main study (docs/ALGORITHMS.md §8).\n\naags.Sailing(**config): the keys of "
       "make_env(\"sailing\"); a bad key or value raises ValueError with the command line's message. Actions: 0, 1, "
       "2 (turn 0°, 45°, 90°, broken rudder).\n\n" + parameter_doc("sailing");
   py::class_<Sailing> sailing(m, "Sailing", sailing_doc.c_str());
@@ -259,7 +259,7 @@ rebuilds a state from its to_dict() record, e.g. one of a run_episode trace.)doc
   bind_environment_members<Sailing>(sailing);
 
   static const std::string grid_doc =
-      "The grid world (DESIGN §8; paper Fig. 1).\n\naags.GridWorld(**config): the keys of make_env(\"grid_world\"). "
+      "The grid world (docs/ALGORITHMS.md §8; paper Fig. 1).\n\naags.GridWorld(**config): the keys of make_env(\"grid_world\"). "
       "Actions: 0 S, 1 W, 2 N, 3 E, 4 stay; with probability slip_prob the agent stays. The goal is terminal.\n\n" +
       parameter_doc("grid_world");
   py::class_<GridWorld> grid(m, "GridWorld", grid_doc.c_str());
@@ -280,7 +280,7 @@ rebuilds a state from its to_dict() record, e.g. one of a run_episode trace.)doc
       }))
       .def_property_readonly_static("name", [](py::handle) { return "grid_tunnel"; });
 
-  py::class_<PyEpisodeTracker>(m, "EpisodeTracker", R"doc(Accumulates the episode metrics of DESIGN §8.
+  py::class_<PyEpisodeTracker>(m, "EpisodeTracker", R"doc(Accumulates the episode metrics of docs/ALGORITHMS.md §8.
 
 tracker = aags.EpisodeTracker(env, start); tracker.record(next_state, reward, terminal) for
 every step; tracker.metrics is a dict: total_reward, steps, reef_steps, initial_distance,

@@ -23,6 +23,7 @@
 #include <pybind11/stl.h>
 
 #include "aags/error.hpp"
+#include "aags/planners/decision_json.hpp"
 #include "aags/parameter_catalogue.hpp"
 #include "graph.hpp"
 #include "planners.hpp"
@@ -371,7 +372,8 @@ py::dict action_dict(const ActionStatistics& a) {
 
 }  // namespace
 
-void bind_planners(py::module_& m) {
+// Decision and ActionStatistics, the result of plan().
+void bind_decision(py::module_& m) {
   py::class_<ActionStatistics>(m, "ActionStatistics", "Search statistics of one root action.")
       .def_readonly("action", &ActionStatistics::action)
       .def_readonly("lower", &ActionStatistics::lower, "Q⁻(s0, a) (UCT: its mean estimate).")
@@ -396,21 +398,13 @@ void bind_planners(py::module_& m) {
       .def_readonly("seconds", &Decision::seconds, "Wall time of the decision.")
       .def_readonly("node_limit_reached", &Decision::node_limit_reached, "The search stopped at max_nodes.")
       .def_readonly("actions", &Decision::actions, "ActionStatistics of every root action, in the model's order.")
-      .def("to_dict",
-           [](const Decision& d) {
-             py::dict out;
-             out["action"] = d.action;
-             out["samples"] = d.samples;
-             out["nodes"] = d.nodes;
-             out["trajectories"] = d.trajectories;
-             out["seconds"] = d.seconds;
-             out["node_limit_reached"] = d.node_limit_reached;
-             py::list actions;
-             for (const ActionStatistics& a : d.actions) actions.append(action_dict(a));
-             out["actions"] = actions;
-             return out;
-           })
+      .def("to_dict", [](const Decision& d) { return from_json(to_json(d)); },
+           "The decision as a dict: the object `aags plan --json` prints (decision_json.hpp).")
       .def("__repr__", &decision_repr);
+}
+
+void bind_planners(py::module_& m) {
+  bind_decision(m);
 
   py::class_<PlannerHandle>(m, "Planner", "Base class of aags.AAGS, aags.GBOP and aags.UCT.")
       .def("plan", &PlannerHandle::plan, py::arg("state"),
@@ -438,25 +432,17 @@ Raises ValueError before the first plan() and after reset() or run_episode().)do
   bind_planner<AagsHandle>(
       m, "AAGS", PlannerKind::kAags,
       planner_doc("AAGS(model, config=None, **parameters): the Ambiguity Attitude Graph Search (paper Alg. 2; "
-                  "DESIGN §6).\n\nA graph search whose bounds come from Dempster-Shafer belief functions of the "
+                  "docs/ALGORITHMS.md §6).\n\nA graph search whose bounds come from Dempster-Shafer belief functions of the "
                   "sampled outcome counts; actions are ranked by the α-Hurwicz criterion H = (1-α)Q⁻ + αQ⁺.", "aags"));
   bind_planner<UctHandle>(
       m, "UCT", PlannerKind::kUct,
       planner_doc("UCT(model, config=None, **parameters): Upper Confidence bounds applied to Trees (Kocsis & "
-                  "Szepesvári 2006; DESIGN §7), the ambiguity-neutral baseline.", "uct"));
+                  "Szepesvári 2006; docs/ALGORITHMS.md §7), the ambiguity-neutral baseline.", "uct"));
   bind_planner<GbopHandle>(
       m, "GBOP", PlannerKind::kGbop,
       planner_doc("GBOP(model, config=None, **parameters): Monte-Carlo Graph Search, stochastic GBOP (Leurent & "
-                  "Maillard 2020; DESIGN §7): KL-ball confidence regions on the search graph, recommendation "
+                  "Maillard 2020; docs/ALGORITHMS.md §7): KL-ball confidence regions on the search graph, recommendation "
                   "argmax Q⁻.", "gbop"));
-
-  m.def(
-      "run_episode",
-      [](PlannerHandle& planner, std::uint64_t seed, std::optional<int> max_steps) {
-        return planner.run_episode(seed, max_steps);
-      },
-      py::arg("planner"), py::arg("seed") = 0, py::arg("max_steps") = py::none(),
-      "aags.run_episode(planner, seed=0, max_steps=None): planner.run_episode(seed, max_steps).");
 }
 
 }  // namespace aags::python

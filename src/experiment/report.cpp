@@ -1,4 +1,4 @@
-// Study summaries: bootstrap confidence intervals and paired differences (issue 5).
+// Study summaries: bootstrap confidence intervals and paired differences.
 #include "aags/experiment/report.hpp"
 
 #include <algorithm>

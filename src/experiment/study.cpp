@@ -1,4 +1,4 @@
-// StudyConfig: parsing, sweep expansion, validation (issue 5; DESIGN §9).
+// StudyConfig: parsing, sweep expansion, validation (docs/ALGORITHMS.md §9).
 #include "aags/experiment/study.hpp"
 
 #include <algorithm>

@@ -1,5 +1,5 @@
 """Belief functions from Python: round trip against the C++ CLI (`aags belief --json`),
-hand-computed cases of DESIGN §2-§5, and parameter errors."""
+hand-computed cases of docs/ALGORITHMS.md §2-§5, and parameter errors."""
 import json
 import math
 import subprocess
@@ -70,7 +70,7 @@ def test_dist2belief_matches_the_cli(cli, case):
 
 
 def test_paper_worked_example():
-    # DESIGN §2: m({s1,s2}) = 0.6, m({s1}) = 0.1, m({s2}) = 0.3.
+    # docs/ALGORITHMS.md §2: m({s1,s2}) = 0.6, m({s1}) = 0.1, m({s2}) = 0.3.
     m = aags.MassFunction(2, {(0, 1): 0.6, (0,): 0.1, (1,): 0.3})
     assert m.belief([0]) == pytest.approx(0.1)
     assert m.plausibility([0]) == pytest.approx(0.7)
@@ -92,7 +92,7 @@ def test_paper_worked_example():
 
 def test_dist2belief_closed_forms():
     eps = 0.2
-    # k = 2 unclipped: the pair gets ε (DESIGN §3), Bel_i = p_i - ε/2.
+    # k = 2 unclipped: the pair gets ε (docs/ALGORITHMS.md §3), Bel_i = p_i - ε/2.
     b = aags.dist2belief([5, 5], epsilon=eps, confidence=1.0)
     assert dict(zip(b.focal_sets, b.masses)) == pytest.approx({(0,): 0.4, (1,): 0.4, (0, 1): eps})
     # k = 3 unclipped: every pair ε/2, the triple 0.
@@ -102,7 +102,7 @@ def test_dist2belief_closed_forms():
         assert masses[pair] == pytest.approx(eps / 2)
     assert masses.get((0, 1, 2), 0.0) == pytest.approx(0.0, abs=1e-12)
     # k = 4 unclipped: nonneg puts ε/(k-1) on every pair; the literal pseudo-inverse gives
-    # pairs 4ε/13, triples ε/13 and the full set -2ε/13 (DESIGN §3 step 4).
+    # pairs 4ε/13, triples ε/13 and the full set -2ε/13 (docs/ALGORITHMS.md §3 step 4).
     b = aags.dist2belief([1, 1, 1, 1], epsilon=eps, confidence=1.0)
     for s, m in zip(b.focal_sets, b.masses):
         assert m == pytest.approx(eps / 3 if len(s) == 2 else (0.25 - eps / 2 if len(s) == 1 else 0.0), abs=1e-12)
@@ -134,7 +134,7 @@ def test_confidence_models_match_their_formulas():
     for model in ["logistic", "hoeffding", "paper"]:
         needed = aags.samples_needed(model, eps, 0.8)
         assert aags.confidence(model, eps, needed) >= 0.8 > aags.confidence(model, eps, needed - 1)
-    # The paper's model never reaches 13/15 (DESIGN §4).
+    # The paper's model never reaches 13/15 (docs/ALGORITHMS.md §4).
     assert aags.samples_needed("paper", eps, 0.9) is None
     model = aags.ConfidenceModel("logistic")
     assert model.name == "logistic"

@@ -1,4 +1,4 @@
-"""The built-in environments from Python: transitions and rewards by hand (DESIGN §8),
+"""The built-in environments from Python: transitions and rewards by hand (docs/ALGORITHMS.md §8),
 config errors, episode metrics, and whole episodes planned in C++."""
 import math
 
@@ -56,7 +56,7 @@ def test_sailing_step_by_hand():
     expected = (-0.01 - math.hypot(0 - heading[0], -1 - heading[1])
                 - math.hypot(gx * math.sqrt(2) / d - heading[0], gy * math.sqrt(2) / d - heading[1]))
     assert reward == pytest.approx(expected, rel=1e-12)
-    # Heading wraps mod 8 (DESIGN §8 [R]).
+    # Heading wraps mod 8 (docs/ALGORITHMS.md R8).
     s7 = aags.Sailing(initial_wind=0, start=[20, 20, 7], goal=[30, 30]).reset()
     assert env.step(s7, 2, aags.Rng(0))[0].heading == 1
     # A reef cell: x' = 0.

@@ -130,7 +130,7 @@ def test_rng_outside_planning_is_its_own():
 
 
 class PyGrid:
-    """aags.GridWorld re-implemented in Python (DESIGN §8; src/env/grid_world.cpp), states
+    """aags.GridWorld re-implemented in Python (docs/ALGORITHMS.md §8; src/env/grid_world.cpp), states
     as (x, y) tuples, drawing the slip from the rng exactly as the C++ step does."""
 
     DX = [0, -1, 0, 1, 0]
@@ -308,3 +308,42 @@ def test_config_is_the_json_config():
     assert planner.config["gamma"] == 0.95  # the default
     assert aags.UCT(TwoRooms()).config["c"] == 8.0
     assert "alpha = 0.5" in aags.AAGS.__doc__ and "budget = 500" in aags.AAGS.__doc__
+
+
+class CountingRing:
+    """A 20-state ring whose actions() returns a new list and counts its calls: the planners
+    must ask for a state's actions once, when its node is created, not once per sample."""
+
+    reward_bounds = (0.0, 1.0)
+
+    def __init__(self, n=20):
+        self.n = n
+        self.action_calls = 0
+        self.step_calls = 0
+
+    def actions(self, state):
+        self.action_calls += 1
+        return [0, 1]
+
+    def step(self, state, action, rng):
+        self.step_calls += 1
+        return (state + 1 + action + (1 if rng.random() < 0.5 else 0)) % self.n, 0.5, False
+
+
+@pytest.mark.parametrize("name", ["AAGS", "GBOP"])
+def test_actions_asked_once_per_new_node(name):
+    ring = CountingRing()
+    planner = getattr(aags, name)(ring, budget=500, horizon=20, seed=5)
+    for root in range(3):
+        ring.action_calls = ring.step_calls = 0
+        decision = planner.plan(root)
+        assert ring.step_calls == decision.samples
+        assert decision.nodes == 20  # the whole ring is reached
+        assert ring.action_calls == decision.nodes  # the root included, once each
+
+
+def test_uct_without_rollouts_asks_actions_per_new_tree_node_only():
+    ring = CountingRing()
+    planner = aags.UCT(ring, budget=500, horizon=20, seed=5, rollout=0)
+    decision = planner.plan(0)
+    assert ring.action_calls == decision.nodes

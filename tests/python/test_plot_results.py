@@ -1,5 +1,5 @@
 """scripts/plot_results.py: the moving average against a hand computation, and the figures of
-a hand-made study directory (issue 5). Needs only Debian's matplotlib and numpy."""
+a hand-made study directory. Needs only Debian's matplotlib and numpy."""
 import importlib.util
 import json
 import math

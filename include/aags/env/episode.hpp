@@ -1,12 +1,12 @@
 #pragma once
-// Environments and their episode metrics (DESIGN §8).
+// Environments and their episode metrics (docs/ALGORITHMS.md §8).
 //
 // An Environment is a GenerativeModel (aags/model.hpp) that also knows where an episode
 // starts, how long it lasts, where the goal is and what counts as a reef. The episode
 // metrics of the study are computed here, from those members, and nowhere else:
 //   total_reward        undiscounted sum of the rewards of the steps taken;
 //   reef_steps          number of steps whose successor state s' is on a reef;
-//   initial_distance    Euclidean distance start -> goal ([R] DESIGN §8: both coordinates,
+//   initial_distance    Euclidean distance start -> goal ([R] docs/ALGORITHMS.md R8: both coordinates,
 //                       not only y as in the released analysis);
 //   final_distance      distance of the last state;
 //   min_distance        minimum distance over every state of the episode, start included;
@@ -24,7 +24,7 @@
 
 namespace aags {
 
-// A cell of a grid environment; x grows east, y grows north (DESIGN §8 direction vectors).
+// A cell of a grid environment; x grows east, y grows north (docs/ALGORITHMS.md §8 direction vectors).
 struct Cell {
   int x = 0;
   int y = 0;

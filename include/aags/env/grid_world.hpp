@@ -1,5 +1,5 @@
 #pragma once
-// GridWorld and GridTunnel (DESIGN §8; paper Fig. 1; released `GridWorldEnv`,
+// GridWorld and GridTunnel (docs/ALGORITHMS.md §8; paper Fig. 1; released `GridWorldEnv`,
 // `GridTunnelEnv`). One class: the tunnel is a grid world with a trap.
 //
 // Actions: 0 S (0,-1), 1 W (-1,0), 2 N (0,1), 3 E (1,0), 4 stay (0,0). With probability

@@ -1,5 +1,5 @@
 #pragma once
-// The sailing environment of the paper's main study (DESIGN §8; paper §V "Sailing", after
+// The sailing environment of the paper's main study (docs/ALGORITHMS.md §8; paper §V "Sailing", after
 // Leurent & Maillard 2020; released code `SailingEnv`, 2023-02).
 //
 // State: pose (x, y, h) and a wind direction w(c) in 0..7 for every cell c.
@@ -49,7 +49,7 @@
 
 namespace aags {
 
-// Direction vectors of headings and winds, DESIGN §8 (not normalised: diagonals have
+// Direction vectors of headings and winds, docs/ALGORITHMS.md §8 (not normalised: diagonals have
 // length √2).
 inline constexpr std::array<int, 8> kDirectionDx = {0, -1, -1, -1, 0, 1, 1, 1};
 inline constexpr std::array<int, 8> kDirectionDy = {-1, -1, 0, 1, 1, 1, 0, -1};
@@ -129,7 +129,7 @@ struct SailingRewards {
   double shoal_penalty = 0.1;
   int shoal_width = 10;
   double goal_radius = 5.0;
-  double near_goal_bonus = 1000.0;  // DESIGN §8: R_max - 100
+  double near_goal_bonus = 1000.0;  // docs/ALGORITHMS.md §8: R_max - 100
 };
 
 // Everything that defines one sailing problem. Absent start / goal / initial_wind are drawn

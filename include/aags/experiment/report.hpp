@@ -1,12 +1,12 @@
 #pragma once
-// The summary of a study (issue 5; DESIGN §9 "each with 95% confidence intervals").
+// The summary of a study (docs/ALGORITHMS.md §9 "each with 95% confidence intervals").
 //
 // Per planner entry: the mean of total reward and of reef steps over its trials, each with
 // a 95% percentile-bootstrap confidence interval (Efron & Tibshirani 1993, §13.3): B
 // resamples of the n values with replacement, the interval [q_{2.5%}, q_{97.5%}] of the
 // resampled means, quantiles by linear interpolation between order statistics (Hyndman &
 // Fan type 7). Paired difference to a baseline entry: over the trials both entries ran,
-// d_i = x_i(entry) - x_i(baseline) (the same problem, DESIGN §9 common random numbers), its
+// d_i = x_i(entry) - x_i(baseline) (the same problem, docs/ALGORITHMS.md §9 common random numbers), its
 // mean and bootstrap CI. The resampling RNG is seeded from a fixed constant and the labels,
 // so a report is a function of trials.jsonl alone.
 

@@ -1,5 +1,5 @@
 #pragma once
-// A study: one environment, many trials, several planner entries (DESIGN §9; issue 5).
+// A study: one environment, many trials, several planner entries (docs/ALGORITHMS.md §9).
 //
 // Config file (JSON):
 //   {

@@ -1,8 +1,8 @@
 #pragma once
-// AAGS, the Ambiguity Attitude Graph Search (paper Alg. 2, §III-B; DESIGN §6).
+// AAGS, the Ambiguity Attitude Graph Search (paper Alg. 2, §III-B; docs/ALGORITHMS.md §6).
 //
 // Bounds. For a (node s, action a) with observed outcomes i (successor s'_i, count n_i,
-// mean reward r̄_i) and the belief function m = dist2belief(n) of DESIGN §3 (memoised per
+// mean reward r̄_i) and the belief function m = dist2belief(n) of docs/ALGORITHMS.md §3 (memoised per
 // count vector, recomputed only when N(s, a) changes):
 //   Q⁻(s,a) = E_lower[ r̄_i + γ·L(s'_i) ]   (phantom L worth V_min)
 //   Q⁺(s,a) = E_upper[ r̄_i + γ·U(s'_i) ]   (phantom U worth V_max)
@@ -22,7 +22,7 @@
 // Search (the loop is graph_search.hpp's, which AAGS and GBOP share). Each trajectory
 // starts at the root and, at the CURRENT node ([R] Alg. 2 writes s_0), takes
 // a = argmax_b Q⁺(s,b) (exact ties broken by the seeded RNG). If (s,a) is not known,
-// N(s,a) < N(ε, c_req, k) (k = observed outcomes, at most K_max; DESIGN §4), the generative
+// N(s,a) < N(ε, c_req, k) (k = observed outcomes, at most K_max; docs/ALGORITHMS.md §4), the generative
 // model is called (one unit of budget); otherwise the successor is drawn from the empirical
 // distribution n_i/N (free, and not recorded: it carries no new information). It stops at a
 // terminal transition or at depth D.

@@ -1,6 +1,6 @@
 #pragma once
 // GBOP, Graph-Based Optimistic Planning (Leurent & Maillard 2020, "Monte-Carlo Graph Search:
-// the value of merging similar states", stochastic version; DESIGN §7), the paper's robust
+// the value of merging similar states", stochastic version; docs/ALGORITHMS.md §7), the paper's robust
 // baseline, on the same SearchGraph as AAGS.
 //
 // Bounds. For a (node s, action a) with N(s,a) samples, observed outcomes i (empirical

@@ -1,6 +1,6 @@
 #pragma once
 // The optimistic graph search shared by AAGS (aags.hpp) and GBOP (gbop.hpp): one loop, the
-// planners supply the rules in which they differ (DESIGN §6, §7; paper Alg. 2).
+// planners supply the rules in which they differ (docs/ALGORITHMS.md §6, §7; paper Alg. 2).
 //
 // State. A SearchGraph (one node per distinct state, search_graph.hpp) and its bounds
 // (GraphBounds): per node L(s), U(s), per edge Q⁻(s,a), Q⁺(s,a). A new node and its edges

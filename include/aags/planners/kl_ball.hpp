@@ -1,7 +1,7 @@
 #pragma once
 // Exact maximisation of a linear function over a Kullback–Leibler ball of distributions
 // (Filippi, Cappé & Garivier 2010, "Optimism in reinforcement learning and Kullback-Leibler
-// divergence", Appendix A, the inner problem of KL-UCRL). GBOP (DESIGN §7) uses it for the
+// divergence", Appendix A, the inner problem of KL-UCRL). GBOP (docs/ALGORITHMS.md §7) uses it for the
 // optimistic and pessimistic Bellman backups of every (node, action).
 //
 // Problem. Given an empirical distribution p̂ over k outcomes, their values v and a radius ε:

@@ -1,5 +1,5 @@
 #pragma once
-// The node storage shared by AAGS, GBOP (a graph) and UCT (a tree) (DESIGN §6, §7; paper
+// The node storage shared by AAGS, GBOP (a graph) and UCT (a tree) (docs/ALGORITHMS.md §6, §7; paper
 // §III-B: "when a state is reached multiple times, rather than creating a new node, the
 // existing node is added as a child of the current node").
 //
@@ -290,7 +290,7 @@ using SearchTree = SearchGraph<State, NodePerHistory>;
 // The bounds AAGS and GBOP keep for a SearchGraph, in flat arrays indexed like it: per node
 // L(s), U(s) and the values at which the node last queued its parents (the drift of the
 // thresholded backpropagation is measured from them); per edge Q⁻(s,a), Q⁺(s,a). A new node
-// and its edges start at [V_min, V_max] (DESIGN §6: never expanded / never sampled).
+// and its edges start at [V_min, V_max] (docs/ALGORITHMS.md §6: never expanded / never sampled).
 struct GraphBounds {
   std::vector<double> node_lower, node_upper;
   std::vector<double> propagated_lower, propagated_upper;
@@ -340,7 +340,7 @@ struct GraphBounds {
   Interval edge(EdgeId e) const { return {edge_lower[e], edge_upper[e]}; }
 };
 
-// The work list of a thresholded backpropagation (DESIGN §6: "visited nodes deepest
+// The work list of a thresholded backpropagation (docs/ALGORITHMS.md §6: "visited nodes deepest
 // first ... queue the node's parents"), shared by AAGS and GBOP. A node is in the queue at
 // most once; after `max_pops` recomputations the pass stops (cutoff() tells), which
 // guarantees termination on cyclic graphs whatever the numerics.

@@ -1,6 +1,6 @@
 #pragma once
 // UCT, Upper Confidence bounds applied to Trees (Kocsis & Szepesvári 2006, "Bandit based
-// Monte-Carlo planning"), the ambiguity-neutral baseline of the paper (§IV; DESIGN §7).
+// Monte-Carlo planning"), the ambiguity-neutral baseline of the paper (§IV; docs/ALGORITHMS.md §7).
 //
 // Tree. Closed loop: a node is a sampled history s_0 a_0 s_1 … a_{d-1} s_d. It lives in
 // the planners' shared node storage (search_graph.hpp) under the identity rule

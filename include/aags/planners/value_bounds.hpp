@@ -1,5 +1,5 @@
 #pragma once
-// The value range of a discounted model, shared by AAGS, GBOP and UCT (DESIGN §6):
+// The value range of a discounted model, shared by AAGS, GBOP and UCT (docs/ALGORITHMS.md §6):
 //   V_min = R_min / (1-γ),   V_max = R_max / (1-γ),
 // the bounds of every discounted return Σ_t γ^t r_t with r_t ∈ [R_min, R_max].
 //
@@ -18,7 +18,7 @@
 // environments the floor is below the default 1e-9 (sailing: 1e-14·22 000 = 2.2e-10), so it
 // changes nothing there. Since the
 // bounds form a γ-contraction's fixed point, leaving changes below tol unpropagated moves
-// no bound by more than γ/(1-γ)·tol (DESIGN §6 "a small absolute tolerance").
+// no bound by more than γ/(1-γ)·tol (docs/ALGORITHMS.md §6 "a small absolute tolerance").
 
 #include <algorithm>
 #include <cmath>
