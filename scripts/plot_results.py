@@ -6,8 +6,8 @@ Usage: /usr/bin/python3 scripts/plot_results.py DIR [--out FIGDIR] [--window W]
 
 Writes PNGs into FIGDIR (default DIR/figures):
   reward_vs_distance.png  total reward against initial start-goal distance, two panels:
-                          (a) UCT, GBOP and AAGS alpha=0, (b) AAGS per alpha (paper Fig. 4);
-  reef_vs_distance.png    reef steps against initial distance, same panels (paper Fig. 5);
+                          (a) UCT, GBOP and AAGS alpha=0, (b) AAGS per alpha (paper Fig. 5);
+  reef_vs_distance.png    reef steps against initial distance, same panels (paper Fig. 4);
   tunnel_paths.png        grid studies with --record-episodes: the agent's path for each
                           alpha (columns) and horizon (rows) (paper Fig. 1);
   sailing_episode.png     sailing studies with --record-episodes: one episode drawn over
