@@ -102,14 +102,8 @@ TEST_P(AllPlanners, NeverExceedsTheBudget) {
   }
 }
 
-TEST_P(AllPlanners, SameSeedSameDecision) {
-  const TabularModel stochastic = testing::make_stochastic();
-  auto run = [&] {
-    return with_named_planner(stochastic, GetParam(), config_for(GetParam(), 300, 10, 11),
-                        [](auto& planner) { return planner.plan(0); });
-  };
-  const Decision a = run();
-  const Decision b = run();
+// Two decisions are the same search: same action, statistics and root bounds.
+void expect_same_decision(const Decision& a, const Decision& b) {
   EXPECT_EQ(a.action, b.action);
   EXPECT_EQ(a.samples, b.samples);
   EXPECT_EQ(a.nodes, b.nodes);
@@ -118,8 +112,18 @@ TEST_P(AllPlanners, SameSeedSameDecision) {
   for (std::size_t i = 0; i < a.actions.size(); ++i) {
     EXPECT_EQ(a.actions[i].lower, b.actions[i].lower);
     EXPECT_EQ(a.actions[i].upper, b.actions[i].upper);
+    EXPECT_EQ(a.actions[i].value, b.actions[i].value);
     EXPECT_EQ(a.actions[i].count, b.actions[i].count);
   }
+}
+
+TEST_P(AllPlanners, SameSeedSameDecision) {
+  const TabularModel stochastic = testing::make_stochastic();
+  auto run = [&] {
+    return with_named_planner(stochastic, GetParam(), config_for(GetParam(), 300, 10, 11),
+                        [](auto& planner) { return planner.plan(0); });
+  };
+  expect_same_decision(run(), run());
 }
 
 TEST_P(AllPlanners, ReportsConsistentRootStatistics) {
@@ -151,17 +155,7 @@ TEST_P(AllPlanners, DecisionDependsOnlyOnTheSeedAndItsNumber) {
       return planner.plan(0);
     });
   };
-  const Decision a = second_decision(0);
-  const Decision b = second_decision(1);
-  EXPECT_EQ(a.action, b.action);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.nodes, b.nodes);
-  EXPECT_EQ(a.trajectories, b.trajectories);
-  ASSERT_EQ(a.actions.size(), b.actions.size());
-  for (std::size_t i = 0; i < a.actions.size(); ++i) {
-    EXPECT_EQ(a.actions[i].value, b.actions[i].value);
-    EXPECT_EQ(a.actions[i].count, b.actions[i].count);
-  }
+  expect_same_decision(second_decision(0), second_decision(1));
 }
 
 TEST_P(AllPlanners, AsksTheModelForTheActionsOfEachNewNodeOnly) {
