@@ -15,6 +15,7 @@
 
 #include "aags/calibration.hpp"
 #include "aags/confidence.hpp"
+#include "aags/dist2belief.hpp"
 #include "aags/error.hpp"
 #include "aags/experiment/files.hpp"
 #include "cli_util.hpp"
@@ -117,6 +118,15 @@ struct CalibrationReport {
   std::string calibrated_note;  // why the calibrated model was skipped, if it was
   // Overall and per-k summaries, [model][0] overall, [model][1 + ki] per k.
   std::vector<std::vector<ErrorSummary>> summaries;
+  // The confidence_outcomes rules (dist2belief.hpp), the model evaluated at k_rule(k_obs) with
+  // k_obs the outcomes the samples showed (K_max = 12), [model][rule]:
+  //   large:       E[c(k_rule(k_obs))] minus P(D < ε/2), per (k, ε, N) point;
+  //   conditional: Σ_{k_obs} P(k_obs)·|c(k_rule(k_obs)) - P(D < ε/2 | k_obs)| (the error an edge
+  //                with k_obs observed outcomes sees; includes the estimate's noise, the same
+  //                for every rule).
+  static constexpr int kRuleKMax = 12;
+  std::vector<std::vector<ErrorSummary>> rule_large;
+  std::vector<std::vector<ErrorSummary>> rule_conditional;
   double max_standard_error = 0.0;
   double seconds = 0.0;
 };
@@ -141,10 +151,39 @@ void compute_errors(CalibrationReport& report) {
   const auto& ks = report.ks;
   const auto& epsilons = report.epsilons;
   report.summaries.assign(report.models.size(), std::vector<ErrorSummary>(ks.size() + 1));
+  report.rule_large.assign(report.models.size(), std::vector<ErrorSummary>(confidence_outcomes_names().size()));
+  report.rule_conditional.assign(report.models.size(), std::vector<ErrorSummary>(confidence_outcomes_names().size()));
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t ki = 0; ki < ks.size(); ++ki) {
     for (std::uint64_t n = 1; n <= CalibrationReport::kMaxSamples; ++n) {
-      const std::vector<double> fresh = calibration::estimate_confidence(ks[ki], n, epsilons, report.trials, report.seed);
+      // The same draws as estimate_confidence, split by the outcomes observed.
+      const calibration::ObservedOutcomeEstimate split =
+          calibration::estimate_confidence_by_observed_outcomes(ks[ki], n, epsilons, report.trials, report.seed);
+      std::vector<double> fresh(epsilons.size(), 0.0);
+      for (std::size_t seen = 0; seen < split.trials.size(); ++seen) {
+        for (std::size_t ei = 0; ei < epsilons.size(); ++ei) fresh[ei] += static_cast<double>(split.successes[seen][ei]);
+      }
+      for (double& f : fresh) f /= static_cast<double>(report.trials);
+      for (std::size_t m = 0; m < report.models.size(); ++m) {
+        for (std::size_t r = 0; r < confidence_outcomes_names().size(); ++r) {
+          const auto rule = static_cast<ConfidenceOutcomes>(r);
+          for (std::size_t ei = 0; ei < epsilons.size(); ++ei) {
+            double mean_c = 0.0;
+            double conditional = 0.0;
+            for (std::size_t seen = 1; seen < split.trials.size(); ++seen) {
+              if (split.trials[seen] == 0) continue;
+              const double weight = static_cast<double>(split.trials[seen]) / static_cast<double>(report.trials);
+              const int k_rule = confidence_outcomes_for(rule, static_cast<int>(seen), CalibrationReport::kRuleKMax);
+              const double c = report.models[m].confidence(epsilons[ei], static_cast<double>(n), k_rule);
+              const double hit = static_cast<double>(split.successes[seen][ei]) / static_cast<double>(split.trials[seen]);
+              mean_c += weight * c;
+              conditional += weight * std::abs(c - hit);
+            }
+            report.rule_large[m][r].add(mean_c - fresh[ei], ks[ki], epsilons[ei], n);
+            report.rule_conditional[m][r].add(conditional, ks[ki], epsilons[ei], n);
+          }
+        }
+      }
       for (std::size_t ei = 0; ei < epsilons.size(); ++ei) {
         report.max_standard_error = std::max(report.max_standard_error,
                                              std::sqrt(fresh[ei] * (1.0 - fresh[ei]) / static_cast<double>(report.trials)));
@@ -179,6 +218,12 @@ void print_report_json(const CalibrationReport& report) {
       by_k.push_back(row);
     }
     entry["by_outcomes"] = by_k;
+    nlohmann::json rules = nlohmann::json::object();
+    for (std::size_t r = 0; r < confidence_outcomes_names().size(); ++r) {
+      rules[confidence_outcomes_names()[r]] = {{"in_the_large", report.rule_large[m][r].to_json()},
+                                               {"conditional_on_observed", report.rule_conditional[m][r].to_json()}};
+    }
+    entry["confidence_outcomes"] = rules;
     list.push_back(entry);
   }
   out["models"] = list;
@@ -206,6 +251,20 @@ void print_report_table(const CalibrationReport& report) {
                   row == 0 ? std::string(report.models[m].name()).c_str() : "", k_label.c_str(),
                   s.sum_abs / static_cast<double>(s.points), s.max_abs, s.sum_signed / static_cast<double>(s.points),
                   s.max_k, s.max_epsilon, static_cast<unsigned long long>(s.max_samples));
+    }
+  }
+  std::cout << "\nconfidence_outcomes rules: k is not known, the model is taken at k_rule(k_obs), k_obs = the outcomes\n"
+               "the N samples showed (K_max " << CalibrationReport::kRuleKMax << "); same points and draws as above.\n"
+               "large = E[c] - P(hit) per point; cond = sum over k_obs of P(k_obs)|c - P(hit | k_obs)|\n";
+  std::printf("%-11s %-9s %11s %11s %11s %11s\n", "model", "rule", "large|err|", "large err", "cond|err|", "cond max");
+  for (std::size_t m = 0; m < report.models.size(); ++m) {
+    for (std::size_t r = 0; r < confidence_outcomes_names().size(); ++r) {
+      const ErrorSummary& large = report.rule_large[m][r];
+      const ErrorSummary& cond = report.rule_conditional[m][r];
+      std::printf("%-11s %-9s %11.4f %+11.4f %11.4f %11.4f\n", r == 0 ? std::string(report.models[m].name()).c_str() : "",
+                  confidence_outcomes_names()[r].c_str(), large.sum_abs / static_cast<double>(large.points),
+                  large.sum_signed / static_cast<double>(large.points), cond.sum_abs / static_cast<double>(cond.points),
+                  cond.max_abs);
     }
   }
   std::fflush(stdout);

@@ -143,6 +143,41 @@ std::vector<double> estimate_confidence(int outcomes, std::uint64_t samples, std
   return confidence;
 }
 
+ObservedOutcomeEstimate estimate_confidence_by_observed_outcomes(int outcomes, std::uint64_t samples,
+                                                                 std::span<const double> epsilons,
+                                                                 std::uint64_t trials, std::uint64_t seed) {
+  check_outcomes_samples(outcomes, samples);
+  if (trials < 1) throw_invalid("trials", trials, "expected a whole number >= 1");
+  if (!std::is_sorted(epsilons.begin(), epsilons.end())) {
+    throw_invalid("epsilons", "(unsorted list)", "expected ascending accuracies");
+  }
+  Rng rng(derive_seed(seed, {static_cast<std::uint64_t>(outcomes), samples}));  // estimate_confidence's stream
+  std::vector<double> p(static_cast<std::size_t>(outcomes));
+  std::vector<std::uint64_t> counts(static_cast<std::size_t>(outcomes));
+  const std::size_t max_seen = static_cast<std::size_t>(std::min<std::uint64_t>(static_cast<std::uint64_t>(outcomes), samples));
+  // first_success[k_obs][j] as in estimate_confidence, per k_obs.
+  std::vector<std::vector<std::uint64_t>> first_success(max_seen + 1,
+                                                        std::vector<std::uint64_t>(epsilons.size() + 1, 0));
+  ObservedOutcomeEstimate result;
+  result.trials.assign(max_seen + 1, 0);
+  for (std::uint64_t trial = 0; trial < trials; ++trial) {
+    const double twice_deviation = 2.0 * max_deviation(rng, outcomes, samples, p, counts);
+    const auto seen = static_cast<std::size_t>(std::count_if(counts.begin(), counts.end(), [](std::uint64_t n) { return n > 0; }));
+    const auto first = std::upper_bound(epsilons.begin(), epsilons.end(), twice_deviation) - epsilons.begin();
+    ++first_success[seen][static_cast<std::size_t>(first)];
+    ++result.trials[seen];
+  }
+  result.successes.assign(max_seen + 1, std::vector<std::uint64_t>(epsilons.size(), 0));
+  for (std::size_t seen = 0; seen <= max_seen; ++seen) {
+    std::uint64_t successes = 0;
+    for (std::size_t j = 0; j < epsilons.size(); ++j) {
+      successes += first_success[seen][j];
+      result.successes[seen][j] = successes;
+    }
+  }
+  return result;
+}
+
 TableSpec default_table_spec() {
   TableSpec spec;
   for (int k = 2; k <= 16; ++k) spec.outcomes.push_back(k);
@@ -264,9 +299,12 @@ double ConfidenceTable::lookup(double epsilon, double n, int k) const {
   auto value = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
     return i < 0 || j < 0 ? 0.0 : at(ki, static_cast<std::size_t>(i), static_cast<std::size_t>(j));
   };
-  const double low_n = (1.0 - we) * value(ni - 1, ei - 1) + we * value(ni - 1, ei);
-  const double high_n = (1.0 - we) * value(ni, ei - 1) + we * value(ni, ei);
-  return (1.0 - wn) * low_n + wn * high_n;
+  // std::lerp is exact at the ends and monotone in the weight, so on a flat stretch of the
+  // table the value stays exactly flat and along N (at fixed ε) it never falls by rounding:
+  // the column value at a node is the same expression in the two brackets that share it.
+  const double low_n = std::lerp(value(ni - 1, ei - 1), value(ni - 1, ei), we);
+  const double high_n = std::lerp(value(ni, ei - 1), value(ni, ei), we);
+  return std::lerp(low_n, high_n, wn);
 }
 
 namespace {

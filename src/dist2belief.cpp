@@ -668,8 +668,22 @@ void Dist2BeliefOptions::validate() const {
 
 BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2BeliefOptions& options,
                            double confidence) {
-  options.validate();
   if (!(confidence >= 0.0 && confidence <= 1.0)) throw_invalid("confidence", confidence, "must be in [0, 1]");
+  return dist2belief(counts, options, BeliefParameters{.half_width = 0.5 * options.epsilon, .confidence = confidence});
+}
+
+BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2BeliefOptions& options,
+                           const BeliefParameters& parameters) {
+  options.validate();
+  const double confidence = parameters.confidence;
+  if (!(confidence >= 0.0 && confidence <= 1.0)) throw_invalid("confidence", confidence, "must be in [0, 1]");
+  if (!(parameters.half_width >= 0.0 && parameters.half_width <= 1.0)) {
+    throw_invalid("half_width", parameters.half_width, "must be in [0, 1]");
+  }
+  if (parameters.released_frame &&
+      !(parameters.released_frame_mass >= 0.0 && parameters.released_frame_mass <= 1.0)) {
+    throw_invalid("released_frame_mass", parameters.released_frame_mass, "must be in [0, 1]");
+  }
   if (counts.empty()) throw_invalid("counts.size()", 0, "at least one outcome count is needed");
   std::uint64_t total = 0;
   for (std::uint64_t n : counts) {
@@ -705,8 +719,18 @@ BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2Bel
     }
   }
 
-  // Step 1: p_i = n_i / N, Bel_i = max(0, p_i - ε/2), Pl_i = min(1, p_i + ε/2).
-  const double half_epsilon = 0.5 * options.epsilon;
+  // released_frame, one cell: the singleton gets c and the frame 1 - c, no interval
+  // (ambiguity_toolbox.py, generate_bf_conf, its len(_dist) == 1 branch).
+  if (parameters.released_frame && cells == 1) {
+    MassFunction mass(1);
+    if (confidence > 0.0) mass.append_new(FocalSet::singleton(0), confidence);
+    if (confidence < 1.0) mass.add(mass.frame(), 1.0 - confidence);
+    return BeliefFunction(std::move(mass), std::move(cell_of), confidence);
+  }
+
+  // Step 1: p_i = n_i / N, Bel_i = max(0, p_i - h), Pl_i = min(1, p_i + h); h = ε/2 in the
+  // paper (the variants choose h: BeliefParameters).
+  const double half_epsilon = parameters.half_width;
   std::array<double, kMaxSolveOutcomes> bel{};
   std::array<double, kMaxSolveOutcomes> pl{};
   for (int i = 0; i < cells; ++i) {
@@ -726,6 +750,30 @@ BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2Bel
   for (std::size_t m = 0; m < masks; ++m) focal += workspace.x[m] != 0.0;
   MassFunction mass(cells);
   mass.reserve(focal);
+  if (parameters.released_frame) {
+    // released_frame, k >= 2 (generate_bf_conf): singletons Bel_i, sets (1 - c_req)·x_θ,
+    // frame c_req, all divided by their total S when S > 1. Mass steps 3-5 could not place
+    // counts with the sets.
+    const double frame = parameters.released_frame_mass;
+    const double set_scale = 1.0 - frame;
+    double total = frame + set_scale * stats.frame_mass;
+    for (int i = 0; i < cells; ++i) total += bel[static_cast<std::size_t>(i)];
+    for (std::size_t m = 0; m < masks; ++m) {
+      if (has_two_bits(m)) total += set_scale * workspace.x[m];
+    }
+    const double scale = total > 1.0 ? 1.0 / total : 1.0;
+    for (int i = 0; i < cells; ++i) {
+      const double b = bel[static_cast<std::size_t>(i)] * scale;
+      if (b != 0.0) mass.append_new(FocalSet::singleton(i), b);
+    }
+    for (std::size_t m = 0; m < masks; ++m) {
+      const double x = workspace.x[m] * set_scale * scale;
+      if (x != 0.0 && has_two_bits(m)) mass.append_new(FocalSet{m, 0}, x);
+    }
+    const double frame_mass = (frame + set_scale * stats.frame_mass) * scale;
+    if (frame_mass != 0.0) mass.add(mass.frame(), frame_mass);
+    return BeliefFunction(std::move(mass), std::move(cell_of), confidence);
+  }
   for (int i = 0; i < cells; ++i) mass.append_new(FocalSet::singleton(i), bel[static_cast<std::size_t>(i)]);
   for (std::size_t m = 0; m < masks; ++m) {
     if (workspace.x[m] != 0.0 && has_two_bits(m)) mass.append_new(FocalSet{m, 0}, workspace.x[m]);
@@ -809,30 +857,134 @@ double BeliefFunction::upper_expectation(std::span<const double> values, double 
   return mass_.upper_expectation(std::span<const double>(high.data(), static_cast<std::size_t>(num_cells())), v_max);
 }
 
+// ---- Variants ------------------------------------------------------------------------------
+
+const std::vector<std::string>& confidence_outcomes_names() {
+  static const std::vector<std::string> names{"two", "k_max", "observed"};  // ConfidenceOutcomes order
+  return names;
+}
+
+ConfidenceOutcomes confidence_outcomes_from_name(std::string_view name, std::string_view field) {
+  const auto& names = confidence_outcomes_names();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (names[i] == name) return static_cast<ConfidenceOutcomes>(i);
+  }
+  const std::vector<std::string_view> allowed(names.begin(), names.end());
+  throw_invalid(field, std::string(name), "expected one of two, k_max, observed" + did_you_mean(name, allowed));
+}
+
+int confidence_outcomes_for(ConfidenceOutcomes rule, int cells, int k_max) noexcept {
+  switch (rule) {
+    case ConfidenceOutcomes::kTwo: return 2;
+    case ConfidenceOutcomes::kKMax: return k_max;
+    case ConfidenceOutcomes::kObserved: return std::clamp(cells, 1, k_max);
+  }
+  return 2;
+}
+
+const std::vector<std::string>& belief_mode_names() {
+  static const std::vector<std::string> names{"fixed_epsilon", "fixed_confidence"};  // BeliefMode order
+  return names;
+}
+
+BeliefMode belief_mode_from_name(std::string_view name, std::string_view field) {
+  const auto& names = belief_mode_names();
+  if (name == names[0]) return BeliefMode::kFixedEpsilon;
+  if (name == names[1]) return BeliefMode::kFixedConfidence;
+  const std::vector<std::string_view> allowed(names.begin(), names.end());
+  throw_invalid(field, std::string(name), "expected one of fixed_epsilon, fixed_confidence" + did_you_mean(name, allowed));
+}
+
+void BeliefRules::validate() const {
+  if (!(required_confidence > 0.0 && required_confidence < 1.0)) {
+    throw_invalid("confidence", required_confidence, "must be in (0, 1)");
+  }
+  if (mode == BeliefMode::kFixedConfidence && (released_frame || released_intervals)) {
+    throw_invalid("belief", "fixed_confidence",
+                  std::string("cannot be combined with ") + (released_frame ? "released_frame" : "released_intervals") +
+                      " = true (both decide the interval width and the frame); use fixed_epsilon");
+  }
+}
+
+double released_accuracy(double required_confidence, double samples) {
+  if (!(samples > 0.0) || !std::isfinite(samples)) throw_invalid("samples", samples, "expected a finite number > 0");
+  if (!(required_confidence > 0.0 && required_confidence < 1.0)) {
+    throw_invalid("confidence", required_confidence, "must be in (0, 1)");
+  }
+  // get_accuracy(_delta = c_req, _t = N, a = 0.05), step by step (ambiguity_toolbox.py).
+  const double numerator = -std::log(1.0 / ((2.0 / 3.0) * (1.0 - required_confidence + 0.5)) - 1.0);
+  double epsilon = 0.0;
+  double change = std::numeric_limits<double>::infinity();
+  for (int step = 0; step < 1'000'000 && std::abs(change) > 0.05; ++step) {
+    const double base = (2.0 / 3.0) * (1.0 - epsilon);
+    if (!(base > 0.0)) return 1.0;  // the released code would divide by zero or take a log of < 0
+    const double log_term = std::log(1.0 / base + 0.5);
+    const double e = numerator / (samples * log_term * log_term);
+    if (!std::isfinite(e)) return e > 0.0 ? 1.0 : 0.0;
+    change = e - epsilon;
+    epsilon += 0.05 * change;
+  }
+  return std::clamp(epsilon, 0.0, 1.0);
+}
+
 // ---- Dist2Belief (memo) -------------------------------------------------------------------
 
-Dist2Belief::Dist2Belief(Dist2BeliefOptions options, ConfidenceModel model, std::optional<double> fixed_confidence)
-    : options_(options), model_(model), fixed_confidence_(fixed_confidence) {
+Dist2Belief::Dist2Belief(Dist2BeliefOptions options, ConfidenceModel model, std::optional<double> fixed_confidence,
+                         BeliefRules rules)
+    : options_(options), model_(model), fixed_confidence_(fixed_confidence), rules_(rules) {
   options_.validate();
+  rules_.validate();
   if (fixed_confidence_ && !(*fixed_confidence_ >= 0.0 && *fixed_confidence_ <= 1.0)) {
     throw_invalid("confidence", *fixed_confidence_, "must be in [0, 1]");
   }
 }
 
-double Dist2Belief::confidence_for(std::span<const std::uint64_t> counts) const {
-  if (fixed_confidence_) return *fixed_confidence_;
+int Dist2Belief::model_outcomes_for(std::span<const std::uint64_t> counts) const noexcept {
+  // One interval per cell, so the observed rule gives a k-dependent model (Hoeffding's
+  // union bound, the calibrated table) the number of cells.
+  const int cells = static_cast<int>(std::min<std::size_t>(counts.size(), static_cast<std::size_t>(options_.k_max)));
+  return confidence_outcomes_for(rules_.outcomes, std::max(cells, 1), options_.k_max);
+}
+
+BeliefParameters Dist2Belief::parameters_for(std::span<const std::uint64_t> counts) const {
   double samples = 0.0;
   for (std::uint64_t n : counts) samples += static_cast<double>(n);
-  // One interval per cell, so a model that depends on k (Hoeffding's union bound) gets the
-  // number of cells.
-  const int cells = static_cast<int>(std::min<std::size_t>(counts.size(), static_cast<std::size_t>(options_.k_max)));
-  return model_.confidence(options_.epsilon, samples, std::max(cells, 1));
+  const int k = model_outcomes_for(counts);
+  BeliefParameters parameters;
+  parameters.half_width = 0.5 * options_.epsilon;
+  parameters.released_frame = rules_.released_frame;
+  parameters.released_frame_mass = rules_.required_confidence;
+  if (rules_.released_intervals && samples > 0.0) {
+    parameters.half_width = released_accuracy(rules_.required_confidence, samples);
+  }
+  if (fixed_confidence_) {
+    parameters.confidence = *fixed_confidence_;
+  } else if (rules_.mode == BeliefMode::kFixedConfidence) {
+    // ε(c_req, N, k) from the model's exact inverse; while none <= 1 exists, ε = 1 and the
+    // discount c(1, N, k)/c_req < 1 (continuous at the N where ε = 1 first reaches c_req).
+    const double c_req = rules_.required_confidence;
+    const std::optional<double> epsilon = samples > 0.0 ? model_.epsilon_for(c_req, samples, k) : std::nullopt;
+    if (epsilon && *epsilon <= 1.0) {
+      parameters.half_width = 0.5 * *epsilon;
+      parameters.confidence = 1.0;
+    } else {
+      parameters.half_width = 0.5;
+      parameters.confidence = std::min(1.0, model_.confidence(1.0, samples, k) / c_req);
+    }
+  } else {
+    parameters.confidence = model_.confidence(options_.epsilon, samples, k);
+  }
+  return parameters;
+}
+
+double Dist2Belief::confidence_for(std::span<const std::uint64_t> counts) const {
+  return parameters_for(counts).confidence;
 }
 
 const BeliefFunction& Dist2Belief::operator()(std::span<const std::uint64_t> counts) {
   key_.assign(counts.begin(), counts.end());
   if (auto found = cache_.find(key_); found != cache_.end()) return found->second;
-  BeliefFunction belief = dist2belief(counts, options_, confidence_for(counts));
+  BeliefFunction belief = dist2belief(counts, options_, parameters_for(counts));
   return cache_.emplace(key_, std::move(belief)).first->second;
 }
 

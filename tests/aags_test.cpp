@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "aags/error.hpp"
@@ -126,7 +128,8 @@ AagsConfig small_config(double alpha, std::uint64_t budget, int horizon) {
 template <class Planner>
 testing::OracleResult oracle_for(const Planner& planner) {
   const AagsConfig& c = planner.config();
-  Dist2Belief d2b(c.dist2belief_options(), ConfidenceModel::from_name(c.confidence_model));
+  Dist2Belief d2b(c.dist2belief_options(), ConfidenceModel::from_name(c.confidence_model), std::nullopt,
+                  c.belief_rules());
   const testing::OracleMdp mdp = testing::graph_to_oracle_mdp(planner.graph());
   return testing::hurwicz_value_iteration(mdp, d2b, c.alpha, c.gamma, planner.v_min(), planner.v_max(), 1e-13,
                                           200000, planner.tolerance());
@@ -228,6 +231,49 @@ TEST_P(AagsOracle, ChainBoundsMatchTheFixedPoint) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Alphas, AagsOracle, ::testing::Values(0.0, 0.3, 0.5, 1.0));
+
+// The belief-function variants (confidence_outcomes, belief, released_frame,
+// released_intervals; docs/PLANNERS.md) change only which belief function an edge's counts
+// give, so the oracle (built with the same rules) must still be met exactly. released_merge
+// bins by value, not by counts: the oracle's count-keyed belief functions do not apply to it
+// (its own test is in belief_variants_test.cpp).
+struct BeliefVariant {
+  const char* name;
+  const char* json;
+};
+class AagsOracleVariant : public ::testing::TestWithParam<std::tuple<double, BeliefVariant>> {};
+
+TEST_P(AagsOracleVariant, StochasticCyclicMdpMatchesTheFixedPoint) {
+  const auto& [alpha, variant] = GetParam();
+  const TabularModel model = testing::make_stochastic();
+  AagsConfig c = AagsConfig::from_json(nlohmann::json::parse(variant.json));
+  c.alpha = alpha;
+  c.budget = 400;
+  c.horizon = 8;
+  c.gamma = 0.9;
+  c.seed = 11;
+  c.beta_scale = 0.0;
+  c.tolerance = 1e-11;
+  AagsPlanner planner(model, c);
+  planner.plan(0);
+  expect_matches_oracle(planner);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, AagsOracleVariant,
+    ::testing::Combine(
+        ::testing::Values(0.0, 0.5, 1.0),
+        ::testing::Values(BeliefVariant{"calibrated_two", R"({"confidence_model": "calibrated"})"},
+                          BeliefVariant{"calibrated_k_max", R"({"confidence_model": "calibrated", "confidence_outcomes": "k_max"})"},
+                          BeliefVariant{"calibrated_observed", R"({"confidence_model": "calibrated", "confidence_outcomes": "observed"})"},
+                          BeliefVariant{"fixed_confidence", R"({"belief": "fixed_confidence"})"},
+                          BeliefVariant{"fixed_confidence_hoeffding", R"({"belief": "fixed_confidence", "confidence_model": "hoeffding"})"},
+                          BeliefVariant{"released_frame", R"({"released_frame": true})"},
+                          BeliefVariant{"released_frame_intervals_pinv", R"({"released_frame": true, "released_intervals": true, "dist2belief": "pinv"})"})),
+    [](const auto& info) {
+      return std::string(std::get<1>(info.param).name) + "_alpha" +
+             std::to_string(static_cast<int>(std::get<0>(info.param) * 10));
+    });
 
 // ---- Chain: unique optimal first action ------------------------------------------------
 

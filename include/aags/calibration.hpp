@@ -51,6 +51,17 @@ double sample_max_deviation(Rng& rng, int outcomes, std::uint64_t samples);
 std::vector<double> estimate_confidence(int outcomes, std::uint64_t samples, std::span<const double> epsilons,
                                         std::uint64_t trials, std::uint64_t seed);
 
+// The same Monte-Carlo run as estimate_confidence (the same draws from the same stream, so
+// the totals equal its counts), split by the number of outcomes the N samples showed,
+// k_obs = #{i : n_i > 0} (1..min(k, N)): what a planner sees instead of the true k.
+struct ObservedOutcomeEstimate {
+  std::vector<std::uint64_t> trials;                  // [k_obs] trials that showed k_obs outcomes
+  std::vector<std::vector<std::uint64_t>> successes;  // [k_obs][j] of those, #{D < ε_j/2}
+};
+ObservedOutcomeEstimate estimate_confidence_by_observed_outcomes(int outcomes, std::uint64_t samples,
+                                                                 std::span<const double> epsilons,
+                                                                 std::uint64_t trials, std::uint64_t seed);
+
 // --- The calibrated table ------------------------------------------------------------------
 
 inline constexpr std::uint64_t kDefaultTableSeed = 20230227;  // fixed: the shipped table

@@ -118,18 +118,98 @@ inline constexpr double kEq6Tolerance = 1e-10;
 AmbiguousMassSolution solve_ambiguous_masses_report(std::span<const double> bel, std::span<const double> pl,
                                                     Dist2BeliefMethod method);
 
+// ---- Variants (docs/ALGORITHMS.md §3-4 variant notes, docs/CONFIDENCE.md, docs/PLANNERS.md) ----
+//
+// Which outcome count k a k-dependent confidence model (hoeffding, calibrated) is evaluated
+// at; paper and logistic ignore k, so for them every rule gives the same c.
+//   kTwo      k = 2 for every edge (default): c(ε, N, 2) rises with N whatever the samples
+//             show, so an edge's confidence never falls when it gets one more sample.
+//   kKMax     k = K_max, the worst case over the true outcome count (>= the observed one,
+//             at most K_max cells): also monotone, and conservative.
+//   kObserved k = the observed cells, min(#outcomes, K_max) (the rule before the variants).
+//             NOT monotone: a new outcome raises k and c(ε, N+1, k+1) < c(ε, N, k) is common
+//             (calibrated, ε = 0.2, k = N: 0.189, 0.284, 0.107, 0.064 for N = 1..4).
+enum class ConfidenceOutcomes { kTwo, kKMax, kObserved };
+const std::vector<std::string>& confidence_outcomes_names();  // "two", "k_max", "observed" (enum order)
+ConfidenceOutcomes confidence_outcomes_from_name(std::string_view name, std::string_view field);
+// The k that the rule gives for `cells` observed cells (>= 1) and K_max.
+int confidence_outcomes_for(ConfidenceOutcomes rule, int cells, int k_max) noexcept;
+
+// What ε and c an edge's belief function uses.
+//   kFixedEpsilon     the paper: ε fixed (the config's epsilon), c = c(ε, N, k), Shafer
+//                     discount by c (the frame gets 1 - c).
+//   kFixedConfidence  c_req fixed: ε(N) = the model's exact inverse ε(c_req, N, k), intervals
+//                     p_i ± ε(N)/2, and no discount, so the belief function tends to the
+//                     empirical distribution as N grows (a one-outcome edge's frame mass is
+//                     ε(N)/2 -> 0). While no ε <= 1 reaches c_req (small N; the paper model
+//                     with c_req >= 13/15 never), ε = 1 and the discount is c(1, N, k)/c_req < 1,
+//                     which rises to 1 where ε(N) = 1 is reached: the belief function is
+//                     continuous in the confidence the samples carry.
+enum class BeliefMode { kFixedEpsilon, kFixedConfidence };
+const std::vector<std::string>& belief_mode_names();  // "fixed_epsilon", "fixed_confidence"
+BeliefMode belief_mode_from_name(std::string_view name, std::string_view field);
+
+// Rules beyond Dist2BeliefOptions that turn a count vector into a belief function.
+// released_frame and released_intervals are the released code's rules (wvu-irl/decision-making,
+// decision_making/select_action/ambiguity_toolbox.py, generate_bf_conf and get_accuracy;
+// docs/ALGORITHMS.md §3 variant notes):
+//   released_frame      k = 1 cell: the singleton gets c, the frame 1 - c (no interval);
+//                       k >= 2: singletons Bel_i, sets (1 - c_req)·x_θ, frame c_req (δ = 0.1
+//                       used as 1 - δ), all divided by their total when it exceeds 1; c is
+//                       not used for k >= 2.
+//   released_intervals  Bel_i = max(0, p_i - ε_r), Pl_i = min(1, p_i + ε_r) with ε_r the
+//                       released fixed-point fit released_accuracy(c_req, N) (0 for c_req >= 0.75).
+// Neither combines with kFixedConfidence (InvalidArgument naming `belief`).
+struct BeliefRules {
+  ConfidenceOutcomes outcomes = ConfidenceOutcomes::kTwo;
+  BeliefMode mode = BeliefMode::kFixedEpsilon;
+  double required_confidence = 0.9;  // c_req ∈ (0, 1): fixed_confidence's c, released rules' 1 - δ
+  bool released_frame = false;
+  bool released_intervals = false;
+  void validate() const;  // throws InvalidArgument naming the field
+};
+
+// The released code's accuracy fit (ambiguity_toolbox.py, get_accuracy(_delta, _t, a = 0.05),
+// with _delta = c_req = 1 - δ): ε_0 = 0, ε_{j+1} = ε_j + 0.05·(e(ε_j) - ε_j) with
+// e(ε) = -ln(1/((2/3)(1.5 - c_req)) - 1) / (N·ln(1/((2/3)(1 - ε)) + 1/2)²), stopped after the
+// first step whose |e - ε| <= 0.05, clamped to [0, 1]. The numerator is negative for
+// c_req > 0.75, so then ε_r = 0. Where the released code would fail (ε reaching 1: a log of
+// a non-positive number or a division by zero), 1 is returned. samples > 0.
+double released_accuracy(double required_confidence, double samples);
+
+// What one count vector's belief function is built with (Dist2Belief::parameters_for).
+struct BeliefParameters {
+  double half_width = 0.1;  // Bel_i = max(0, p_i - h), Pl_i = min(1, p_i + h)
+  double confidence = 1.0;  // Shafer discount c (the frame gets 1 - c); released_frame: k = 1's c
+  bool released_frame = false;
+  double released_frame_mass = 0.9;  // released_frame, k >= 2: the frame's mass c_req
+};
+
+// dist2belief with explicit parameters (half_width >= 0, confidence ∈ [0, 1]); the
+// three-argument form is this with half_width = ε/2 and the standard frame rule.
+BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2BeliefOptions& options,
+                           const BeliefParameters& parameters);
+
 // dist2belief with the confidence from a confidence model, c = model.confidence(ε, N, k)
-// with k = the number of cells, min(#outcomes, K_max) (one interval per cell), optionally
-// overridden by a fixed confidence, memoised by the count vector: the belief
-// structure depends only on the counts, so a planner recomputes it only when a count
+// with k from the rules' ConfidenceOutcomes (cells = min(#outcomes, K_max), one interval
+// per cell), optionally overridden by a fixed confidence, memoised by the count vector: the
+// belief structure depends only on the counts, so a planner recomputes it only when a count
 // changes, and equal count vectors share one solve.
 class Dist2Belief {
  public:
-  Dist2Belief(Dist2BeliefOptions options, ConfidenceModel model, std::optional<double> fixed_confidence = {});
+  Dist2Belief(Dist2BeliefOptions options, ConfidenceModel model, std::optional<double> fixed_confidence = {},
+              BeliefRules rules = {});
 
   const Dist2BeliefOptions& options() const noexcept { return options_; }
+  const BeliefRules& rules() const noexcept { return rules_; }
   ConfidenceModel model() const noexcept { return model_; }
+  // The k the model is evaluated at for these counts (the ConfidenceOutcomes rule).
+  int model_outcomes_for(std::span<const std::uint64_t> counts) const noexcept;
+  // The confidence the belief function of these counts uses: the Shafer discount (fixed
+  // epsilon: c(ε, N, k); fixed confidence: 1 once ε(c_req, N, k) <= 1 exists, else
+  // c(1, N, k)/c_req); the fixed confidence when one was given.
   double confidence_for(std::span<const std::uint64_t> counts) const;
+  BeliefParameters parameters_for(std::span<const std::uint64_t> counts) const;
 
   // The reference stays valid until clear() (the memo never evicts on its own).
   const BeliefFunction& operator()(std::span<const std::uint64_t> counts);
@@ -143,6 +223,7 @@ class Dist2Belief {
   Dist2BeliefOptions options_;
   ConfidenceModel model_;
   std::optional<double> fixed_confidence_;
+  BeliefRules rules_;
   std::unordered_map<std::vector<std::uint64_t>, BeliefFunction, CountsHash> cache_;
   std::vector<std::uint64_t> key_;  // scratch, avoids an allocation per lookup hit
 };

@@ -11,4 +11,14 @@ Dist2BeliefOptions AagsConfig::dist2belief_options() const {
   return options;
 }
 
+BeliefRules AagsConfig::belief_rules() const {
+  BeliefRules rules;
+  rules.outcomes = confidence_outcomes_from_name(confidence_outcomes, "confidence_outcomes");
+  rules.mode = belief_mode_from_name(belief, "belief");
+  rules.required_confidence = confidence;
+  rules.released_frame = released_frame;
+  rules.released_intervals = released_intervals;
+  return rules;
+}
+
 }  // namespace aags

@@ -61,6 +61,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -89,12 +90,16 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // The model must outlive the planner.
   AagsPlanner(const M& model, AagsConfig config)
       : Base(model, std::move(config)),
-        dist2belief_(this->config_.dist2belief_options(), ConfidenceModel::from_name(this->config_.confidence_model)) {
+        dist2belief_(this->config_.dist2belief_options(), ConfidenceModel::from_name(this->config_.confidence_model),
+                     std::nullopt, this->config_.belief_rules()) {
     const AagsConfig& c = this->config_;
     needed_.assign(static_cast<std::size_t>(c.k_max) + 1, 0);
     const ConfidenceModel confidence_model = dist2belief_.model();
+    const ConfidenceOutcomes rule = dist2belief_.rules().outcomes;
     for (int k = 1; k <= c.k_max; ++k) {
-      const auto n = confidence_model.samples_needed(c.epsilon, c.confidence, k);
+      // The same k as the belief functions' confidence (confidence_outcomes). Under
+      // belief = fixed_confidence, c(ε, N, k) >= c_req is the same as ε(c_req, N, k) <= ε.
+      const auto n = confidence_model.samples_needed(c.epsilon, c.confidence, confidence_outcomes_for(rule, k, c.k_max));
       needed_[static_cast<std::size_t>(k)] = n ? *n : kNever;
     }
   }
@@ -169,6 +174,11 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     }
     const std::span<const double> lower(scratch_lower_.data(), k), upper(scratch_upper_.data(), k);
     auto& bounds = this->bounds_;
+    if (this->config_.released_merge && k + 1 >= static_cast<std::size_t>(this->config_.k_max)) {
+      bounds.edge_lower[edge] = released_merge_expectation(e, lower, /*upper=*/false);
+      bounds.edge_upper[edge] = released_merge_expectation(e, upper, /*upper=*/true);
+      return;
+    }
     if (!m.merged()) {  // cells are outcomes: both expectations in one pass over the focal sets
       const Interval q = m.mass().expectation(lower, upper, this->v_min_, this->v_max_);
       bounds.edge_lower[edge] = q.lower;
@@ -177,6 +187,39 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       bounds.edge_lower[edge] = m.lower_expectation(lower, this->v_min_);
       bounds.edge_upper[edge] = m.upper_expectation(upper, this->v_max_);
     }
+  }
+
+  // released_merge (ambiguity_toolbox.py, bin_dist with _n = MAX_NUMEL - 1, MAX_NUMEL read
+  // as K_max): an edge with k >= K_max - 1 outcomes has its outcomes binned by value into
+  // B = K_max - 1 bins of width w = (max v - min v)/(B - 1), outcome i in bin floor((v_i - min v)/w);
+  // a bin's count is its members' total, its value their count-weighted mean, and an empty
+  // bin keeps count 0 and value 0 (as in the released code). Equal values (w = 0) make one
+  // cell. The lower and the upper expectation bin their own values, so the cells depend on
+  // the values, not on the counts alone: the belief function is looked up (memoised by the
+  // bins' count vector) at every backup.
+  double released_merge_expectation(const Edge& e, std::span<const double> values, bool upper) {
+    const std::size_t k = values.size();
+    const auto bins = static_cast<std::size_t>(std::max(1, this->config_.k_max - 1));
+    const auto [low_it, high_it] = std::minmax_element(values.begin(), values.end());
+    const double low = *low_it;
+    const double width = bins > 1 ? (*high_it - low) / static_cast<double>(bins - 1) : 0.0;
+    const std::size_t cells = width != 0.0 ? bins : 1;
+    scratch_counts_.assign(cells, 0);
+    scratch_cell_values_.assign(cells, 0.0);
+    for (std::size_t i = 0; i < k; ++i) {
+      const std::size_t cell =
+          cells == 1 ? 0 : std::min(cells - 1, static_cast<std::size_t>(std::floor((values[i] - low) / width)));
+      const std::uint64_t n = e.successors[i].count;
+      scratch_counts_[cell] += n;
+      scratch_cell_values_[cell] += static_cast<double>(n) * values[i];
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      if (scratch_counts_[c] > 0) scratch_cell_values_[c] /= static_cast<double>(scratch_counts_[c]);
+    }
+    const BeliefFunction& m = dist2belief_(scratch_counts_);
+    const std::span<const double> cell_values(scratch_cell_values_.data(), cells);
+    return upper ? m.mass().upper_expectation(cell_values, this->v_max_)
+                 : m.mass().lower_expectation(cell_values, this->v_min_);
   }
 
   // Recomputes Q⁻, Q⁺ of every action of `node` (which has actions), then a*, L, U; returns τ.
@@ -222,6 +265,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // Scratch.
   std::vector<std::uint64_t> scratch_counts_;
   std::vector<double> scratch_lower_, scratch_upper_, scratch_node_h_;
+  std::vector<double> scratch_cell_values_;  // released_merge
 };
 
 }  // namespace aags

@@ -24,6 +24,12 @@ struct AagsConfig {
   std::string confidence_model = "logistic";
   int k_max = 12;
   std::string dist2belief = "nonneg";
+  // Variants of the belief functions (dist2belief.hpp, docs/PLANNERS.md).
+  std::string confidence_outcomes = "two";  // k of a k-dependent confidence model; monotone
+  std::string belief = "fixed_epsilon";     // the paper
+  bool released_frame = false;
+  bool released_intervals = false;
+  bool released_merge = false;
   std::uint64_t seed = 0;
   std::uint64_t max_nodes = 1'000'000;
   bool reuse_graph = false;  // off, as in the paper
@@ -40,6 +46,7 @@ struct AagsConfig {
   nlohmann::json to_json() const { return parameters().to_json(*this); }
 
   Dist2BeliefOptions dist2belief_options() const;
+  BeliefRules belief_rules() const;
 };
 
 inline const params::Table<AagsConfig>& AagsConfig::parameters() {
@@ -58,13 +65,26 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
        number("k_max", &C::k_max, closed(2, 16), "K_max: outcomes per (s, a) before merging ([R])"),
        choice("dist2belief", &C::dist2belief, dist2belief_method_names(),
               "[R] non-negative minimum-norm solve; pinv = the paper's literal pseudo-inverse"),
+       choice("confidence_outcomes", &C::confidence_outcomes, confidence_outcomes_names(),
+              "k at which hoeffding/calibrated c(eps, N, k) is taken: two = 2 and k_max = K_max (both monotone: "
+              "c never falls when an edge gets a sample), observed = the observed outcomes (not monotone)"),
+       choice("belief", &C::belief, belief_mode_names(),
+              "fixed_epsilon = the paper (eps fixed, discount c(eps, N)); fixed_confidence = c_req fixed, "
+              "eps(c_req, N) from the model's inverse, no discount (tends to the empirical distribution)"),
+       flag("released_frame", &C::released_frame,
+            "released code's frame: k = 1 frame 1 - c; k >= 2 frame c_req, sets times 1 - c_req, renormalised"),
+       flag("released_intervals", &C::released_intervals,
+            "released code's intervals p_i +- eps_r, eps_r its fixed-point fit (0 for confidence >= 0.75)"),
+       flag("released_merge", &C::released_merge,
+            "released code's merging: from K_max - 1 outcomes on, K_max - 1 equal-width bins by value"),
        number("seed", &C::seed, any(), "seed of every random choice (decision d uses derive_seed(seed, [d, ...]))"),
        number("max_nodes", &C::max_nodes, closed(1, 4294967294.0), "node cap of the graph"),
        flag("reuse_graph", &C::reuse_graph, "keep the graph between decisions"),
        number("max_idle_trajectories", &C::max_idle_trajectories, at_least(1),
               "[R] stop after this many trajectories without a model call (everything known)"),
        number("beta_scale", &C::beta_scale, at_least(0), "multiplies the propagation threshold β; 0 = exact"),
-       number("tolerance", &C::tolerance, above(0), "absolute propagation tolerance")});
+       number("tolerance", &C::tolerance, above(0), "absolute propagation tolerance")},
+      [](const C& c) { c.belief_rules().validate(); });
   return table;
 }
 
