@@ -239,6 +239,11 @@ class AAGS(Planner):
         confidence_model: str = "logistic",  # confidence model of dist2belief (docs/CONFIDENCE.md)
         k_max: int = 12,  # K_max: outcomes per (s, a) before merging ([R])
         dist2belief: str = "nonneg",  # [R] non-negative minimum-norm solve; pinv = the paper's literal pseudo-inverse
+        confidence_outcomes: str = "two",  # k at which hoeffding/calibrated c(eps, N, k) is taken: two = 2 and k_max = K_max (both monotone: c never falls when an edge gets a sample), observed = the observed outcomes (not monotone)
+        belief: str = "fixed_epsilon",  # fixed_epsilon = the paper (eps fixed, discount c(eps, N)); fixed_confidence = c_req fixed, eps(c_req, N) from the model's inverse, no discount (tends to the empirical distribution)
+        released_frame: bool = False,  # released code's frame: k = 1 frame 1 - c; k >= 2 frame c_req, sets times 1 - c_req, renormalised
+        released_intervals: bool = False,  # released code's intervals p_i +- eps_r, eps_r its fixed-point fit (0 for confidence >= 0.75)
+        released_merge: bool = False,  # released code's merging: from K_max - 1 outcomes on, K_max - 1 equal-width bins by value
         seed: int = 0,  # seed of every random choice (decision d uses derive_seed(seed, [d, ...]))
         max_nodes: int = 1000000,  # node cap of the graph
         reuse_graph: bool = False,  # keep the graph between decisions

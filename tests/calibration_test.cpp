@@ -380,6 +380,32 @@ TEST(CalibrateCli, SameSeedSameBytes) {
   EXPECT_EQ(table.outcomes, default_table_spec().outcomes);
 }
 
+TEST(ObservedOutcomeEstimate, SplitsTheSameDrawsAsEstimateConfidenceByTheOutcomesSeen) {
+  const std::vector<double> epsilons{0.1, 0.2, 0.5, 1.0};
+  for (const auto& [k, n] : std::vector<std::pair<int, std::uint64_t>>{{2, 1}, {3, 2}, {4, 7}, {8, 30}}) {
+    const std::vector<double> whole = estimate_confidence(k, n, epsilons, 3000, 99);
+    const ObservedOutcomeEstimate split = estimate_confidence_by_observed_outcomes(k, n, epsilons, 3000, 99);
+    ASSERT_EQ(split.trials.size(), static_cast<std::size_t>(std::min<std::uint64_t>(k, n)) + 1);
+    EXPECT_EQ(split.trials[0], 0u);  // N >= 1 samples always show an outcome
+    std::uint64_t total = 0;
+    for (std::uint64_t t : split.trials) total += t;
+    EXPECT_EQ(total, 3000u);
+    for (std::size_t j = 0; j < epsilons.size(); ++j) {
+      std::uint64_t successes = 0;
+      for (std::size_t seen = 0; seen < split.trials.size(); ++seen) {
+        EXPECT_LE(split.successes[seen][j], split.trials[seen]);
+        successes += split.successes[seen][j];
+      }
+      EXPECT_EQ(static_cast<double>(successes) / 3000.0, whole[j]) << k << " " << n << " " << j;
+    }
+  }
+  // One sample shows one outcome (say ω_1, chosen with probability p_1 ~ U(0, 1)): p̂ = (1, 0),
+  // D = 1 - p_1, so P(D < ε/2) = 2∫_{1-ε/2}^1 p dp = ε - ε²/4 (0.19 at ε = 0.2).
+  const ObservedOutcomeEstimate one = estimate_confidence_by_observed_outcomes(2, 1, epsilons, 20000, 5);
+  EXPECT_EQ(one.trials[1], 20000u);
+  EXPECT_NEAR(static_cast<double>(one.successes[1][1]) / 20000.0, 0.19, 4 * std::sqrt(0.19 * 0.81 / 20000));
+}
+
 TEST(CalibrateCli, ReportJsonShape) {
   const CliResult result = run_cli("calibrate --report --json --trials 100");
   ASSERT_EQ(result.exit_code, 0) << result.err;
@@ -392,6 +418,21 @@ TEST(CalibrateCli, ReportJsonShape) {
     EXPECT_GE(model.at("max_abs_error").get<double>(), model.at("mean_abs_error").get<double>());
     EXPECT_LE(std::abs(model.at("mean_signed_error").get<double>()), model.at("mean_abs_error").get<double>() + 1e-12);
     EXPECT_EQ(model.at("by_outcomes").size(), 4u);
+    // The confidence_outcomes rules: each with its two summaries over the same points; the
+    // k-free models (paper, logistic) score the same under every rule.
+    const nlohmann::json& rules = model.at("confidence_outcomes");
+    ASSERT_EQ(rules.size(), 3u);
+    for (const char* rule : {"two", "k_max", "observed"}) {
+      EXPECT_EQ(rules.at(rule).at("in_the_large").at("points").get<int>(), 4 * 4 * 200);
+      EXPECT_GE(rules.at(rule).at("conditional_on_observed").at("mean_signed_error").get<double>(), 0.0);
+    }
+    if (model.at("model") == "paper" || model.at("model") == "logistic") {
+      EXPECT_EQ(rules.at("two"), rules.at("observed"));
+      EXPECT_EQ(rules.at("k_max"), rules.at("observed"));
+      // In the large with k free of the observed count = the model's error at the true k.
+      EXPECT_NEAR(rules.at("two").at("in_the_large").at("mean_signed_error").get<double>(),
+                  model.at("mean_signed_error").get<double>(), 1e-12);
+    }
   }
   EXPECT_EQ(json.at("models")[0].at("model"), "paper");
 }
