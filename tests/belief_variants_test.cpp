@@ -22,6 +22,7 @@
 #include "aags/error.hpp"
 #include "aags/planners/aags.hpp"
 #include "aags/rng.hpp"
+#include "cli_runner.hpp"
 #include "test_models.hpp"
 
 namespace aags {
@@ -496,6 +497,33 @@ TEST(MonotoneConfidence, CalibratedRobustAagsOnSailingDoesNotGiveTheThirdSampleT
   const auto two = root_counts("two");
   EXPECT_GE(observed.back(), 6u) << observed[0] << "," << observed[1] << "," << observed[2];
   EXPECT_LE(two.back() - two.front(), 1u) << two[0] << "," << two[1] << "," << two[2];
+}
+
+TEST(MonotoneConfidence, CalibratedRobustPlanOnSailingWorksAndSplitsTheRootBudget) {
+  // The issue's command. With the observed rule the root counts of this start state run away
+  // (one action takes the trajectories after its 3rd sample); with the default they differ by
+  // at most one, and the chosen action is the one with the greatest Q⁻ (α = 0).
+  for (const char* rule : {"two", "observed"}) {
+    const testing_cli::CliRun run = testing_cli::run_cli(
+        std::string("plan --env sailing --planner aags --planner-config "
+                    "'{\"confidence_model\":\"calibrated\",\"alpha\":0,\"confidence_outcomes\":\"") +
+        rule + "\"}' --json");
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    const nlohmann::json d = nlohmann::json::parse(run.out);
+    std::vector<std::uint64_t> counts;
+    std::size_t best = 0;
+    for (std::size_t a = 0; a < d.at("actions").size(); ++a) {
+      counts.push_back(d.at("actions")[a].at("count").get<std::uint64_t>());
+      if (d.at("actions")[a].at("lower").get<double>() > d.at("actions")[best].at("lower").get<double>()) best = a;
+    }
+    const auto [low, high] = std::minmax_element(counts.begin(), counts.end());
+    if (std::string(rule) == "two") {
+      EXPECT_LE(*high - *low, 1u) << run.out;
+      EXPECT_EQ(d.at("action").get<std::size_t>(), d.at("actions")[best].at("action").get<std::size_t>());
+    } else {
+      EXPECT_GE(*high - *low, 3u) << run.out;
+    }
+  }
 }
 
 }  // namespace

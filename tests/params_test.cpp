@@ -51,6 +51,8 @@ std::string error_of(const std::string& table, const json& config) {
 const std::vector<std::pair<std::string, json>> kDefaults = {
     {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
               {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
+              {"confidence_outcomes", "two"}, {"belief", "fixed_epsilon"}, {"released_frame", false},
+              {"released_intervals", false}, {"released_merge", false},
               {"seed", 0}, {"max_nodes", 1000000}, {"reuse_graph", false}, {"max_idle_trajectories", 50},
               {"beta_scale", 1.0}, {"tolerance", 1e-9}}},
     {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
@@ -199,7 +201,8 @@ TEST(ParameterTables, ValidateOnTheStructNamesTheField) {
 TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_EQ(error_of("aags", {{"alpah", 0.5}}),
             "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, epsilon, confidence, budget, "
-            "horizon, confidence_model, k_max, dist2belief, seed, max_nodes, reuse_graph, max_idle_trajectories, "
+            "horizon, confidence_model, k_max, dist2belief, confidence_outcomes, belief, released_frame, "
+            "released_intervals, released_merge, seed, max_nodes, reuse_graph, max_idle_trajectories, "
             "beta_scale, tolerance (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
             "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, rollout, horizon, seed, "
@@ -237,9 +240,17 @@ TEST(ParameterTables, WrongTypesAndNonObjects) {
 TEST(ParameterTables, RoundTrip) {
   const std::vector<std::pair<std::string, json>> cases = {
       {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
-                {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"}, {"seed", 42},
+                {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"},
+                {"confidence_outcomes", "observed"}, {"belief", "fixed_confidence"}, {"released_frame", false},
+                {"released_intervals", false}, {"released_merge", true}, {"seed", 42},
                 {"max_nodes", 1234}, {"reuse_graph", true}, {"max_idle_trajectories", 3}, {"beta_scale", 0.0},
                 {"tolerance", 1e-6}}},
+      // fixed_confidence excludes the released frame and intervals: those set here.
+      {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
+                {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
+                {"confidence_outcomes", "k_max"}, {"belief", "fixed_epsilon"}, {"released_frame", true},
+                {"released_intervals", true}, {"released_merge", false}, {"seed", 0}, {"max_nodes", 1000000},
+                {"reuse_graph", false}, {"max_idle_trajectories", 50}, {"beta_scale", 1.0}, {"tolerance", 1e-9}}},
       {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
       {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},

@@ -469,7 +469,8 @@ p_i = n_i/N; Bel_i = max(0, p_i - ε/2), Pl_i = min(1, p_i + ε/2) on the single
 masses of the larger sets solve Eq. 6 (method "nonneg": the non-negative minimum-norm
 solution, the default; "pinv": the paper's literal pseudo-inverse, which has negative masses
 for k >= 4); beyond k_max outcomes the least frequent are merged; finally Shafer discounting
-by the confidence c = confidence_model(ε, N, k), or by `confidence` if given.
+by the confidence c = confidence_model(ε, N, 2) (k = 2: AAGS's default confidence_outcomes,
+docs/CONFIDENCE.md), or by `confidence` if given.
 The same computation as `aags belief --counts ... --json`.)doc");
 }
 
