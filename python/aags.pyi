@@ -245,6 +245,15 @@ class AAGS(Planner):
         max_idle_trajectories: int = 50,  # [R] stop after this many trajectories without a model call (everything known)
         beta_scale: float = 1.0,  # multiplies the propagation threshold β; 0 = exact
         tolerance: float = 1e-09,  # absolute propagation tolerance
+        node_bound: str = "hurwicz",  # node bounds: hurwicz = of a* = argmax H (paper); sampled = a* among the sampled actions when any is; max = L = max Q⁻, U = max Q⁺ (as GBOP)
+        expand: str = "optimistic",  # trajectory action: optimistic = argmax Q⁺ (paper); all_first = an unsampled action first while the node has one
+        recommend: str = "hurwicz",  # root choice: hurwicz = argmax H (paper); conditioned = argmax H of each belief function conditioned on its observed outcomes (frame mass removed; a sampled action first)
+        released_node_init: bool = False,  # [released] a new node starts at its parent edge's [Q⁻, Q⁺] and keeps them until an action of it is sampled
+        released_horizon_leaf: bool = False,  # [released] a node created by a trajectory's last step (cut at the horizon) is worth L = U = r/(1-γ), r that step's reward, until an action of it is sampled
+        released_delta: bool = False,  # [released] Δ(s) = 0.1 in τ(s) at every node
+        released_propagation: bool = False,  # [released] backpropagation: the trajectory's nodes once each in a seeded random order; a node never queues the parent that created it
+        released_known: bool = False,  # [released] (s, a) is known when N(s, a) > t(ε, 1 - confidence) = 17.64 at the defaults, whatever k
+        profile: str = "paper",  # a named set of keys (`paper`: the defaults; `released`: released_delta = true, released_horizon_leaf = true, released_known = true, released_node_init = true, released_propagation = true; explicit keys override the profile)
     ) -> None: ...
     # END GENERATED
 

@@ -7,7 +7,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "aags/error.hpp"
@@ -123,13 +125,23 @@ AagsConfig small_config(double alpha, std::uint64_t budget, int horizon) {
 
 // The oracle's value iteration on the planner's own final graph, with the planner's rule for
 // a* (the first action whose H is within the planner's tolerance of the greatest).
+// node_bound selects the oracle's node rule; with released_node_init or released_horizon_leaf
+// a node none of whose actions is sampled keeps the value it was given (pinned in the
+// oracle at the planner's; the direct tests below check those values).
 template <class Planner>
 testing::OracleResult oracle_for(const Planner& planner) {
   const AagsConfig& c = planner.config();
   Dist2Belief d2b(c.dist2belief_options(), ConfidenceModel::from_name(c.confidence_model));
   const testing::OracleMdp mdp = testing::graph_to_oracle_mdp(planner.graph());
+  const testing::OracleNodeBound rule = c.node_bound == "max"       ? testing::OracleNodeBound::kMax
+                                        : c.node_bound == "sampled" ? testing::OracleNodeBound::kSampled
+                                                                    : testing::OracleNodeBound::kHurwicz;
+  std::vector<std::optional<Interval>> fixed(planner.graph().size());
+  if (c.released_node_init || c.released_horizon_leaf) {
+    for (NodeId n = 1; n < planner.graph().size(); ++n) fixed[n] = planner.node_bounds(n);  // root: never pinned
+  }
   return testing::hurwicz_value_iteration(mdp, d2b, c.alpha, c.gamma, planner.v_min(), planner.v_max(), 1e-13,
-                                          200000, planner.tolerance());
+                                          200000, planner.tolerance(), rule, fixed);
 }
 
 // A ring of `size` states, two actions: action a moves 1 + a or 2 + a cells on (probability
@@ -489,6 +501,360 @@ TEST(Aags, ReusedGraphKeepsItsCounts) {
   fresh.plan(0);
   const Decision again = fresh.plan(0);
   EXPECT_LE(again.actions[0].count + again.actions[1].count, 10u);
+}
+
+
+// ---- Variants (config keys node_bound, expand, recommend, released_*, profile) --------
+
+TEST(AagsConfig, VariantKeysDefaultToThePaperAndTheReleasedProfileSetsItsRules) {
+  const AagsConfig d;
+  EXPECT_EQ(d.node_bound, "hurwicz");
+  EXPECT_EQ(d.expand, "optimistic");
+  EXPECT_EQ(d.recommend, "hurwicz");
+  EXPECT_EQ(d.profile, "paper");
+  EXPECT_FALSE(d.released_node_init || d.released_horizon_leaf || d.released_delta || d.released_propagation ||
+               d.released_known);
+
+  const AagsConfig r = AagsConfig::from_json(nlohmann::json::parse(R"({"profile": "released"})"));
+  EXPECT_EQ(r.profile, "released");
+  EXPECT_TRUE(r.released_node_init && r.released_horizon_leaf && r.released_delta && r.released_propagation &&
+              r.released_known);
+  EXPECT_EQ(r.alpha, d.alpha);  // keys outside the profile keep their defaults
+
+  // Explicit keys override the profile, whatever their order in the object.
+  const AagsConfig o =
+      AagsConfig::from_json(nlohmann::json::parse(R"({"released_delta": false, "profile": "released", "alpha": 0})"));
+  EXPECT_FALSE(o.released_delta);
+  EXPECT_TRUE(o.released_known);
+  EXPECT_EQ(o.alpha, 0.0);
+
+  // "paper" resets every key a profile sets, then the explicit keys apply.
+  AagsConfig base;
+  base.released_known = true;
+  const AagsConfig p = AagsConfig::parameters().from_json(nlohmann::json::parse(R"({"profile": "paper"})"), base);
+  EXPECT_FALSE(p.released_known);
+
+  // to_json round-trips, profile and overrides included.
+  for (const AagsConfig& c : {d, r, o}) EXPECT_EQ(AagsConfig::from_json(c.to_json()).to_json(), c.to_json());
+
+  EXPECT_NE(invalid_message([] { AagsConfig::from_json(nlohmann::json::parse(R"({"profile": "relased"})")); })
+                .find("released"),
+            std::string::npos);
+  for (const char* bad : {R"({"node_bound": "min"})", R"({"expand": "greedy"})", R"({"recommend": "robust"})"}) {
+    const std::string message = invalid_message([&] { AagsConfig::from_json(nlohmann::json::parse(bad)); });
+    EXPECT_NE(message.find(nlohmann::json::parse(bad).begin().key()), std::string::npos) << message;
+  }
+  // The profile key's doc lists what each profile sets.
+  for (const auto& row : AagsConfig::parameters().describe()) {
+    if (row["name"] == "profile") {
+      EXPECT_NE(row["doc"].get<std::string>().find("released_propagation = true"), std::string::npos) << row["doc"];
+    }
+  }
+}
+
+TEST(AagsConfig, ReleasedKnownThresholdIsTheReleasedNumSamples) {
+  // AOGS.num_samples({"epsilon": 0.2, "delta": 0.1}) evaluated in Python: 17.63555725750801.
+  EXPECT_NEAR(AagsConfig{}.released_known_threshold(), 17.63555725750801, 1e-12);
+  AagsConfig c;
+  c.confidence = 0.99;
+  EXPECT_GT(c.released_known_threshold(), 17.64);
+}
+
+// The variants whose graph is still an approximate fixed point of their Bellman operator
+// (released_propagation is not: tested directly below).
+class AagsVariantOracle : public ::testing::TestWithParam<std::tuple<const char*, double>> {
+ protected:
+  AagsConfig config(double alpha, std::uint64_t budget, int horizon) const {
+    return AagsConfig::parameters().from_json(nlohmann::json::parse(std::get<0>(GetParam())),
+                                              small_config(alpha, budget, horizon));
+  }
+};
+
+TEST_P(AagsVariantOracle, StochasticCyclicMdp) {
+  const TabularModel model = testing::make_stochastic();
+  AagsConfig c = config(std::get<1>(GetParam()), 400, 8);
+  c.beta_scale = 0.0;
+  c.tolerance = 1e-11;
+  AagsPlanner planner(model, c);
+  planner.plan(0);
+  expect_matches_oracle(planner);
+}
+
+TEST_P(AagsVariantOracle, Grid) {
+  const GridModel model(4, 4, {3, 3});
+  for (double beta_scale : {0.0, 1.0}) {
+    AagsConfig c = config(std::get<1>(GetParam()), 300, 10);
+    c.beta_scale = beta_scale;
+    AagsPlanner planner(model, c);
+    planner.plan(GridState{0, 0});
+    expect_matches_oracle(planner);
+  }
+}
+
+TEST_P(AagsVariantOracle, Chain) {
+  const TabularModel model = testing::make_chain(5, 0.2);
+  AagsConfig c = config(std::get<1>(GetParam()), 500, 6);
+  AagsPlanner planner(model, c);
+  planner.plan(0);
+  expect_matches_oracle(planner);
+}
+
+TEST_P(AagsVariantOracle, FreshTreeWithHorizonLeaves) {
+  const testing::FreshTree model;
+  AagsConfig c = config(std::get<1>(GetParam()), 60, 4);
+  c.beta_scale = 0.0;
+  AagsPlanner planner(model, c);
+  planner.plan(0);
+  expect_matches_oracle(planner);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Variants, AagsVariantOracle,
+    ::testing::Combine(::testing::Values(R"({"node_bound": "sampled"})", R"({"node_bound": "max"})",
+                                         R"({"expand": "all_first"})", R"({"recommend": "conditioned"})",
+                                         R"({"released_node_init": true})", R"({"released_horizon_leaf": true})",
+                                         R"({"released_delta": true})", R"({"released_known": true})",
+                                         R"({"node_bound": "sampled", "expand": "all_first", "released_node_init": true,
+                                             "released_horizon_leaf": true, "released_known": true})"),
+                       ::testing::Values(0.0, 0.5, 1.0)));
+
+// Root 0 with three actions, γ = 1/2 (V = [0, 2]): action 0 pays R_max = 1 into state 1,
+// actions 1 and 2 pay 0 into states 2, 3; states 1-3 loop on themselves with reward 0. With
+// horizon 1 the children stay vacuous, so Q⁺(0, a0) = 1 + γ·V_max = V_max after a sample:
+// argmax Q⁺ ties it with the unsampled actions.
+TabularModel make_rmax_root() {
+  std::vector<std::vector<std::vector<testing::TabularOutcome>>> table(4);
+  table[0] = {{{1.0, 1, 1.0, false}}, {{1.0, 2, 0.0, false}}, {{1.0, 3, 0.0, false}}};
+  for (int s = 1; s <= 3; ++s) table[static_cast<std::size_t>(s)] = {{{1.0, s, 0.0, false}}};
+  return TabularModel(std::move(table), {0.0, 1.0});
+}
+
+TEST(AagsVariants, AllFirstSamplesEveryRootActionOnceBeforeRepeating) {
+  const TabularModel model = make_rmax_root();
+  int optimistic_repeats = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    AagsConfig c = small_config(0.5, 3, 1);
+    c.gamma = 0.5;
+    c.seed = seed;
+    c.expand = "all_first";
+    const Decision first = AagsPlanner(model, c).plan(0);
+    for (const auto& a : first.actions) EXPECT_EQ(a.count, 1u) << "seed " << seed;
+    c.expand = "optimistic";
+    const Decision optimistic = AagsPlanner(model, c).plan(0);
+    optimistic_repeats += optimistic.actions[0].count > 1 ? 1 : 0;
+  }
+  EXPECT_GT(optimistic_repeats, 0);  // the tie at V_max lets argmax Q⁺ repeat action 0
+}
+
+TEST(AagsVariants, AllFirstNeverRepeatsAnActionOfANodeWithAnUnsampledOne) {
+  const GridModel model(4, 4, {3, 3});
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    AagsConfig c = small_config(0.5, 300, 10);
+    c.gamma = 0.5;
+    c.seed = seed;
+    c.expand = "all_first";
+    AagsPlanner planner(model, c);
+    planner.plan(GridState{2, 3});  // next to the goal: stepping onto it pays R_max
+    const auto& g = planner.graph();
+    for (NodeId n = 0; n < g.size(); ++n) {
+      std::uint64_t least = UINT64_MAX, most = 0;
+      for (std::size_t a = 0; a < g.num_actions(n); ++a) {
+        least = std::min(least, g.edge(n, a).count);
+        most = std::max(most, g.edge(n, a).count);
+      }
+      if (most >= 2) {
+        EXPECT_GE(least, 1u) << "node " << n << " seed " << seed;
+      }
+    }
+  }
+}
+
+TEST(AagsVariants, SampledNodeBoundNeverTakesAnUnsampledActionWhenOneIsSampled) {
+  const GridModel model(4, 4, {3, 3});
+  int vacuous_hurwicz = 0;
+  for (const char* rule : {"hurwicz", "sampled"}) {
+    AagsConfig c = small_config(0.5, 300, 10);
+    c.node_bound = rule;
+    AagsPlanner planner(model, c);
+    planner.plan(GridState{0, 0});
+    const auto& g = planner.graph();
+    for (NodeId n = 0; n < g.size(); ++n) {
+      bool any_sampled = false;
+      for (std::size_t a = 0; a < g.num_actions(n); ++a) any_sampled = any_sampled || g.edge(n, a).count > 0;
+      if (!any_sampled) continue;
+      const bool unsampled_star = g.edge(n, planner.chosen_action(n)).count == 0;
+      if (std::string(rule) == "sampled") {
+        EXPECT_FALSE(unsampled_star) << "node " << n;
+      } else {
+        vacuous_hurwicz += unsampled_star ? 1 : 0;
+      }
+    }
+  }
+  // At α = 1/2 an unsampled action's H = (V_min + V_max)/2 beats a sampled step paying 0:
+  // the paper's rule takes it (and the node stays at [V_min, V_max]).
+  EXPECT_GT(vacuous_hurwicz, 0);
+}
+
+TEST(AagsVariants, MaxNodeBoundIsTheGreatestLowerAndUpperEdgeBound) {
+  const TabularModel model = testing::make_stochastic();
+  for (double alpha : {0.0, 1.0}) {
+    AagsConfig c = small_config(alpha, 200, 8);
+    c.node_bound = "max";
+    AagsPlanner planner(model, c);
+    planner.plan(0);
+    for (NodeId n = 0; n < planner.graph().size(); ++n) {
+      double lower = -INFINITY, upper = -INFINITY;
+      for (std::size_t a = 0; a < planner.graph().num_actions(n); ++a) {
+        const Interval q = planner.edge_bounds(planner.graph().edge_id(n, a));
+        lower = std::max(lower, q.lower);
+        upper = std::max(upper, q.upper);
+      }
+      EXPECT_EQ(planner.node_bounds(n).lower, lower);
+      EXPECT_EQ(planner.node_bounds(n).upper, upper);
+    }
+  }
+}
+
+// Two sure terminal actions paying 0.5 and 0.6. Their k = 1 belief functions keep frame
+// mass that falls with N, so H of the less-sampled one is pulled towards the frame's value;
+// conditioned on the observed outcome each is worth its reward exactly, whatever N and α.
+TEST(AagsVariants, ConditionedRecommendationIsTheObservedValueWhateverTheCount) {
+  std::vector<std::vector<std::vector<testing::TabularOutcome>>> table(3);
+  table[0] = {{{1.0, 1, 0.5, true}}, {{1.0, 2, 0.6, true}}};
+  table[1] = {{{1.0, 1, 0.0, true}}};
+  table[2] = {{{1.0, 2, 0.0, true}}};
+  const TabularModel model(std::move(table), {0.0, 1.0});
+  int hurwicz_picks_worse = 0;
+  for (double alpha : {0.0, 0.5, 1.0}) {
+    for (std::uint64_t budget = 2; budget <= 12; ++budget) {
+      AagsConfig c = small_config(alpha, budget, 1);
+      c.recommend = "conditioned";
+      const Decision d = AagsPlanner(model, c).plan(0);
+      ASSERT_GT(d.actions[0].count, 0u);
+      ASSERT_GT(d.actions[1].count, 0u);
+      EXPECT_DOUBLE_EQ(d.actions[0].value, 0.5);
+      EXPECT_DOUBLE_EQ(d.actions[1].value, 0.6);
+      EXPECT_EQ(d.action, 1);
+      c.recommend = "hurwicz";
+      hurwicz_picks_worse += AagsPlanner(model, c).plan(0).action == 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GT(hurwicz_picks_worse, 0);  // H rewards the smaller count at α = 1
+  // An unsampled action ranks below every sampled one: V_min - (V_max - V_min).
+  AagsConfig c = small_config(1.0, 1, 1);
+  c.recommend = "conditioned";
+  const Decision d = AagsPlanner(model, c).plan(0);
+  const std::size_t unsampled = d.actions[0].count == 0 ? 0 : 1;
+  EXPECT_DOUBLE_EQ(d.actions[unsampled].value, -10.0);  // V = [0, 10] at γ = 0.9
+  EXPECT_EQ(d.action, d.actions[1 - unsampled].action);
+}
+
+// Root 0 with one action to state 1 or 2 (probability 1/2 each), reward 0.5; states 1, 2
+// loop on themselves. Horizon 1: the children are never expanded.
+TEST(AagsVariants, ReleasedNodeInitChildStartsAtTheParentEdgeBounds) {
+  std::vector<std::vector<std::vector<testing::TabularOutcome>>> table(3);
+  table[0] = {{{0.5, 1, 0.5, false}, {0.5, 2, 0.5, false}}};
+  table[1] = {{{1.0, 1, 0.0, false}}};
+  table[2] = {{{1.0, 2, 0.0, false}}};
+  const TabularModel model(std::move(table), {0.0, 1.0});
+  int checked = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    for (bool released : {false, true}) {
+      AagsConfig c = small_config(0.5, 1, 1);
+      c.seed = seed;
+      c.released_node_init = released;
+      AagsPlanner one(model, c);
+      one.plan(0);
+      const Interval edge_after_first = one.edge_bounds(one.graph().edge_id(0, 0));
+      c.budget = 2;  // the same first sample (same seed), then a second one
+      AagsPlanner two(model, c);
+      two.plan(0);
+      if (two.graph().size() < 3) continue;  // both samples reached the same state
+      const Interval second_child = two.node_bounds(2);
+      const Interval expected = released ? edge_after_first : Interval{two.v_min(), two.v_max()};
+      EXPECT_EQ(second_child.lower, expected.lower) << "seed " << seed;
+      EXPECT_EQ(second_child.upper, expected.upper) << "seed " << seed;
+      // The first child was created by an unsampled edge: [V_min, V_max] either way.
+      EXPECT_EQ(two.node_bounds(1).lower, two.v_min());
+      checked += released ? 1 : 0;
+    }
+  }
+  EXPECT_GT(checked, 3);
+}
+
+TEST(AagsVariants, ReleasedHorizonLeafIsWorthItsLastRewardForever) {
+  const testing::FreshTree model;
+  for (bool released : {false, true}) {
+    AagsConfig c = small_config(0.5, 3, 3);  // one trajectory of 3 steps: nodes 0 → 1 → 2 → 3
+    c.released_horizon_leaf = released;
+    AagsPlanner planner(model, c);
+    planner.plan(0);
+    const auto& g = planner.graph();
+    ASSERT_EQ(g.size(), 4u);
+    double reward = NAN;  // of the step into node 3
+    for (std::size_t a = 0; a < g.num_actions(2); ++a) {
+      for (const Successor& o : g.edge(2, a).successors) {
+        if (o.node == 3) reward = o.mean_reward;
+      }
+    }
+    ASSERT_TRUE(reward == 0.25 || reward == 0.75);
+    const double v = released ? reward / (1.0 - 0.9) : planner.v_min();
+    EXPECT_DOUBLE_EQ(planner.node_bounds(3).lower, v);
+    EXPECT_DOUBLE_EQ(planner.node_bounds(3).upper, released ? v : planner.v_max());
+  }
+}
+
+TEST(AagsVariants, ReleasedDeltaFixesTheThresholdAtItsFloor) {
+  const TabularModel model = testing::make_stochastic();
+  AagsConfig c = small_config(0.3, 200, 8);
+  c.released_delta = true;
+  AagsPlanner planner(model, c);
+  planner.plan(0);
+  const double tau = (1.0 - c.gamma) / c.gamma * 0.1;
+  for (NodeId n = 0; n < planner.graph().size(); ++n) EXPECT_DOUBLE_EQ(planner.node_threshold(n), tau);
+}
+
+TEST(AagsVariants, ReleasedKnownIsMoreThan17Point64SamplesWhateverK) {
+  const TabularModel model = testing::make_stochastic();
+  AagsConfig c = small_config(0.5, 2000, 8);
+  c.released_known = true;
+  AagsPlanner planner(model, c);
+  planner.plan(0);
+  int known = 0;
+  for (EdgeId e = 0; e < planner.graph().num_edges(); ++e) {
+    EXPECT_EQ(planner.known(e), planner.graph().edge(e).count >= 18) << "edge " << e;
+    known += planner.known(e) ? 1 : 0;
+  }
+  EXPECT_GT(known, 0);
+}
+
+// FreshTree, horizon 4, budget 40: ten trajectories of five distinct nodes, each node's only
+// parent is the one that created it. The released rule recomputes each once per
+// trajectory (51 recomputations with the root's first), in a random order, and a node
+// never queues its creator: the root is not brought to the fixed point, the default is.
+TEST(AagsVariants, ReleasedPropagationVisitsEachTrajectoryNodeOnceInARandomOrder) {
+  const testing::FreshTree model;
+  int off_fixed_point = 0;
+  for (std::uint64_t seed = 0; seed < 10; ++seed) {
+    AagsConfig c = small_config(0.5, 40, 4);
+    c.seed = seed;
+    c.beta_scale = 0.0;
+    c.released_propagation = true;
+    AagsPlanner planner(model, c);
+    const Decision d = planner.plan(0);
+    ASSERT_EQ(d.trajectories, 10u);
+    EXPECT_EQ(planner.statistics().recomputations, 51u);
+    const auto oracle = oracle_for(planner);
+    if (std::abs(planner.node_bounds(0).lower - oracle.lower[0]) > 1e-6 ||
+        std::abs(planner.node_bounds(0).upper - oracle.upper[0]) > 1e-6) {
+      ++off_fixed_point;
+    }
+    c.released_propagation = false;
+    AagsPlanner exact(model, c);
+    exact.plan(0);
+    expect_matches_oracle(exact);
+  }
+  EXPECT_GT(off_fixed_point, 0);
 }
 
 }  // namespace

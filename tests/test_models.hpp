@@ -13,6 +13,11 @@
 //   CountingModel<M>    wraps M and counts calls of step() (an independent budget check)
 //   CountingRing        n-state stochastic ring whose actions() returns a std::vector and
 //                       counts its calls (and those of step())
+//   WindyCorridor       1-D corridor: right moves on, but the wind pushes back 20% of the
+//                       time; −1 per step, +10 on reaching the terminal goal (docs/PLANNERS.md,
+//                       "When AAGS or GBOP misbehave on your model")
+//   FreshTree           every sample reaches a state never seen before (a tree; no parent is
+//                       ever shared), reward 0.25 or 0.75 by action
 //
 // Exact optimal values of the true MDP (expected-value value iteration) are provided for
 // reference; they are NOT the planners' bounds (those are in value_iteration_oracle.hpp).
@@ -274,7 +279,51 @@ class CountingRing {
   std::shared_ptr<Calls> calls_;
 };
 
+// Cells 0..cells-1, start 0, goal cells-1 (terminal). Action 0 "left": one cell left (a
+// wall at 0: stay). Action 1 "right": one cell right with probability 1 - push, else pushed
+// back one cell (at 0: stay). Every step pays −1, the step onto the goal +10 instead; reward
+// bounds [lowest, 10], lowest = −1 (tight) unless given. The optimal policy is "right"
+// everywhere.
+class WindyCorridor {
+ public:
+  using State = int;
+  explicit WindyCorridor(int cells = 20, double push = 0.2, double lowest = -1.0)
+      : cells_(cells), push_(push), lowest_(lowest) {}
+
+  std::vector<Action> actions(const State& s) const {
+    if (s == goal()) return {};
+    return {0, 1};
+  }
+  Transition<State> step(const State& s, Action a, Rng& rng) const {
+    const bool forward = a == 1 && !(rng.uniform() < push_);
+    const int next = forward ? s + 1 : std::max(0, s - 1);
+    return {next, next == goal() ? 10.0 : -1.0, next == goal()};
+  }
+  RewardBounds reward_bounds() const { return {lowest_, 10.0}; }
+  int goal() const { return cells_ - 1; }
+
+ private:
+  int cells_;
+  double push_;
+  double lowest_;
+};
+
+// States are integers; every step goes to a fresh random state (1 .. 2^62), so the search
+// graph is a tree whose only parent links are the creating ones. Two actions, reward
+// 0.25 + 0.5·a, never terminal, reward bounds [0, 1].
+class FreshTree {
+ public:
+  using State = std::uint64_t;
+  std::vector<Action> actions(const State&) const { return {0, 1}; }
+  Transition<State> step(const State&, Action a, Rng& rng) const {
+    return {1 + rng.integer(std::uint64_t{1} << 62), 0.25 + 0.5 * static_cast<double>(a), false};
+  }
+  RewardBounds reward_bounds() const { return {0.0, 1.0}; }
+};
+
 static_assert(GenerativeModel<TabularModel>);
+static_assert(GenerativeModel<WindyCorridor>);
+static_assert(GenerativeModel<FreshTree>);
 static_assert(GenerativeModel<GridModel>);
 static_assert(GenerativeModel<HashCollider<TabularModel>>);
 static_assert(GenerativeModel<CountingModel<GridModel>>);

@@ -9,6 +9,10 @@
 //     (terminal outcomes: L = U = 0 after the reward; unsampled actions V_min / V_max);
 //     a* = argmax_a (1-α)Q⁻ + αQ⁺ (the first action whose H is within tie_tolerance of the
 //     greatest; 0 = first on exact ties), L(s) = Q⁻(s,a*), U(s) = Q⁺(s,a*).
+//     Node-bound variants (AagsConfig::node_bound): kSampled takes a* among the sampled
+//     actions when there is one; kMax sets L(s) = max_a Q⁻, U(s) = max_a Q⁺ (another fixed
+//     point). `fixed` (optional, per node) pins the bounds of a node none of whose actions is
+//     sampled (the released_node_init / released_horizon_leaf leaves).
 //     The expectations are computed here from the focal sets, independently of
 //     BeliefFunction's own lower/upper_expectation.
 //   kl_value_iteration (GBOP, docs/ALGORITHMS.md §7): Q± = max/min over the KL ball
@@ -22,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "aags/dist2belief.hpp"
@@ -55,6 +60,8 @@ OracleMdp graph_to_oracle_mdp(const SearchGraph<State>& graph) {
   }
   return mdp;
 }
+
+enum class OracleNodeBound { kHurwicz, kSampled, kMax };
 
 struct OracleResult {
   std::vector<double> lower, upper;
@@ -97,7 +104,9 @@ inline Interval focal_expectation(const BeliefFunction& belief, const std::vecto
 
 inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& dist2belief, double alpha,
                                             double gamma, double v_min, double v_max, double tolerance = 1e-13,
-                                            int max_sweeps = 200000, double tie_tolerance = 0.0) {
+                                            int max_sweeps = 200000, double tie_tolerance = 0.0,
+                                            OracleNodeBound node_bound = OracleNodeBound::kHurwicz,
+                                            const std::vector<std::optional<Interval>>& fixed = {}) {
   const std::size_t n = mdp.actions.size();
   OracleResult r;
   r.lower.assign(n, v_min);
@@ -135,11 +144,28 @@ inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& d
           r.q_upper[s][a] = q.upper;
         }
       }
+      bool any_sampled = false;
+      for (const auto& outcomes : acts) any_sampled = any_sampled || !outcomes.empty();
+      if (!any_sampled && s < fixed.size() && fixed[s]) {
+        lower[s] = fixed[s]->lower;
+        upper[s] = fixed[s]->upper;
+        continue;
+      }
+      if (node_bound == OracleNodeBound::kMax) {
+        lower[s] = *std::max_element(r.q_lower[s].begin(), r.q_lower[s].end());
+        upper[s] = *std::max_element(r.q_upper[s].begin(), r.q_upper[s].end());
+        continue;
+      }
+      // kSampled with a sampled action: a* among the sampled ones.
+      const bool only_sampled = node_bound == OracleNodeBound::kSampled && any_sampled;
+      const auto eligible = [&](std::size_t b) { return !only_sampled || !acts[b].empty(); };
       const auto h = [&](std::size_t b) { return (1 - alpha) * r.q_lower[s][b] + alpha * r.q_upper[s][b]; };
       double best_h = -INFINITY;
-      for (std::size_t a = 0; a < acts.size(); ++a) best_h = std::max(best_h, h(a));
+      for (std::size_t a = 0; a < acts.size(); ++a) {
+        if (eligible(a)) best_h = std::max(best_h, h(a));
+      }
       std::size_t best = 0;
-      while (h(best) < best_h - tie_tolerance) ++best;
+      while (!eligible(best) || h(best) < best_h - tie_tolerance) ++best;
       lower[s] = r.q_lower[s][best];
       upper[s] = r.q_upper[s][best];
     }

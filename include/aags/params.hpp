@@ -17,6 +17,11 @@
 //                         doc, in table order) behind the Python docstrings, the .pyi stub
 //                         and the key tables of docs/PLANNERS.md and docs/ENVIRONMENTS.md
 //                         (`aags params --update`).
+// Profiles (optional, Profiles below): one string key of the table names a profile, a JSON
+// object of key values. from_json first resets every key some profile sets to its default,
+// applies the named profile's values, then the JSON's own keys, so explicit keys override
+// the profile. The profile key's doc lists each profile's values. to_json writes the
+// profile's name and every key, so from_json(to_json(c)) == c.
 // The shape follows OpenSpiel's parameter_specification + ValidateParams (a game declares
 // its parameters and their defaults once; a generic check rejects unknown and mistyped
 // ones), extended by ranges, docs and member binding.
@@ -24,6 +29,7 @@
 // A table lives in the struct's header, right below the struct, so that adding a key is
 // one edit (the member and its row) plus its test.
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -220,6 +226,31 @@ Entry<C> custom(std::string name, std::string type, std::string allowed, std::st
           std::move(read), std::move(write), std::move(check)};
 }
 
+// ---- Profiles ---------------------------------------------------------------------------
+
+// Named sets of key values (a JSON object each), selected by the string key `key` (which
+// must be a row of the table, e.g. a choice() among the profiles' names).
+struct Profiles {
+  std::string key;
+  std::vector<std::pair<std::string, nlohmann::json>> values;  // name -> {key: value, ...}
+
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& [name, object] : values) out.push_back(name);
+    return out;
+  }
+  // "`paper`: the defaults; `released`: a = true, b = 2" (for the profile key's doc).
+  std::string doc() const {
+    std::string out;
+    for (const auto& [name, object] : values) {
+      std::string settings;
+      for (const auto& [k, v] : object.items()) settings += (settings.empty() ? "" : ", ") + k + " = " + v.dump();
+      out += (out.empty() ? "`" : "; `") + name + "`: " + (settings.empty() ? "the defaults" : settings);
+    }
+    return out;
+  }
+};
+
 // ---- The table ------------------------------------------------------------------------
 
 template <class C>
@@ -227,9 +258,27 @@ class Table {
  public:
   // `name` ("aags config", "sailing env-config") prefixes the messages of from_json;
   // `cross_check` runs after every single-field rule has passed.
-  Table(std::string name, std::vector<Entry<C>> entries, std::function<void(const C&)> cross_check = {})
-      : name_(std::move(name)), entries_(std::move(entries)), cross_check_(std::move(cross_check)) {
+  // `profiles`: see Profiles; its key must be a row, and each profile may only set rows.
+  Table(std::string name, std::vector<Entry<C>> entries, std::function<void(const C&)> cross_check = {},
+        Profiles profiles = {})
+      : name_(std::move(name)),
+        entries_(std::move(entries)),
+        cross_check_(std::move(cross_check)),
+        profiles_(std::move(profiles)) {
     for (const Entry<C>& e : entries_) names_.push_back(e.name);
+    if (!profiles_.key.empty()) {
+      Entry<C>* key = find(profiles_.key);
+      if (key == nullptr) throw InvalidArgument(name_ + ": profile key " + profiles_.key + " is not a row of the table");
+      key->doc += " (" + profiles_.doc() + "; explicit keys override the profile)";
+      for (const auto& [profile, object] : profiles_.values) {
+        for (const auto& [k, v] : object.items()) {
+          if (find(k) == nullptr || k == profiles_.key) {
+            throw InvalidArgument(name_ + ": profile " + profile + " sets " + k + ", which is not a row of the table");
+          }
+          if (std::find(profile_keys_.begin(), profile_keys_.end(), k) == profile_keys_.end()) profile_keys_.push_back(k);
+        }
+      }
+    }
   }
   Table(const Table&) = delete;  // names_ views the entries' strings
   Table& operator=(const Table&) = delete;
@@ -237,6 +286,7 @@ class Table {
   const std::string& name() const noexcept { return name_; }
   const std::vector<Entry<C>>& entries() const noexcept { return entries_; }
   const std::vector<std::string_view>& names() const noexcept { return names_; }
+  const Profiles& profiles() const noexcept { return profiles_; }
 
   void validate(const C& config) const {
     for (const Entry<C>& e : entries_) {
@@ -256,6 +306,9 @@ class Table {
     try {
       if (json.is_object()) {
         check_keys(json, names_);
+        if (const auto it = profiles_.key.empty() ? json.end() : json.find(profiles_.key); it != json.end()) {
+          apply_profile(config, *it);
+        }
         for (const Entry<C>& e : entries_) {
           if (const auto it = json.find(e.name); it != json.end()) e.read(config, *it);
         }
@@ -283,6 +336,32 @@ class Table {
   }
 
  private:
+  Entry<C>* find(std::string_view key) {
+    for (Entry<C>& e : entries_) {
+      if (e.name == key) return &e;
+    }
+    return nullptr;
+  }
+
+  // Every key some profile sets back to its default, then the named profile's values (the
+  // profile key itself is read with the JSON's other keys, which override these).
+  void apply_profile(C& config, const nlohmann::json& value) const {
+    std::string word;
+    read_value(profiles_.key, value, word);
+    const auto profile = std::find_if(profiles_.values.begin(), profiles_.values.end(),
+                                      [&](const auto& p) { return p.first == word; });
+    if (profile == profiles_.values.end()) throw_not_a_choice(profiles_.key, word, profiles_.names(), value.dump());
+    const C defaults{};
+    for (const Entry<C>& e : entries_) {
+      if (std::find(profile_keys_.begin(), profile_keys_.end(), e.name) != profile_keys_.end()) {
+        e.read(config, e.write(defaults));
+      }
+    }
+    for (const Entry<C>& e : entries_) {
+      if (const auto it = profile->second.find(e.name); it != profile->second.end()) e.read(config, *it);
+    }
+  }
+
   std::string key_list() const {
     std::string list;
     for (std::string_view n : names_) list += (list.empty() ? "" : ", ") + std::string(n);
@@ -293,6 +372,8 @@ class Table {
   std::vector<Entry<C>> entries_;
   std::vector<std::string_view> names_;  // views of entries_' names (stable: entries_ is never changed)
   std::function<void(const C&)> cross_check_;
+  Profiles profiles_;
+  std::vector<std::string> profile_keys_;  // every key some profile sets
 };
 
 }  // namespace aags::params

@@ -53,6 +53,46 @@
 // Recommendation: argmax_a H(s_0, a) (Eq. 3; [R] Alg. 2's last line swaps α and 1-α),
 // exact ties broken by the seeded RNG.
 //
+// Variants (config keys; docs/PLANNERS.md "AAGS variants"; the defaults are the rules above):
+//   node_bound  hurwicz: L, U of a* (above); sampled: a* among the actions with N(s,a) > 0
+//               when there is one; max: L(s) = max_a Q⁻(s,a), U(s) = max_a Q⁺(s,a) (GBOP's).
+//   expand      optimistic: argmax Q⁺ (above); all_first: while the node has an unsampled
+//               action, one of those (seeded random among them), then argmax Q⁺.
+//   recommend   hurwicz: argmax H (above); conditioned: argmax_a of H over the belief
+//               function conditioned (Dempster's rule) on the outcomes observed, i.e. each
+//               focal set restricted to its observed outcomes, phantom-only sets dropped and
+//               the rest renormalised: the frame mass that shrinks with N no longer enters
+//               the comparison. An unsampled action is worth V_min − (V_max − V_min), below
+//               every sampled one.
+// The released code's rules (wvu-irl/decision-making f14f5893, decision_making/planners/
+// aogs.py and select_action/action_selection.py), each its own flag:
+//   released_node_init     AOGS.evaluate creates a node with the L, U that
+//                          action_selection.ambiguity_aware returned for the parent with
+//                          α = 1 (the argmax-Q⁺ action's bounds, i.e. the sampled edge's
+//                          bounds before this sample); a node enters backpropagate only as
+//                          the source of a step, so it keeps them until one of its actions
+//                          is sampled. Here: the edge's bounds at its last backup.
+//   released_horizon_leaf  the env is a gym TimeLimit with max_episode_steps = horizon; the
+//                          truncated last step counts as terminal and AOGS.evaluate gives the
+//                          node it creates L = U = r/(1-γ), r the reward of that step (an
+//                          existing node is left alone); the parents then see
+//                          r + γ·r/(1-γ) = r/(1-γ) (count_2_dist). It keeps that value until
+//                          one of its actions is sampled.
+//   released_delta         ambiguity_aware returns diffs = max(0.1, lexps[0] − lexps[1]) after
+//                          sorting lexps ascending, so a non-positive difference: Δ = 0.1.
+//   released_propagation   AOGS.backpropagate(list(set(parents))): each distinct node of the
+//                          trajectory once, in Python set order of string hashes (randomised
+//                          per process: not reproducible), FIFO; here a uniformly random order
+//                          from the choice RNG, the closest deterministic rule. State.__init__
+//                          drops its _parent argument (a hash, not a list), so a node's parent
+//                          list holds only parents recorded on later visits: a node never
+//                          queues the parent that created it. (The released queue compares
+//                          each recomputation with the previous value, here the drift since
+//                          the last queueing is kept.)
+//   released_known         AOGS.simulate calls the model while N(s,a) <= t_, t_ =
+//                          AOGS.num_samples(ε, δ) = 17.64 at the defaults
+//                          (AagsConfig::released_known_threshold), whatever k.
+//
 // Randomness: the planners' one contract (decision_rng.hpp): decision d reseeds from
 // derive_seed(seed, {d, 0}) (tie breaks, empirical draws) and derive_seed(seed, {d, 1}) (the
 // model's steps), so a seed fixes every decision and statistic.
@@ -97,6 +137,12 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       const auto n = confidence_model.samples_needed(c.epsilon, c.confidence, k);
       needed_[static_cast<std::size_t>(k)] = n ? *n : kNever;
     }
+    released_known_threshold_ = c.released_known_threshold();
+    node_bound_ = c.node_bound == "sampled" ? NodeBound::kSampled
+                  : c.node_bound == "max"   ? NodeBound::kMax
+                                            : NodeBound::kHurwicz;
+    expand_all_first_ = c.expand == "all_first";
+    recommend_conditioned_ = c.recommend == "conditioned";
   }
 
   // ---- Read-only views of the last search beyond GraphSearch's --------------------------
@@ -107,6 +153,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k).
   bool known(EdgeId edge) const {
     const Edge& e = this->graph_.edge(edge);
+    if (this->config_.released_known) return e.count > 0 && static_cast<double>(e.count) > released_known_threshold_;
     const std::size_t k = std::clamp<std::size_t>(e.successors.size(), 1, static_cast<std::size_t>(this->config_.k_max));
     return e.count > 0 && e.count >= needed_[k];
   }
@@ -114,17 +161,97 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
  private:
   static constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
   static constexpr std::size_t kMaxBeliefCache = std::size_t{1} << 16;
+  enum class NodeBound { kHurwicz, kSampled, kMax };
 
   // ---- The rules given to GraphSearch -------------------------------------------------
   static constexpr bool kHasKnownPairs = true;
   std::uint64_t max_idle_trajectories() const { return this->config_.max_idle_trajectories; }
-  double recommendation_value(EdgeId e) const {  // H(s_0, a), Eq. 3
-    return hurwicz(this->bounds_.edge_lower[e], this->bounds_.edge_upper[e], this->config_.alpha);
+  double recommendation_value(EdgeId e) {
+    if (recommend_conditioned_) return conditioned_value(e);
+    return hurwicz(this->bounds_.edge_lower[e], this->bounds_.edge_upper[e], this->config_.alpha);  // H, Eq. 3
+  }
+
+  // recommend = conditioned (header): H of the belief function conditioned on the observed
+  // outcomes, Σ_C m(C)·[(1-α)·min + α·max over the observed outcomes of C] / Σ_C m(C), the
+  // sums over the focal sets C holding an observed outcome.
+  double conditioned_value(EdgeId edge) {
+    const Edge& e = this->graph_.edge(edge);
+    if (e.count == 0) return this->v_min_ - (this->v_max_ - this->v_min_);
+    const BeliefFunction& m = belief(edge);
+    const auto cells = static_cast<std::size_t>(m.num_cells());
+    scratch_lower_.assign(cells, INFINITY);  // per cell: the least L-value, the greatest U-value
+    scratch_upper_.assign(cells, -INFINITY);
+    for (std::size_t i = 0; i < e.successors.size(); ++i) {
+      const Interval v = this->outcome_values(e.successors[i]);
+      const auto c = static_cast<std::size_t>(m.merged() ? m.cell_of(i) : static_cast<int>(i));
+      scratch_lower_[c] = std::min(scratch_lower_[c], v.lower);
+      scratch_upper_[c] = std::max(scratch_upper_[c], v.upper);
+    }
+    const auto sets = m.mass().focal_sets();
+    const auto masses = m.mass().masses();
+    double weight = 0.0, lower = 0.0, upper = 0.0;
+    for (std::size_t j = 0; j < sets.size(); ++j) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (std::size_t c = 0; c < cells; ++c) {
+        if ((sets[j].outcomes >> c) & 1U) {
+          lo = std::min(lo, scratch_lower_[c]);
+          hi = std::max(hi, scratch_upper_[c]);
+        }
+      }
+      if (lo == INFINITY) continue;  // phantoms only: conditioned away
+      weight += masses[j];
+      lower += masses[j] * lo;
+      upper += masses[j] * hi;
+    }
+    return hurwicz(lower / weight, upper / weight, this->config_.alpha);
+  }
+
+  // expand = all_first: an unsampled action (seeded random among them) while there is one.
+  std::size_t select(NodeId node) {
+    if (expand_all_first_) {
+      const auto& graph = this->graph_;
+      std::size_t pick = 0;
+      std::uint64_t unsampled = 0;
+      for (std::size_t a = 0; a < graph.num_actions(node); ++a) {
+        if (graph.edge(node, a).count == 0 && this->rngs_.choice.integer(++unsampled) == 0) pick = a;
+      }
+      if (unsampled > 0) return pick;
+    }
+    return Base::select(node);
+  }
+
+  // released_node_init: the creating edge's [Q⁻, Q⁺] (before this sample is recorded).
+  Interval new_node_bounds(EdgeId via) {
+    creating_edge_ = via;
+    if (this->config_.released_node_init && via != kNoEdge) return this->bounds_.edge(via);
+    return {this->v_min_, this->v_max_};
+  }
+  // released_horizon_leaf: L = U = r/(1-γ), kept until an action of the node is sampled.
+  void on_horizon_leaf(NodeId node, double reward) {
+    if (!this->config_.released_horizon_leaf) return;
+    const double v = reward / (1.0 - this->config_.gamma);
+    this->bounds_.node_lower[node] = this->bounds_.node_upper[node] = v;
+    keep_initial_[node] = 1;
+  }
+  // released_propagation: each distinct node once, in a seeded uniformly random order.
+  void order_propagation(std::vector<NodeId>& nodes) {
+    if (!this->config_.released_propagation) return;
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (std::size_t i = nodes.size(); i > 1; --i) std::swap(nodes[i - 1], nodes[this->rngs_.choice.integer(i)]);
+  }
+  // released_propagation: the creating parent (recorded first) is not queued.
+  std::span<const NodeId> propagation_parents(NodeId node) const {
+    const std::span<const NodeId> parents = this->graph_.parents(node);
+    if (this->config_.released_propagation && created_by_step_[node] != 0 && !parents.empty()) return parents.subspan(1);
+    return parents;
   }
 
   void on_clear() {
     node_threshold_.clear();
     chosen_.clear();
+    keep_initial_.clear();
+    created_by_step_.clear();
     edge_belief_.clear();
     edge_belief_count_.clear();
   }
@@ -132,6 +259,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     const std::size_t edges = this->graph_.num_edges();
     node_threshold_.push_back(this->tolerance_);
     chosen_.push_back(0);
+    created_by_step_.push_back(creating_edge_ != kNoEdge ? 1 : 0);
+    keep_initial_.push_back(this->config_.released_node_init && creating_edge_ != kNoEdge ? 1 : 0);
+    creating_edge_ = kNoEdge;
     edge_belief_.resize(edges, nullptr);
     edge_belief_count_.resize(edges, 0);
   }
@@ -187,12 +317,15 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     const std::size_t n = graph.num_actions(node);
     double best_h = -INFINITY;
     double second_h = -INFINITY;
+    double best_sampled_h = -INFINITY;  // node_bound = sampled
     if (scratch_node_h_.size() < n) scratch_node_h_.resize(n);  // scratch only grows
     for (std::size_t a = 0; a < n; ++a) {
       const EdgeId edge = graph.edge_id(node, a);
-      if (graph.edge(edge).count > 0) backup_edge(edge);
+      const bool sampled = graph.edge(edge).count > 0;
+      if (sampled) backup_edge(edge);
       const double h = hurwicz(bounds.edge_lower[edge], bounds.edge_upper[edge], alpha);
       scratch_node_h_[a] = h;
+      if (sampled) best_sampled_h = std::max(best_sampled_h, h);
       if (h > best_h) {
         second_h = best_h;
         best_h = h;
@@ -200,22 +333,50 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
         second_h = h;
       }
     }
+    const bool any_sampled = best_sampled_h > -INFINITY;
+    if (!any_sampled && keep_initial_[node] != 0) {  // released_node_init / _horizon_leaf
+      node_threshold_[node] = tol;
+      return tol;
+    }
+    keep_initial_[node] = 0;
     std::size_t best = 0;  // a*: the first action within tol of the greatest H
-    while (scratch_node_h_[best] < best_h - tol) ++best;
+    if (node_bound_ == NodeBound::kSampled && any_sampled) {  // ... among the sampled actions
+      while (graph.edge(node, best).count == 0 || scratch_node_h_[best] < best_sampled_h - tol) ++best;
+    } else {
+      while (scratch_node_h_[best] < best_h - tol) ++best;
+    }
     const EdgeId chosen = graph.edge_id(node, best);
     chosen_[node] = best;
-    bounds.node_lower[node] = bounds.edge_lower[chosen];
-    bounds.node_upper[node] = bounds.edge_upper[chosen];
-    const double delta = n > 1 ? best_h - second_h : 0.0;
+    if (node_bound_ == NodeBound::kMax) {
+      double lower = -INFINITY, upper = -INFINITY;
+      for (std::size_t a = 0; a < n; ++a) {
+        const EdgeId edge = graph.edge_id(node, a);
+        lower = std::max(lower, bounds.edge_lower[edge]);
+        upper = std::max(upper, bounds.edge_upper[edge]);
+      }
+      bounds.node_lower[node] = lower;
+      bounds.node_upper[node] = upper;
+    } else {
+      bounds.node_lower[node] = bounds.edge_lower[chosen];
+      bounds.node_upper[node] = bounds.edge_upper[chosen];
+    }
+    const double delta = this->config_.released_delta ? 0.1 : n > 1 ? best_h - second_h : 0.0;
     node_threshold_[node] = std::max(this->config_.beta_scale * (1.0 - gamma) / gamma * delta, tol);
     return node_threshold_[node];
   }
 
   Dist2Belief dist2belief_;
   std::vector<std::uint64_t> needed_;  // N(ε, c_req, k) for k = 0..K_max (kNever: never known)
+  double released_known_threshold_ = 0.0;
+  NodeBound node_bound_ = NodeBound::kHurwicz;
+  bool expand_all_first_ = false;
+  bool recommend_conditioned_ = false;
+  EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
   // Per node.
   std::vector<double> node_threshold_;
   std::vector<std::size_t> chosen_;
+  std::vector<std::uint8_t> keep_initial_;     // keeps its initial bounds until an action is sampled
+  std::vector<std::uint8_t> created_by_step_;  // created by a sample (not as a root)
   // Per edge.
   std::vector<const BeliefFunction*> edge_belief_;  // into dist2belief_'s memo
   std::vector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none

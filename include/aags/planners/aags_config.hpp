@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-#include <nlohmann/json_fwd.hpp>
+#include <nlohmann/json.hpp>
 
 #include "aags/confidence.hpp"
 #include "aags/dist2belief.hpp"
@@ -30,6 +30,17 @@ struct AagsConfig {
   std::uint64_t max_idle_trajectories = 50;
   double beta_scale = 1.0;  // τ = max(beta_scale·(1-γ)/γ·Δ, tolerance)
   double tolerance = 1e-9;
+  // Variants (docs/PLANNERS.md, "AAGS variants"); the defaults are the paper's rules.
+  std::string node_bound = "hurwicz";  // L(s), U(s): hurwicz (a*), sampled (a* among sampled), max
+  std::string expand = "optimistic";   // trajectory action: optimistic (argmax Q⁺), all_first
+  std::string recommend = "hurwicz";   // root choice: hurwicz (argmax H), conditioned
+  // The released code's search rules (wvu-irl/decision-making, decision_making/planners/aogs.py).
+  bool released_node_init = false;
+  bool released_horizon_leaf = false;
+  bool released_delta = false;
+  bool released_propagation = false;
+  bool released_known = false;
+  std::string profile = "paper";  // a named set of the keys above (the table's profiles)
 
   static const params::Table<AagsConfig>& parameters();
   // Throws InvalidArgument naming the field, the value and what is allowed.
@@ -40,6 +51,15 @@ struct AagsConfig {
   nlohmann::json to_json() const { return parameters().to_json(*this); }
 
   Dist2BeliefOptions dist2belief_options() const;
+
+  // The released code's "known" threshold t(ε, δ) (released_known: known iff N > t):
+  // aogs.py AOGS.num_samples, t = −ln(1/((2/3)(1 − δ + 1/2)) − 1) / (ε·ln(1/((2/3)(1 − ε)) + 1/2)²)
+  // with δ = 1 − confidence; 17.64 at ε = 0.2, δ = 0.1. It inverts the logistic model
+  // c = (3/2)/(1 + exp(−N·ε·ℓ)) − 1/2, ℓ = ln(1/((2/3)(1 − ε)) + 1/2) (the released
+  // get_confidence, ambiguity_toolbox.py; our `logistic`), but with ℓ² for ℓ: at the
+  // defaults our logistic model reaches c = 0.9 at N = 15.25 (16 samples), the released
+  // threshold at 17.64 (18 samples). Infinite when the confidence cannot be reached.
+  double released_known_threshold() const;
 };
 
 inline const params::Table<AagsConfig>& AagsConfig::parameters() {
@@ -64,7 +84,40 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
        number("max_idle_trajectories", &C::max_idle_trajectories, at_least(1),
               "[R] stop after this many trajectories without a model call (everything known)"),
        number("beta_scale", &C::beta_scale, at_least(0), "multiplies the propagation threshold β; 0 = exact"),
-       number("tolerance", &C::tolerance, above(0), "absolute propagation tolerance")});
+       number("tolerance", &C::tolerance, above(0), "absolute propagation tolerance"),
+       choice("node_bound", &C::node_bound, {"hurwicz", "sampled", "max"},
+              "node bounds: hurwicz = of a* = argmax H (paper); sampled = a* among the sampled actions when any "
+              "is; max = L = max Q⁻, U = max Q⁺ (as GBOP)"),
+       choice("expand", &C::expand, {"optimistic", "all_first"},
+              "trajectory action: optimistic = argmax Q⁺ (paper); all_first = an unsampled action first while "
+              "the node has one"),
+       choice("recommend", &C::recommend, {"hurwicz", "conditioned"},
+              "root choice: hurwicz = argmax H (paper); conditioned = argmax H of each belief function "
+              "conditioned on its observed outcomes (frame mass removed; a sampled action first)"),
+       flag("released_node_init", &C::released_node_init,
+            "[released] a new node starts at its parent edge's [Q⁻, Q⁺] and keeps them until an action of it "
+            "is sampled"),
+       flag("released_horizon_leaf", &C::released_horizon_leaf,
+            "[released] a node created by a trajectory's last step (cut at the horizon) is worth "
+            "L = U = r/(1-γ), r that step's reward, until an action of it is sampled"),
+       flag("released_delta", &C::released_delta, "[released] Δ(s) = 0.1 in τ(s) at every node"),
+       flag("released_propagation", &C::released_propagation,
+            "[released] backpropagation: the trajectory's nodes once each in a seeded random order; a node "
+            "never queues the parent that created it"),
+       flag("released_known", &C::released_known,
+            "[released] (s, a) is known when N(s, a) > t(ε, 1 - confidence) = 17.64 at the defaults, whatever k"),
+       choice("profile", &C::profile, {"paper", "released"}, "a named set of keys")},
+      {},
+      Profiles{"profile",
+               {{"paper", nlohmann::json::object()},
+                // The released code's rules; the dist2belief rules (released_frame,
+                // released_intervals, released_merge) are added here when they are rows.
+                {"released",
+                 {{"released_node_init", true},
+                  {"released_horizon_leaf", true},
+                  {"released_delta", true},
+                  {"released_propagation", true},
+                  {"released_known", true}}}}});
   return table;
 }
 

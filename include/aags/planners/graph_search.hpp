@@ -40,6 +40,10 @@
 //             max_idle_trajectories()        no idle limit
 //             new_node_bounds(via)           [V_min, V_max]
 //             on_new_node(n), on_clear(), begin_decision(), end_search()   nothing
+//             on_horizon_leaf(n, r)          nothing (a trajectory ran to depth `horizon` and
+//                                            its last step, reward r, created node n)
+//             order_propagation(nodes)       nothing: the trajectory's nodes deepest first
+//             propagation_parents(n)         every parent of n
 // Config must have the fields gamma, budget, horizon, seed, max_nodes, reuse_graph,
 // tolerance (and validate()); Statistics must derive from GraphSearchStatistics.
 
@@ -135,6 +139,12 @@ class GraphSearch {
   // [L, U] of a node created by a sample of edge `via` (kNoEdge: the root).
   Interval new_node_bounds(EdgeId /*via*/) const { return {v_min_, v_max_}; }
   void on_new_node(NodeId) {}
+  void on_horizon_leaf(NodeId, double /*reward*/) {}
+  // Reorders the trajectory's nodes (given deepest first; a node may repeat, the queue keeps
+  // its first place) that a propagation pass starts from.
+  void order_propagation(std::vector<NodeId>& /*nodes*/) {}
+  // The parents a node queues when its bounds moved by more than its threshold.
+  std::span<const NodeId> propagation_parents(NodeId node) const { return graph_.parents(node); }
   void on_clear() {}
   void begin_decision() {}
   void end_search() {}
@@ -206,7 +216,10 @@ class GraphSearch {
     path_.assign(1, root_);
     std::uint64_t calls = 0;
     NodeId node = root_;
-    for (int depth = 0; depth < config_.horizon; ++depth) {
+    bool created_last = false;  // whether the last step created its successor
+    double last_reward = 0.0;
+    int depth = 0;
+    for (; depth < config_.horizon; ++depth) {
       if (graph_.num_actions(node) == 0) break;
       // Budget spent and no pair can be known: the next step would need the model.
       if (!Derived::kHasKnownPairs && decision.samples == config_.budget) break;
@@ -220,7 +233,10 @@ class GraphSearch {
         ++decision.samples;
         ++calls;
         terminal = t.terminal;
+        last_reward = t.reward;
+        const std::size_t nodes_before = graph_.size();
         next = add_node(std::move(t.next), e);
+        created_last = graph_.size() > nodes_before;
         if (next == kNoNode) {  // the graph is full: this transition cannot be stored
           decision.node_limit_reached = true;
           break;
@@ -231,11 +247,13 @@ class GraphSearch {
         ++stats_.empirical_steps;
         next = o.node;
         terminal = o.terminal;
+        created_last = false;
       }
       if (terminal) break;  // the terminal successor's value is 0: nothing to recompute there
       path_.push_back(next);
       node = next;
     }
+    if (depth == config_.horizon && created_last) self().on_horizon_leaf(node, last_reward);
     return calls;
   }
 
@@ -252,11 +270,13 @@ class GraphSearch {
   // Step 3 of the header, over the last trajectory's nodes.
   void backpropagate() {
     queue_.reset(graph_.size(), 64 * graph_.size() + 1024);
-    for (auto it = path_.rbegin(); it != path_.rend(); ++it) queue_.push(*it);  // deepest first
+    start_nodes_.assign(path_.rbegin(), path_.rend());  // deepest first
+    self().order_propagation(start_nodes_);
+    for (NodeId node : start_nodes_) queue_.push(node);  // a repeated node keeps its first place
     for (NodeId node = queue_.pop(); node != kNoNode; node = queue_.pop()) {
       const double tau = recompute(node);
       if (bounds_.take_drift(node, tau)) {
-        for (NodeId parent : graph_.parents(node)) queue_.push(parent);
+        for (NodeId parent : self().propagation_parents(node)) queue_.push(parent);
       }
     }
     if (queue_.cutoff()) ++stats_.propagation_cutoffs;
@@ -277,6 +297,7 @@ class GraphSearch {
 
   PropagationQueue queue_;
   std::vector<NodeId> path_;                   // the current trajectory's nodes, root first
+  std::vector<NodeId> start_nodes_;            // scratch of backpropagate()
   std::vector<double> recommendation_values_;  // scratch of recommend()
 };
 

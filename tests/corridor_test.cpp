@@ -1,0 +1,157 @@
+// The windy corridor (tests/test_models.hpp, WindyCorridor; docs/PLANNERS.md, "When AAGS or
+// GBOP misbehave on your model"): 20 cells, "right" pushed back 20% of the time, −1 per step,
+// +10 on the terminal goal. Whole episodes from cell 0 with fixed seeds.
+//
+// CorridorReport (disabled; run with --gtest_also_run_disabled_tests) prints the table of
+// docs/PLANNERS.md: goal reached per planner setting over a few seeds.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "aags/planners/aags.hpp"
+#include "aags/planners/gbop.hpp"
+#include "aags/planners/uct.hpp"
+#include "aags/rng.hpp"
+#include "test_models.hpp"
+
+namespace aags {
+namespace {
+
+using testing::WindyCorridor;
+
+struct Episode {
+  bool reached = false;
+  int steps = 0;
+  double reward = 0.0;
+  std::uint64_t samples = 0;  // model calls of the planner, all decisions
+};
+
+// One episode from cell 0, at most `max_steps` steps; the wind draws from Rng(seed).
+template <class Planner>
+Episode run_episode(Planner& planner, const WindyCorridor& model, std::uint64_t seed, int max_steps = 150) {
+  Rng wind(seed);
+  Episode e;
+  int s = 0;
+  while (e.steps < max_steps) {
+    const Decision d = planner.plan(s);
+    e.samples += d.samples;
+    const Transition<int> t = model.step(s, d.action, wind);
+    ++e.steps;
+    e.reward += t.reward;
+    s = t.next;
+    if (t.terminal) {
+      e.reached = true;
+      break;
+    }
+  }
+  return e;
+}
+
+AagsConfig aags_config(const char* variant, double alpha, std::uint64_t seed) {
+  AagsConfig base;
+  base.alpha = alpha;
+  base.seed = seed;
+  return AagsConfig::parameters().from_json(nlohmann::json::parse(variant), base);
+}
+
+int goals(const char* variant, double alpha, int episodes) {
+  const WindyCorridor model;
+  int reached = 0;
+  for (int i = 0; i < episodes; ++i) {
+    AagsPlanner planner(model, aags_config(variant, alpha, 100 + static_cast<std::uint64_t>(i)));
+    reached += run_episode(planner, model, 1000 + static_cast<std::uint64_t>(i)).reached ? 1 : 0;
+  }
+  return reached;
+}
+
+// The paper's rules never reach the goal: both actions' Q⁻ are exactly V_min at the start
+// (every step pays R_min), and "left" (a sure self-loop at the wall, k = 1) wins on Q⁺
+// through its frame mass.
+TEST(Corridor, PaperRulesNeverReachTheGoal) {
+  for (double alpha : {0.0, 0.5, 1.0}) EXPECT_EQ(goals("{}", alpha, 4), 0) << "alpha " << alpha;
+}
+
+TEST(Corridor, UctReachesTheGoal) {
+  const WindyCorridor model;
+  for (std::uint64_t i = 0; i < 4; ++i) {
+    UctConfig c;
+    c.seed = 100 + i;
+    UctPlanner planner(model, c);
+    EXPECT_TRUE(run_episode(planner, model, 1000 + i).reached) << "episode " << i;
+  }
+}
+
+// Prints goals reached / episodes, mean steps of the successful ones, mean model calls per
+// decision, per setting.
+TEST(Corridor, DISABLED_Report) {
+  const WindyCorridor model;
+  const int episodes = 5;
+  const auto print = [](const std::string& label, const std::vector<Episode>& runs) {
+    int reached = 0, steps = 0;
+    std::uint64_t samples = 0, decisions = 0;
+    for (const Episode& e : runs) {
+      reached += e.reached ? 1 : 0;
+      steps += e.reached ? e.steps : 0;
+      samples += e.samples;
+      decisions += static_cast<std::uint64_t>(e.steps);
+    }
+    std::printf("%-70s goal %d/%zu  steps %5.1f  samples/decision %5.1f\n", label.c_str(), reached, runs.size(),
+                reached ? static_cast<double>(steps) / reached : 0.0,
+                static_cast<double>(samples) / static_cast<double>(decisions));
+  };
+  const std::vector<const char*> variants = {
+      "{}",
+      R"({"node_bound": "sampled"})",
+      R"({"node_bound": "max"})",
+      R"({"expand": "all_first"})",
+      R"({"recommend": "conditioned"})",
+      R"({"node_bound": "max", "recommend": "conditioned"})",
+      R"({"node_bound": "sampled", "recommend": "conditioned"})",
+      R"({"profile": "released"})",
+      R"({"profile": "released", "recommend": "conditioned"})",
+      R"({"max_idle_trajectories": 1000000})",
+      R"({"node_bound": "max", "recommend": "conditioned", "max_idle_trajectories": 1000000})",
+      R"({"gamma": 0.99, "epsilon": 0.05, "budget": 2000})",
+  };
+  const WindyCorridor loose(20, 0.2, -2.0);  // R_min declared below the step cost
+  for (const WindyCorridor* m : {&model, &loose}) {
+    for (const char* variant : variants) {
+      for (double alpha : {0.0, 0.5, 1.0}) {
+        std::vector<Episode> runs;
+        for (int i = 0; i < episodes; ++i) {
+          AagsPlanner planner(*m, aags_config(variant, alpha, 100 + static_cast<std::uint64_t>(i)));
+          runs.push_back(run_episode(planner, *m, 1000 + static_cast<std::uint64_t>(i)));
+        }
+        print(std::string(m == &loose ? "[R_min -2] " : "") + "AAGS " + variant + " alpha " +
+                  std::to_string(alpha).substr(0, 3),
+              runs);
+      }
+    }
+  }
+  for (std::uint64_t budget : {500u, 2000u}) {
+    std::vector<Episode> runs;
+    for (int i = 0; i < episodes; ++i) {
+      GbopConfig c;
+      c.budget = budget;
+      c.seed = 100 + static_cast<std::uint64_t>(i);
+      GbopPlanner planner(model, c);
+      runs.push_back(run_episode(planner, model, 1000 + static_cast<std::uint64_t>(i)));
+    }
+    print("GBOP budget " + std::to_string(budget), runs);
+  }
+  std::vector<Episode> runs;
+  for (int i = 0; i < episodes; ++i) {
+    UctConfig c;
+    c.seed = 100 + static_cast<std::uint64_t>(i);
+    UctPlanner planner(model, c);
+    runs.push_back(run_episode(planner, model, 1000 + static_cast<std::uint64_t>(i)));
+  }
+  print("UCT (c 8, rollout 25)", runs);
+}
+
+}  // namespace
+}  // namespace aags
