@@ -102,6 +102,7 @@ TEST(Corridor, DISABLED_Report) {
     std::printf("%-70s goal %d/%zu  steps %5.1f  samples/decision %5.1f\n", label.c_str(), reached, runs.size(),
                 reached ? static_cast<double>(steps) / reached : 0.0,
                 static_cast<double>(samples) / static_cast<double>(decisions));
+    std::fflush(stdout);
   };
   const std::vector<const char*> variants = {
       "{}",

@@ -52,7 +52,10 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
     {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
               {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
               {"seed", 0}, {"max_nodes", 1000000}, {"reuse_graph", false}, {"max_idle_trajectories", 50},
-              {"beta_scale", 1.0}, {"tolerance", 1e-9}}},
+              {"beta_scale", 1.0}, {"tolerance", 1e-9}, {"node_bound", "hurwicz"}, {"expand", "optimistic"},
+              {"recommend", "hurwicz"}, {"released_node_init", false}, {"released_horizon_leaf", false},
+              {"released_delta", false}, {"released_propagation", false}, {"released_known", false},
+              {"profile", "paper"}}},
     {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
     {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
@@ -200,7 +203,8 @@ TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_EQ(error_of("aags", {{"alpah", 0.5}}),
             "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, epsilon, confidence, budget, "
             "horizon, confidence_model, k_max, dist2belief, seed, max_nodes, reuse_graph, max_idle_trajectories, "
-            "beta_scale, tolerance (did you mean \"alpha\"?)");
+            "beta_scale, tolerance, node_bound, expand, recommend, released_node_init, released_horizon_leaf, "
+            "released_delta, released_propagation, released_known, profile (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
             "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, rollout, horizon, seed, "
             "max_nodes (did you mean \"rollout\"?)");
@@ -239,7 +243,9 @@ TEST(ParameterTables, RoundTrip) {
       {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
                 {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"}, {"seed", 42},
                 {"max_nodes", 1234}, {"reuse_graph", true}, {"max_idle_trajectories", 3}, {"beta_scale", 0.0},
-                {"tolerance", 1e-6}}},
+                {"tolerance", 1e-6}, {"node_bound", "max"}, {"expand", "all_first"}, {"recommend", "conditioned"},
+                {"released_node_init", true}, {"released_horizon_leaf", false}, {"released_delta", true},
+                {"released_propagation", true}, {"released_known", true}, {"profile", "released"}}},
       {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
       {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
@@ -260,6 +266,53 @@ TEST(ParameterTables, RoundTrip) {
 }
 
 // The resolved environment configs keep their record format: a trap-less grid has no trap keys.
+// Profiles (params::Profiles) on a table of its own: a profile's values apply before the
+// JSON's keys, every key a profile sets is reset first, and the table refuses a profile
+// that sets a key it does not have.
+struct Toy {
+  int a = 1;
+  bool b = false;
+  std::string mode = "plain";
+  static const params::Table<Toy>& table() {
+    using namespace params;
+    static const Table<Toy> t("toy config",
+                              {number("a", &Toy::a, any(), "a"), flag("b", &Toy::b, "b"),
+                               choice("mode", &Toy::mode, {"plain", "fancy", "bold"}, "profile")},
+                              {}, Profiles{"mode", {{"plain", json::object()}, {"fancy", {{"a", 5}, {"b", true}}},
+                                                    {"bold", {{"a", 9}}}}});
+    return t;
+  }
+};
+
+TEST(ParameterTables, ProfilesApplyBeforeExplicitKeysAndRoundTrip) {
+  const Toy fancy = Toy::table().from_json({{"mode", "fancy"}});
+  EXPECT_EQ(fancy.a, 5);
+  EXPECT_TRUE(fancy.b);
+  const Toy overridden = Toy::table().from_json({{"b", false}, {"mode", "fancy"}});
+  EXPECT_EQ(overridden.a, 5);
+  EXPECT_FALSE(overridden.b);
+  // "bold" sets a only, but b (set by another profile) is reset to its default first.
+  const Toy bold = Toy::table().from_json({{"mode", "bold"}}, fancy);
+  EXPECT_EQ(bold.a, 9);
+  EXPECT_FALSE(bold.b);
+  EXPECT_EQ(Toy::table().from_json({{"mode", "plain"}}, fancy).a, 1);
+  for (const Toy& t : {fancy, overridden, bold}) {
+    EXPECT_EQ(Toy::table().to_json(Toy::table().from_json(Toy::table().to_json(t))), Toy::table().to_json(t));
+  }
+  EXPECT_THAT([] { Toy::table().from_json({{"mode", "fanci"}}); },
+              ::testing::ThrowsMessage<InvalidArgument>(::testing::HasSubstr("did you mean \"fancy\"")));
+  EXPECT_THAT([] { Toy::table().from_json({{"mode", 3}}); },
+              ::testing::ThrowsMessage<InvalidArgument>(::testing::HasSubstr("mode = 3")));
+  EXPECT_NE(Toy::table().describe()[2]["doc"].get<std::string>().find("`fancy`: a = 5, b = true"), std::string::npos);
+  EXPECT_THAT(
+      [] {
+        params::Table<Toy> bad("bad", {params::number("a", &Toy::a, params::any(), "a"),
+                                       params::choice("mode", &Toy::mode, {"x"}, "profile")},
+                               {}, params::Profiles{"mode", {{"x", {{"c", 1}}}}});
+      },
+      ::testing::ThrowsMessage<InvalidArgument>(::testing::HasSubstr("sets c, which is not a row")));
+}
+
 TEST(ParameterTables, EnvironmentToJsonKeepsTheRecordFormat) {
   const json grid = std::visit([](const auto& e) { return e.to_json(); }, make_env("grid_world", {{"seed", 3}}));
   EXPECT_FALSE(grid.contains("trap"));

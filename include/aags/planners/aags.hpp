@@ -213,7 +213,12 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       std::size_t pick = 0;
       std::uint64_t unsampled = 0;
       for (std::size_t a = 0; a < graph.num_actions(node); ++a) {
-        if (graph.edge(node, a).count == 0 && this->rngs_.choice.integer(++unsampled) == 0) pick = a;
+        // Reservoir sampling drawing from the second candidate on, as argmax_random_tie does
+        // over actions tied at Q⁺ = V_max: without a sampled action at V_max the draws and
+        // the choice are the optimistic rule's.
+        if (graph.edge(node, a).count == 0 && (++unsampled == 1 || this->rngs_.choice.integer(unsampled) == 0)) {
+          pick = a;
+        }
       }
       if (unsampled > 0) return pick;
     }
