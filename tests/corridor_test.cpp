@@ -8,6 +8,8 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -58,8 +60,7 @@ AagsConfig aags_config(const char* variant, double alpha, std::uint64_t seed) {
   return AagsConfig::parameters().from_json(nlohmann::json::parse(variant), base);
 }
 
-int goals(const char* variant, double alpha, int episodes) {
-  const WindyCorridor model;
+int goals(const char* variant, double alpha, int episodes, const WindyCorridor& model = WindyCorridor()) {
   int reached = 0;
   for (int i = 0; i < episodes; ++i) {
     AagsPlanner planner(model, aags_config(variant, alpha, 100 + static_cast<std::uint64_t>(i)));
@@ -75,6 +76,17 @@ TEST(Corridor, PaperRulesNeverReachTheGoal) {
   for (double alpha : {0.0, 0.5, 1.0}) EXPECT_EQ(goals("{}", alpha, 4), 0) << "alpha " << alpha;
 }
 
+// Declared reward bounds [−2, 10] (R_min below the step cost): Q⁻ is no longer pinned at
+// V_min, and robust AAGS walks to the goal with the paper's rules and with either node-bound
+// variant. (Measured: 5 of 5 episodes, 33-34 steps on average, the optimum's expectation
+// being about 19/0.6 ≈ 32; the assertion leaves one episode of slack.)
+TEST(Corridor, LooseRewardBoundsLetRobustAagsReachTheGoal) {
+  const WindyCorridor loose(20, 0.2, -2.0);
+  for (const char* variant : {"{}", R"({"node_bound": "sampled"})", R"({"node_bound": "max"})"}) {
+    EXPECT_GE(goals(variant, 0.0, 5, loose), 4) << variant;
+  }
+}
+
 TEST(Corridor, UctReachesTheGoal) {
   const WindyCorridor model;
   for (std::uint64_t i = 0; i < 4; ++i) {
@@ -86,7 +98,7 @@ TEST(Corridor, UctReachesTheGoal) {
 }
 
 // Prints goals reached / episodes, mean steps of the successful ones, mean model calls per
-// decision, per setting.
+// decision, per setting (AAGS_CORRIDOR_SKIP=n skips the first n AAGS rows).
 TEST(Corridor, DISABLED_Report) {
   const WindyCorridor model;
   const int episodes = 5;
@@ -104,33 +116,40 @@ TEST(Corridor, DISABLED_Report) {
                 static_cast<double>(samples) / static_cast<double>(decisions));
     std::fflush(stdout);
   };
-  const std::vector<const char*> variants = {
-      "{}",
-      R"({"node_bound": "sampled"})",
-      R"({"node_bound": "max"})",
-      R"({"expand": "all_first"})",
-      R"({"recommend": "conditioned"})",
-      R"({"node_bound": "max", "recommend": "conditioned"})",
-      R"({"node_bound": "sampled", "recommend": "conditioned"})",
-      R"({"profile": "released"})",
-      R"({"profile": "released", "recommend": "conditioned"})",
-      R"({"max_idle_trajectories": 1000000})",
-      R"({"node_bound": "max", "recommend": "conditioned", "max_idle_trajectories": 1000000})",
-      R"({"gamma": 0.99, "epsilon": 0.05, "budget": 2000})",
-  };
   const WindyCorridor loose(20, 0.2, -2.0);  // R_min declared below the step cost
-  for (const WindyCorridor* m : {&model, &loose}) {
-    for (const char* variant : variants) {
-      for (double alpha : {0.0, 0.5, 1.0}) {
-        std::vector<Episode> runs;
-        for (int i = 0; i < episodes; ++i) {
-          AagsPlanner planner(*m, aags_config(variant, alpha, 100 + static_cast<std::uint64_t>(i)));
-          runs.push_back(run_episode(planner, *m, 1000 + static_cast<std::uint64_t>(i)));
-        }
-        print(std::string(m == &loose ? "[R_min -2] " : "") + "AAGS " + variant + " alpha " +
-                  std::to_string(alpha).substr(0, 3),
-              runs);
+  const std::vector<std::pair<const WindyCorridor*, const char*>> settings = {
+      {&model, "{}"},
+      {&model, R"({"node_bound": "sampled"})"},
+      {&model, R"({"node_bound": "max"})"},
+      {&model, R"({"expand": "all_first"})"},
+      {&model, R"({"recommend": "conditioned"})"},
+      {&model, R"({"node_bound": "max", "recommend": "conditioned"})"},
+      {&model, R"({"node_bound": "sampled", "recommend": "conditioned"})"},
+      {&model, R"({"profile": "released"})"},
+      {&model, R"({"profile": "released", "recommend": "conditioned"})"},
+      {&model, R"({"max_idle_trajectories": 1000})"},
+      {&model, R"({"node_bound": "max", "max_idle_trajectories": 1000})"},
+      {&model, R"({"gamma": 0.99, "epsilon": 0.05, "budget": 2000})"},
+      {&loose, "{}"},
+      {&loose, R"({"node_bound": "sampled"})"},
+      {&loose, R"({"node_bound": "max"})"},
+      {&loose, R"({"recommend": "conditioned"})"},
+      {&loose, R"({"node_bound": "sampled", "recommend": "conditioned"})"},
+      {&loose, R"({"node_bound": "max", "recommend": "conditioned"})"},
+  };
+  const char* skip = std::getenv("AAGS_CORRIDOR_SKIP");  // rows to skip (already printed)
+  int row = 0;
+  for (const auto& [m, variant] : settings) {
+    for (double alpha : {0.0, 0.5, 1.0}) {
+      if (skip != nullptr && row++ < std::atoi(skip)) continue;
+      std::vector<Episode> runs;
+      for (int i = 0; i < episodes; ++i) {
+        AagsPlanner planner(*m, aags_config(variant, alpha, 100 + static_cast<std::uint64_t>(i)));
+        runs.push_back(run_episode(planner, *m, 1000 + static_cast<std::uint64_t>(i)));
       }
+      print(std::string(m == &loose ? "[R_min -2] " : "") + "AAGS " + variant + " alpha " +
+                std::to_string(alpha).substr(0, 3),
+            runs);
     }
   }
   for (std::uint64_t budget : {500u, 2000u}) {
