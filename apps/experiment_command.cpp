@@ -21,6 +21,7 @@ struct ExperimentArguments {
   std::string shard = "0/1";
   std::optional<int> trials;
   bool record_episodes = false;
+  bool trace_decisions = false;
   bool quiet = false;
 };
 
@@ -31,6 +32,9 @@ void run_experiment(const ExperimentArguments& args) {
     if (input.is_object()) input["trials"] = *args.trials;
   }
   const experiment::StudyConfig config = experiment::StudyConfig::from_json(input);
+  if (args.trace_decisions && !args.record_episodes) {
+    throw_invalid("--trace-decisions", "set", "needs --record-episodes (the decisions go into the episode traces)");
+  }
   experiment::RunOptions options;
   options.names = {.out_dir = "--out", .resume = "--resume", .shard = "--shard", .threads = "--threads"};
   options.out_dir = args.out;
@@ -38,6 +42,7 @@ void run_experiment(const ExperimentArguments& args) {
   options.resume = args.resume;
   std::tie(options.shard_index, options.shard_count) = experiment::parse_shard(args.shard, "--shard");
   options.record_episodes = args.record_episodes;
+  options.record_decisions = args.trace_decisions;
   options.progress = !args.quiet;
   const experiment::RunSummary summary = experiment::run_study(config, options);
   print_json_line({{"out", args.out},
@@ -60,6 +65,9 @@ void add_experiment_command(CLI::App& app) {
   command->add_option("--shard", args->shard, "Run only trials i with i mod N = I (I/N, default 0/1)");
   command->add_option("--trials", args->trials, "Override the config's number of trials");
   command->add_flag("--record-episodes", args->record_episodes, "Write a per-step trace of every episode to DIR/episodes/");
+  command->add_flag("--trace-decisions", args->trace_decisions,
+                    "With --record-episodes: every step's decision (root actions' bounds, values, counts) in the "
+                    "trace");
   command->add_flag("--quiet", args->quiet, "No progress lines on stderr");
   command->callback([args] { run_experiment(*args); });
 }

@@ -1,4 +1,4 @@
-// `aags plan --graph FILE.json` (plan_graph.hpp).
+// `aags plan`'s decision and its --graph FILE.json (plan_graph.hpp).
 #include "plan_graph.hpp"
 
 #include "aags/experiment/files.hpp"
@@ -16,15 +16,18 @@ nlohmann::ordered_json view_of(const GridWorld& env, std::string_view name) {
 
 }  // namespace
 
-Decision plan_and_write_graph(const AnyEnvironment& env, std::string_view env_name, std::string_view planner,
-                              const nlohmann::json& config, const std::string& graph_path) {
+Decision plan_decision(const AnyEnvironment& env, std::string_view env_name, std::string_view planner,
+                       const nlohmann::json& config, std::uint64_t decision_index, const std::string& graph_path) {
   nlohmann::ordered_json graph;
   const Decision decision = with_env_and_named_planner(env, planner, config, [&](const auto& concrete, auto& instance) {
+    instance.set_next_decision(decision_index);
     const Decision d = instance.plan(concrete.initial_state());
-    graph = decision_graph_json(concrete, instance, d, position_summary(concrete), view_of(concrete, env_name));
+    if (!graph_path.empty()) {
+      graph = decision_graph_json(concrete, instance, d, position_summary(concrete), view_of(concrete, env_name));
+    }
     return d;
   });
-  experiment::write_file_atomically("--graph", graph_path, graph.dump() + "\n");
+  if (!graph_path.empty()) experiment::write_file_atomically("--graph", graph_path, graph.dump() + "\n");
   return decision;
 }
 

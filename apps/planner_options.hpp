@@ -46,11 +46,13 @@ struct PlannerArguments {
   bool json = false;
 };
 
-inline void add_planner_options(CLI::App& command, PlannerArguments& args) {
-  command.add_option("--env", args.env, "sailing, grid_world or grid_tunnel")->required();
+// `required`: CLI11 requires --env and --planner (`aags plan` checks them itself, since
+// --from-trace can name both).
+inline void add_planner_options(CLI::App& command, PlannerArguments& args, bool required = true) {
+  command.add_option("--env", args.env, "sailing, grid_world or grid_tunnel")->required(required);
   command.add_option("--env-config", args.env_config,
                      "environment config: inline JSON object or a file holding one (keys: docs/ENVIRONMENTS.md)");
-  command.add_option("--planner", args.planner, "aags, gbop or uct")->required();
+  command.add_option("--planner", args.planner, "aags, gbop or uct")->required(required);
   command.add_option("--planner-config", args.planner_config,
                      "planner config: inline JSON object or a file holding one (keys: docs/PLANNERS.md)");
   command.add_option("--alpha", args.alpha, "ambiguity attitude α in [0, 1] (aags; overrides the config's \"alpha\")");
@@ -76,12 +78,18 @@ inline experiment::TrialSeeds episode_seeds(const PlannerArguments& args, std::u
   return experiment::trial_seeds(master, static_cast<int>(episode), args.planner);
 }
 
-// The environment of an episode whose trial seed is `trial_seed`.
-inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64_t trial_seed) {
+// The environment config of an episode whose trial seed is `trial_seed`: the --env-config
+// object with that seed unless it gives one (make_env checks it).
+inline nlohmann::json episode_env_config(const PlannerArguments& args, std::uint64_t trial_seed) {
   nlohmann::json config = args.env_config.empty() ? nlohmann::json::object()
                                                   : parse_json_argument("--env-config", args.env_config);
   if (config.is_object() && !config.contains("seed")) config["seed"] = trial_seed;
-  return make_env(args.env, config);
+  return config;
+}
+
+// The environment of an episode whose trial seed is `trial_seed`.
+inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64_t trial_seed) {
+  return make_env(args.env, episode_env_config(args, trial_seed));
 }
 
 // The planner config of an episode: the --planner-config object, the flags over it, and

@@ -8,6 +8,12 @@
 //            "decision_seconds": {"median", "mean", "max"},
 //            "samples": {"total", "per_decision_mean", "per_decision_max"}}
 //   otherwise one readable line per episode.
+// --first-episode I: episodes I .. I+K-1 (of the same seeds), so episode I is reproduced
+// without running the ones before it.
+// --trace FILE (with --episodes 1): the episode's per-step trace (episode_runner.hpp: the
+// states, actions and rewards; with --trace-decisions every step's decision) with
+// {"env", "env_config" (make_env's input, seed included), "planner", "planner_config"
+// (resolved), "episode", "seeds", "start"}, the input of `aags plan --from-trace`.
 // A progress line goes to stderr only when stderr is a terminal. Seeds: the study's scheme
 // (apps/planner_options.hpp).
 #include <unistd.h>
@@ -19,6 +25,7 @@
 #include <string>
 
 #include "aags/experiment/episode_runner.hpp"
+#include "aags/experiment/files.hpp"
 #include "commands.hpp"
 #include "planner_options.hpp"
 
@@ -30,6 +37,9 @@ constexpr std::uint64_t kMaxEpisodes = 100'000'000;
 struct RunArguments {
   PlannerArguments planner;
   std::string episodes = "1";
+  std::string first_episode = "0";
+  std::string trace;
+  bool trace_decisions = false;
 };
 
 void print_readable(std::uint64_t index, std::uint64_t count, std::uint64_t seed, const experiment::EpisodeResult& episode) {
@@ -64,6 +74,20 @@ nlohmann::ordered_json json_line(const RunArguments& args, std::uint64_t index, 
   return line;
 }
 
+// The trace of episode `index` for --trace (the header comment).
+nlohmann::json trace_file(const RunArguments& args, std::uint64_t index, const experiment::TrialSeeds& seeds,
+                          const nlohmann::json& config, experiment::EpisodeResult& episode) {
+  nlohmann::json trace = std::move(episode.trace);
+  trace["env"] = args.planner.env;
+  trace["env_config"] = episode_env_config(args.planner, seeds.trial);
+  trace["planner"] = args.planner.planner;
+  trace["planner_config"] = resolved_planner_config(args.planner.planner, config);
+  trace["episode"] = index;
+  trace["seeds"] = {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}};
+  trace["start"] = episode.start;
+  return trace;
+}
+
 void run_episodes(const RunArguments& args) {
   // Everything is validated before anything is printed: the first episode's environment and
   // planner config are built first, and every later one differs only by its seeds.
@@ -72,22 +96,40 @@ void run_episodes(const RunArguments& args) {
   if (count < 1 || count > kMaxEpisodes) {
     throw_invalid("--episodes", args.episodes, "expected a whole number in 1.." + std::to_string(kMaxEpisodes));
   }
-  make_episode_env(args.planner, episode_seeds(args.planner, master, 0).trial);
-  make_planner_config(args.planner, episode_seeds(args.planner, master, 0).planner);
+  const std::uint64_t first = parse_whole("--first-episode", args.first_episode, "expected a whole number >= 0");
+  if (first > kMaxEpisodes) {
+    throw_invalid("--first-episode", args.first_episode, "expected a whole number in 0.." + std::to_string(kMaxEpisodes));
+  }
+  if (!args.trace.empty() && count != 1) {
+    throw_invalid("--trace", args.trace,
+                  "writes the trace of one episode: use --episodes 1 (and --first-episode I for episode I), not --episodes " +
+                      args.episodes);
+  }
+  if (args.trace_decisions && args.trace.empty()) {
+    throw_invalid("--trace-decisions", "set", "needs --trace FILE (the decisions go into the trace)");
+  }
+  make_episode_env(args.planner, episode_seeds(args.planner, master, first).trial);
+  make_planner_config(args.planner, episode_seeds(args.planner, master, first).planner);
 
   const bool progress = isatty(STDERR_FILENO) == 1;
-  for (std::uint64_t i = 0; i < count; ++i) {
+  const experiment::EpisodeOptions options{.record_trace = !args.trace.empty(),
+                                           .record_decisions = args.trace_decisions};
+  for (std::uint64_t i = first; i < first + count; ++i) {
     const experiment::TrialSeeds seeds = episode_seeds(args.planner, master, i);
-    if (progress) std::cerr << "\rrunning episode " << i + 1 << "/" << count << "..." << std::flush;
+    if (progress) std::cerr << "\rrunning episode " << i - first + 1 << "/" << count << "..." << std::flush;
     const AnyEnvironment env = make_episode_env(args.planner, seeds.trial);
     const nlohmann::json config = make_planner_config(args.planner, seeds.planner);
-    const experiment::EpisodeResult episode =
-        experiment::run_episode_by_name(env, args.planner.planner, config, seeds.env_steps);
+    experiment::EpisodeResult episode =
+        experiment::run_episode_by_name(env, args.planner.planner, config, seeds.env_steps, options);
     if (progress) std::cerr << "\r\033[K" << std::flush;
+    if (options.record_trace) {
+      experiment::write_file_atomically("--trace", args.trace,
+                                        trace_file(args, i, seeds, config, episode).dump() + "\n");
+    }
     if (args.planner.json) {
       std::cout << json_line(args, i, seeds, config, episode).dump() << '\n' << std::flush;
     } else {
-      print_readable(i, count, seeds.trial, episode);
+      print_readable(i - first, count, seeds.trial, episode);
     }
     // Stop at the first line that cannot be written (e.g. a full disk): main() reports it.
     if (!std::cout || std::ferror(stdout)) return;
@@ -104,6 +146,12 @@ void add_run_command(CLI::App& app) {
   command->add_option("--seed", args->planner.seed,
                       "master seed S (default 0): episode i is trial i of a study with master_seed S and the "
                       "planner's name as label");
+  command->add_option("--first-episode", args->first_episode,
+                      "run episodes I..I+K-1 instead of 0..K-1 (default 0): episode I alone is --first-episode I");
+  command->add_option("--trace", args->trace,
+                      "with --episodes 1: write the episode's per-step trace to this JSON file (docs/INSPECT.md)");
+  command->add_flag("--trace-decisions", args->trace_decisions,
+                    "with --trace: every step's decision (root actions' bounds, values, counts) in the trace");
   command->callback([args] { run_episodes(*args); });
 }
 

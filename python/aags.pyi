@@ -123,7 +123,7 @@ class Sailing(_Environment):
         *,
         size: Union[int, Sequence[int]] = [40, 40],  # grid size: N (N × N) or [W, H]
         wind_change_prob: float = 0.1,  # probability p_wind that a cell's wind turns per step
-        initial_wind: Union[str, int] = "random",  # the wind field at the start
+        initial_wind: Union[str, int, Sequence[Sequence[int]]] = "random",  # the wind field at the start
         rudder: str = "broken",  # actions 0, 1, 2 (broken) or -1, 0, 1 (symmetric)
         goal_terminal: bool = False,  # [R] the goal ends the episode
         time_limit: int = 100,  # steps of an episode

@@ -171,6 +171,212 @@ TEST(RunCli, TextOutput) {
   EXPECT_EQ(count, 2);
 }
 
+// ---- Decisions over time: traces with decisions, replay from a recorded state ---------
+
+json read_json_file(const std::string& path) {
+  std::ifstream file(path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return json::parse(text.str());
+}
+
+std::string temp_path(const std::string& name) { return ::testing::TempDir() + "plan_cli_" + name; }
+
+// The decision minus its wall time (the one field a replay cannot reproduce).
+json without_seconds(json decision) {
+  decision.erase("seconds");
+  return decision;
+}
+
+const std::string kSailing =
+    "--env sailing --env-config '{\"size\": 12, \"shoal_width\": 3, \"time_limit\": 10}'";
+
+// `aags run --trace F --trace-decisions`: every step's decision, to_json(Decision), beside
+// the states, actions and rewards, and what a replay needs (env, configs, seeds).
+TEST(RunCli, TraceRecordsEveryStepsDecision) {
+  const std::string path = temp_path("run_trace.json");
+  const CliRun run = run_cli("run " + kSailing + " --planner aags --alpha 0.5 --budget 60 --seed 3 --first-episode 2 "
+                             "--trace " + path + " --trace-decisions --json");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const std::vector<json> lines = json_lines(run.out);
+  ASSERT_EQ(lines.size(), 1u);
+  const json& line = lines[0];
+  EXPECT_EQ(line.at("episode"), 2);  // --first-episode 2: episode 2's seeds
+  const experiment::TrialSeeds seeds = experiment::trial_seeds(3, 2, "aags");
+  EXPECT_EQ(line.at("seeds").at("planner"), seeds.planner);
+  const json trace = read_json_file(path);
+  EXPECT_EQ(trace.at("env"), "sailing");
+  EXPECT_EQ(trace.at("env_config"), json({{"size", 12}, {"shoal_width", 3}, {"time_limit", 10}, {"seed", seeds.trial}}));
+  EXPECT_EQ(trace.at("planner"), "aags");
+  EXPECT_EQ(trace.at("planner_config"), line.at("planner_config"));
+  EXPECT_EQ(trace.at("seeds"), line.at("seeds"));
+  EXPECT_EQ(trace.at("episode"), 2);
+  const int steps = line.at("steps").get<int>();
+  ASSERT_EQ(steps, 10);
+  ASSERT_EQ(trace.at("states").size(), 11u);
+  ASSERT_EQ(trace.at("decisions").size(), 10u);
+  std::uint64_t samples = 0;
+  for (int t = 0; t < steps; ++t) {
+    const json& d = trace.at("decisions").at(static_cast<std::size_t>(t));
+    EXPECT_EQ(d.at("action"), trace.at("actions").at(static_cast<std::size_t>(t))) << t;
+    samples += d.at("samples").get<std::uint64_t>();
+    ASSERT_EQ(d.at("actions").size(), 3u);  // the broken rudder's three actions
+    std::uint64_t count = 0;
+    for (const json& a : d.at("actions")) {
+      // H = α·Q⁻ + (1 - α)·Q⁺ with α = 0.5 (docs/ALGORITHMS.md, Hurwicz criterion).
+      EXPECT_NEAR(a.at("value").get<double>(), 0.5 * (a.at("lower").get<double>() + a.at("upper").get<double>()),
+                  1e-9 * (1.0 + std::abs(a.at("value").get<double>())));
+      count += a.at("count").get<std::uint64_t>();
+    }
+    // Every trajectory leaves the root once, by a counted sample or a free empirical step.
+    EXPECT_LE(count, d.at("trajectories").get<std::uint64_t>()) << t;
+    EXPECT_GE(count, 1u) << t;
+  }
+  EXPECT_EQ(samples, line.at("samples").at("total").get<std::uint64_t>());
+  // Without --trace-decisions the trace is the plain one.
+  const CliRun plain = run_cli("run " + kSailing + " --planner aags --alpha 0.5 --budget 60 --seed 3 --first-episode 2 "
+                               "--trace " + path + " --json");
+  ASSERT_EQ(plain.exit_code, 0) << plain.err;
+  const json plain_trace = read_json_file(path);
+  EXPECT_FALSE(plain_trace.contains("decisions"));
+  EXPECT_EQ(plain_trace.at("states"), trace.at("states"));
+  EXPECT_EQ(plain_trace.at("actions"), trace.at("actions"));
+}
+
+// The replayed decision at a middle step of an AAGS sailing episode is the recorded one:
+// the state comes back exactly (pose and the whole wind field) and decision T draws from
+// derive_seed(seed, {T, ...}) (decision_rng.hpp).
+TEST(PlanCli, ReplaysTheRecordedDecisionAtAMiddleStep) {
+  const std::string trace_path = temp_path("replay_trace.json");
+  const CliRun run = run_cli("run " + kSailing + " --planner aags --alpha 0.25 --budget 80 --seed 5 --first-episode 1 "
+                             "--trace " + trace_path + " --trace-decisions");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json trace = read_json_file(trace_path);
+  const std::size_t t = 5;  // of 10 steps
+  const json& recorded = trace.at("decisions").at(t);
+
+  const std::string graph_path = temp_path("replay_graph.json");
+  const CliRun replay =
+      run_cli("plan --from-trace " + trace_path + " --step 5 --graph " + graph_path + " --json");
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  const json decision = json::parse(replay.out);
+  EXPECT_EQ(without_seconds(decision), without_seconds(recorded));
+  EXPECT_EQ(decision.at("action"), trace.at("actions").at(t));
+  // The graph's root is state T.
+  const json graph = read_json_file(graph_path);
+  const json& state = trace.at("states").at(t);
+  const json& root = graph.at("nodes").at(graph.at("root").get<std::size_t>());
+  EXPECT_EQ(root.at("state"), json({{"x", state.at("x")}, {"y", state.at("y")}, {"heading", state.at("heading")}}));
+  EXPECT_EQ(graph.at("decision").at("actions"), recorded.at("actions"));
+
+  // The same decision from the full state given as environment config keys.
+  json env_config = trace.at("env_config");
+  env_config["start"] = {state.at("x"), state.at("y"), state.at("heading")};
+  env_config["initial_wind"] = state.at("wind");
+  const CliRun by_state = run_cli("plan --env sailing --env-config '" + env_config.dump() + "' --planner aags "
+                                  "--planner-config '" + trace.at("planner_config").dump() + "' --decision-index 5 --json");
+  ASSERT_EQ(by_state.exit_code, 0) << by_state.err;
+  EXPECT_EQ(without_seconds(json::parse(by_state.out)), without_seconds(recorded));
+
+  // As decision 0 of a fresh planner (another index) the search draws other numbers.
+  const CliRun first = run_cli("plan --from-trace " + trace_path + " --step 5 --decision-index 0 --json");
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  EXPECT_NE(json::parse(first.out).at("actions"), recorded.at("actions"));
+}
+
+// A study's recorded episode replays the same way (UCT and AAGS entries of the smoke study).
+TEST(PlanCli, ReplaysADecisionOfAStudysRecordedEpisode) {
+  const std::string out = temp_path("study");
+  std::remove((out + "/trials.jsonl").c_str());
+  const CliRun study = run_cli("experiment " + std::string(AAGS_SOURCE_DIR) + "/configs/smoke.json --out " + out +
+                               " --trials 2 --record-episodes --trace-decisions --quiet");
+  ASSERT_EQ(study.exit_code, 0) << study.err;
+  for (const std::string name : {"trial-1_UCT.json", "trial-1_AAGS_alpha_1.json"}) {
+    const std::string path = out + "/episodes/" + name;
+    const json trace = read_json_file(path);
+    ASSERT_EQ(trace.at("decisions").size(), 6u) << name;
+    const CliRun replay = run_cli("plan --from-trace " + path + " --step 3 --json");
+    ASSERT_EQ(replay.exit_code, 0) << replay.err;
+    EXPECT_EQ(without_seconds(json::parse(replay.out)), without_seconds(trace.at("decisions").at(3))) << name;
+  }
+  // Without --trace-decisions a study's traces have no decisions (and are unchanged).
+  const CliRun bad = run_cli("experiment " + std::string(AAGS_SOURCE_DIR) + "/configs/smoke.json --out " + out +
+                             "-x --trace-decisions --quiet");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_THAT(bad.err, HasSubstr("--trace-decisions = set is invalid: needs --record-episodes"));
+}
+
+// Grid worlds: the trace's state is the cell; UCT's replay equals its recorded decision.
+TEST(PlanCli, ReplaysAGridWorldDecision) {
+  const std::string path = temp_path("grid_trace.json");
+  const CliRun run = run_cli("run --env grid_world --env-config '{\"size\": 9, \"slip_prob\": 0.2, \"time_limit\": 8}' "
+                             "--planner uct --budget 100 --seed 2 --trace " + path + " --trace-decisions");
+  ASSERT_EQ(run.exit_code, 0) << run.err;
+  const json trace = read_json_file(path);
+  ASSERT_GE(trace.at("decisions").size(), 5u);
+  const CliRun replay = run_cli("plan --from-trace " + path + " --step 4 --json");
+  ASSERT_EQ(replay.exit_code, 0) << replay.err;
+  EXPECT_EQ(without_seconds(json::parse(replay.out)), without_seconds(trace.at("decisions").at(4)));
+}
+
+TEST(PlanCli, FromTraceErrors) {
+  const std::string path = temp_path("errors_trace.json");
+  ASSERT_EQ(run_cli("run " + kSailing + " --planner gbop --budget 20 --trace " + path).exit_code, 0);
+  json trace = read_json_file(path);
+  auto write = [](const std::string& file, const json& value) { std::ofstream(file) << value.dump(); };
+  const std::string no_states = temp_path("no_states.json");
+  json copy = trace;
+  copy.erase("states");
+  write(no_states, copy);
+  const std::string no_wind = temp_path("no_wind.json");
+  copy = trace;
+  copy["states"][2].erase("wind");
+  write(no_wind, copy);
+  const std::string bad_wind = temp_path("bad_wind.json");
+  copy = trace;
+  copy["states"][2]["wind"] = "0123";
+  write(bad_wind, copy);
+  struct Case {
+    std::string arguments;
+    std::vector<std::string> messages;
+  };
+  const std::vector<Case> cases = {
+      {"plan --from-trace " + path + "-missing --step 1", {"--from-trace = " + path + "-missing", "cannot read"}},
+      {"plan --from-trace " + path + " --step 11", {"--step = 11 is invalid", "0..10 (the trace holds states 0..10)"}},
+      {"plan --from-trace " + path + " --step -1", {"--step = -1 is invalid", "0..10"}},
+      {"plan --from-trace " + path, {"--step = (missing) is invalid", "0..10"}},
+      {"plan --from-trace " + no_states + " --step 1", {"--from-trace = " + no_states, "holds no \"states\"",
+                                                        "aags run --trace"}},
+      {"plan --from-trace " + no_wind + " --step 2", {"states[2] has no \"wind\"", "whole sailing state"}},
+      {"plan --from-trace " + bad_wind + " --step 2", {"initial_wind = a string of 4 digits", "144 digits"}},
+      {"plan --from-trace " + path + " --step 1 --env grid_world", {"--env = grid_world is invalid",
+                                                                    "is an episode of \"sailing\""}},
+      {"plan --from-trace " + path + " --step 1 --seed 4", {"--seed = 4 is invalid", "cannot be combined with --from-trace"}},
+      {"plan --from-trace " + path + " --step 1 --decision-index x", {"--decision-index = x is invalid"}},
+      {"plan " + kGrid + " --planner uct --step 1", {"--step = 1 is invalid", "needs --from-trace"}},
+      {"plan --planner uct", {"--env = (missing) is invalid", "required"}},
+      {"run " + kGrid + " --planner uct --episodes 2 --trace " + path, {"--trace", "--episodes 1"}},
+      {"run " + kGrid + " --planner uct --trace-decisions", {"--trace-decisions", "needs --trace FILE"}},
+      {"run " + kGrid + " --planner uct --first-episode -3", {"--first-episode = -3", "whole number"}},
+  };
+  for (const Case& c : cases) {
+    const CliRun bad = run_cli(c.arguments);
+    EXPECT_EQ(bad.exit_code, 2) << c.arguments;
+    EXPECT_EQ(bad.out, "") << c.arguments;
+    for (const std::string& m : c.messages) EXPECT_THAT(bad.err, HasSubstr(m)) << c.arguments;
+  }
+  // A trace of a grid world has no wind to lose: its replay needs only x, y.
+  copy = trace;
+  copy["env"] = "grid_tunnel";
+  copy.erase("env_config");
+  copy["states"][1] = {{"x", 20}, {"y", 5}};
+  copy["goal"] = {10, 5};
+  const std::string tunnel = temp_path("tunnel.json");
+  write(tunnel, copy);
+  const CliRun ok = run_cli("plan --from-trace " + tunnel + " --step 1 --planner uct --budget 10 --json");
+  EXPECT_EQ(ok.exit_code, 0) << ok.err;
+}
+
 TEST(PlanCli, BadParametersExitTwo) {
   struct Case {
     std::string arguments;

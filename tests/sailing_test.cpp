@@ -7,7 +7,12 @@
 #include <unordered_set>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "aags/env/factory.hpp"
+#include "aags/error.hpp"
 
 namespace aags {
 namespace {
@@ -274,6 +279,95 @@ TEST(Sailing, InitialWindIsUniformAndSeeded) {
   config.initial_wind = 3;
   const Sailing constant(config);
   for (int c = 0; c < constant.cells(); ++c) ASSERT_EQ(constant.initial_state().wind(c), 3);
+}
+
+// initial_wind as a whole field: H rows of W directions, row y holding x = 0..W-1, so the
+// wind of cell (x, y) is rows[y][x] and the trace's "wind" string lists the rows in order.
+TEST(Sailing, InitialWindRowsAreIndexedByYThenX) {
+  const nlohmann::json rows = {{0, 1, 2}, {3, 4, 5}};  // W = 3, H = 2
+  const Sailing env = std::get<Sailing>(make_env("sailing", {{"size", {3, 2}}, {"initial_wind", rows}}));
+  for (int y = 0; y < 2; ++y) {
+    for (int x = 0; x < 3; ++x) EXPECT_EQ(env.initial_state().wind(env.cell_index({x, y})), 3 * y + x) << x << "," << y;
+  }
+  EXPECT_EQ(env.state_json(env.initial_state()).at("wind"), "012345");
+  EXPECT_EQ(env.to_json().at("initial_wind"), rows);  // the form it was given
+  // The string form is the trace's "wind" itself.
+  const Sailing same = std::get<Sailing>(make_env("sailing", {{"size", {3, 2}}, {"initial_wind", "012345"}}));
+  EXPECT_EQ(same.initial_state(), env.initial_state());
+  EXPECT_EQ(same.to_json().at("initial_wind"), "012345");
+}
+
+// A recorded state fed back as start + initial_wind is that state exactly (== compares
+// every wind cell), here a random field after some steps of wind change.
+TEST(Sailing, RecordedStateFedBackIsTheSameState) {
+  const Sailing env = std::get<Sailing>(make_env("sailing", {{"size", {12, 9}}, {"seed", 4}, {"wind_change_prob", 0.3}}));
+  Rng rng(11);
+  SailingState state = env.initial_state();
+  for (int t = 0; t < 5; ++t) state = env.step(state, t % 3, rng).next;
+  const nlohmann::json recorded = env.state_json(state);
+  const nlohmann::json pose = {recorded.at("x"), recorded.at("y"), recorded.at("heading")};
+  const Sailing replay = std::get<Sailing>(make_env(
+      "sailing", {{"size", {12, 9}}, {"seed", 4}, {"wind_change_prob", 0.3}, {"start", pose}, {"initial_wind", recorded.at("wind")}}));
+  EXPECT_EQ(replay.initial_state(), state);
+  EXPECT_NE(env.initial_state(), state);  // the steps did change the state
+  // The rows form of the same field gives the same state.
+  nlohmann::json rows = nlohmann::json::array();
+  for (int y = 0; y < 9; ++y) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int x = 0; x < 12; ++x) row.push_back(state.wind(env.cell_index({x, y})));
+    rows.push_back(row);
+  }
+  const Sailing from_rows = std::get<Sailing>(
+      make_env("sailing", {{"size", {12, 9}}, {"seed", 4}, {"start", pose}, {"initial_wind", rows}}));
+  EXPECT_EQ(from_rows.initial_state(), state);
+}
+
+std::string sailing_error(const nlohmann::json& config) {
+  try {
+    make_env("sailing", config);
+  } catch (const InvalidArgument& error) {
+    return error.what();
+  }
+  return "no error";
+}
+
+TEST(Sailing, InitialWindFieldErrorsNameTheShapeAndTheValue) {
+  using ::testing::AllOf;
+  using ::testing::HasSubstr;
+  const nlohmann::json grid = {3, 2};
+  // Wrong shape: rows for another grid, a ragged row, a flat list, a string of the wrong length.
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, 1, 2}, {3, 4, 5}, {6, 7, 0}}}}),
+              AllOf(HasSubstr("initial_wind = 3 rows of 3 directions is invalid"),
+                    HasSubstr("expected 2 rows (y = 0..1) of 3 directions (x = 0..2) for the 3x2 grid")));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, 1}, {3, 4}}}}),
+              HasSubstr("initial_wind = 2 rows of 2 directions is invalid: expected 2 rows"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, 1, 2}, {3, 4}}}}),
+              AllOf(HasSubstr("initial_wind[1] = [3,4] is invalid"), HasSubstr("row of 3 directions")));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {0, 1, 2, 3, 4, 5}}}),
+              AllOf(HasSubstr("initial_wind = [0,1,2,3,4,5] is invalid"), HasSubstr("expected H rows")));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", nlohmann::json::array()}}),
+              HasSubstr("initial_wind = [] is invalid: expected H rows"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", "01234"}}),
+              AllOf(HasSubstr("initial_wind = a string of 5 digits is invalid"),
+                    HasSubstr("expected W·H = 6 digits 0..7 (cell y·W + x) for the 3x2 grid")));
+  // Values outside 0..7.
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, 1, 2}, {3, 8, 5}}}}),
+              HasSubstr("initial_wind[1][1] = 8 is invalid: expected an integer in [0, 7]"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, -1, 2}, {3, 4, 5}}}}),
+              HasSubstr("initial_wind[0][1] = -1 is invalid: expected an integer in [0, 7]"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", "012385"}}),
+              AllOf(HasSubstr("initial_wind = \"012385\" is invalid"), HasSubstr("character 4 is '8'")));
+  // Non-integers.
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, 1, 2}, {3, 4.5, 5}}}}),
+              HasSubstr("initial_wind[1][1] = 4.5 is invalid: expected an integer direction 0..7"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, "1", 2}, {3, 4, 5}}}}),
+              HasSubstr("initial_wind[0][1] = \"1\" is invalid: expected an integer direction 0..7"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, nullptr, 2}, {3, 4, 5}}}}),
+              HasSubstr("initial_wind[0][1] = null is invalid"));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", 2.5}}),
+              AllOf(HasSubstr("initial_wind = 2.5 is invalid"), HasSubstr("H rows of W directions")));
+  // A field of the right shape is accepted, whatever the order of the keys.
+  EXPECT_EQ(sailing_error({{"initial_wind", {{7, 7, 7}, {0, 0, 0}}}, {"size", grid}}), "no error");
 }
 
 TEST(Sailing, SameSeedSameTrajectory) {

@@ -23,7 +23,8 @@ namespace py = pybind11;
 namespace aags::python {
 
 // Python value -> JSON: None, bool, int, float, str, list/tuple, dict with str keys
-// (numpy scalars through __index__ / __float__). Anything else: TypeError naming `what`.
+// (numpy scalars through __index__ / __float__, numpy arrays as their nested lists).
+// Anything else: TypeError naming `what`.
 nlohmann::json to_json(py::handle value, std::string_view what);
 // JSON -> Python value (objects become dicts, arrays lists).
 py::object from_json(const nlohmann::json& value);

@@ -62,11 +62,13 @@ nlohmann::json to_json(py::handle value, std::string_view what) {
     for (py::handle item : value) array.push_back(to_json(item, what));
     return array;
   }
+  // A numpy array as its nested lists (e.g. Sailing.wind_field(state) as initial_wind).
+  if (py::isinstance<py::array>(value)) return to_json(value.attr("tolist")(), what);
   // numpy scalars and other number-like objects.
   if (py::hasattr(value, "__index__")) return to_json(py::reinterpret_steal<py::object>(PyNumber_Index(p)), what);
   if (py::hasattr(value, "__float__")) return value.cast<double>();
   throw py::type_error(std::string(what) + ": cannot be given as " + py::repr(value).cast<std::string>() +
-                       " (expected None, bool, int, float, str, list, tuple or dict)");
+                       " (expected None, bool, int, float, str, list, tuple, dict or a numpy array)");
 }
 
 py::object from_json(const nlohmann::json& value) {

@@ -60,22 +60,104 @@ std::size_t SailingState::hash() const noexcept {
 
 namespace detail {
 
+namespace {
+
+// A JSON value in a message, cut to 60 characters (a wind field has up to 4096 cells).
+std::string brief(const nlohmann::json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+constexpr std::string_view kWindDirection = "expected an integer direction 0..7";
+
+// initial_wind as H rows of W directions: the rows flattened row after row, so cell
+// y·W + x is initial_wind[y][x] (the layout of a trace's "wind").
+void read_wind_rows(SailingConfig& c, const nlohmann::json& rows) {
+  if (rows.empty() || !rows[0].is_array() || rows[0].empty()) {
+    throw_invalid("initial_wind", brief(rows), "expected H rows (y = 0..H-1), each an array of W directions 0..7");
+  }
+  const std::size_t width = rows[0].size();
+  std::vector<std::uint8_t> field;
+  for (std::size_t y = 0; y < rows.size(); ++y) {
+    const std::string row_key = "initial_wind[" + std::to_string(y) + "]";
+    if (!rows[y].is_array() || rows[y].size() != width) {
+      throw_invalid(row_key, brief(rows[y]),
+                    "expected a row of " + std::to_string(width) + " directions 0..7 (the length of row 0)");
+    }
+    for (std::size_t x = 0; x < width; ++x) {
+      const std::string key = row_key + "[" + std::to_string(x) + "]";
+      const int w = env_params::read_int(key, rows[y][x], kWindDirection);
+      require_in_range(key, w, 0, 7);
+      field.push_back(static_cast<std::uint8_t>(w));
+    }
+  }
+  c.initial_wind = std::nullopt;
+  c.initial_wind_field = std::move(field);
+  c.initial_wind_row_length = static_cast<int>(width);
+}
+
+// initial_wind as a string of W·H digits 0..7 (a trace's "wind"), or "random".
+void read_wind_string(SailingConfig& c, const std::string& text) {
+  c.initial_wind = std::nullopt;
+  c.initial_wind_field.clear();
+  c.initial_wind_row_length = 0;
+  if (text == "random") return;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] < '0' || text[i] > '7') {
+      throw_invalid("initial_wind", brief(text),
+                    "expected \"random\", a direction 0..7 for every cell, H rows of W directions or a string of "
+                    "W·H digits 0..7 (character " + std::to_string(i) + " is '" + text.substr(i, 1) + "')");
+    }
+    c.initial_wind_field.push_back(static_cast<std::uint8_t>(text[i] - '0'));
+  }
+}
+
+}  // namespace
+
 params::Entry<SailingConfig> initial_wind_entry() {
-  constexpr std::string_view what = "expected \"random\" or a direction 0..7 for every cell";
   return params::custom<SailingConfig>(
-      "initial_wind", "Union[str, int]", "`\"random\"` (uniform per cell) or 0..7 for every cell",
+      "initial_wind", "Union[str, int, Sequence[Sequence[int]]]",
+      "`\"random\"` (uniform per cell), 0..7 for every cell, H rows of W directions 0..7 (`[y][x]`) or a string "
+      "of W·H digits (cell y·W + x, a trace's `wind`)",
       "the wind field at the start",
-      [what](SailingConfig& c, const nlohmann::json& v) {
+      [](SailingConfig& c, const nlohmann::json& v) {
         if (v.is_string()) {
-          if (v.get<std::string>() != "random") throw_invalid("initial_wind", v.dump(), what);
-          c.initial_wind = std::nullopt;
+          read_wind_string(c, v.get<std::string>());
+        } else if (v.is_array()) {
+          read_wind_rows(c, v);
         } else {
-          c.initial_wind = env_params::read_int("initial_wind", v, what);
+          c.initial_wind = env_params::read_int(
+              "initial_wind", v, "expected \"random\", a direction 0..7, H rows of W directions or a string of W·H digits");
+          c.initial_wind_field.clear();
+          c.initial_wind_row_length = 0;
         }
       },
-      [](const SailingConfig& c) { return c.initial_wind ? nlohmann::json(*c.initial_wind) : nlohmann::json("random"); },
+      [](const SailingConfig& c) {
+        if (!c.initial_wind_field.empty()) {
+          if (c.initial_wind_row_length == 0) {
+            std::string digits;
+            for (std::uint8_t w : c.initial_wind_field) digits += static_cast<char>('0' + w);
+            return nlohmann::json(digits);
+          }
+          nlohmann::json rows = nlohmann::json::array();
+          const auto width = static_cast<std::size_t>(c.initial_wind_row_length);
+          for (std::size_t i = 0; i < c.initial_wind_field.size(); i += width) {
+            rows.push_back(std::vector<int>(c.initial_wind_field.begin() + static_cast<std::ptrdiff_t>(i),
+                                            c.initial_wind_field.begin() + static_cast<std::ptrdiff_t>(
+                                                                               std::min(i + width, c.initial_wind_field.size()))));
+          }
+          return rows;
+        }
+        return c.initial_wind ? nlohmann::json(*c.initial_wind) : nlohmann::json("random");
+      },
       [](const SailingConfig& c) {
         if (c.initial_wind) require_in_range("initial_wind", *c.initial_wind, 0, 7);
+        for (std::size_t i = 0; i < c.initial_wind_field.size(); ++i) {
+          if (c.initial_wind_field[i] > 7) {
+            throw_invalid("initial_wind (cell " + std::to_string(i) + ")", int{c.initial_wind_field[i]}, kWindDirection);
+          }
+        }
       });
 }
 
@@ -98,6 +180,31 @@ params::Entry<SailingConfig> sailing_start_entry() {
 
 }  // namespace detail
 
+namespace {
+
+// A whole initial wind field must cover the W×H grid exactly.
+void check_wind_field(const SailingConfig& config) {
+  const std::size_t cells = config.initial_wind_field.size();
+  if (cells == 0) return;
+  const int w = config.width;
+  const int h = config.height;
+  const std::string grid = std::to_string(w) + "x" + std::to_string(h) + " grid";
+  const int row_length = config.initial_wind_row_length;
+  if (row_length > 0) {
+    const std::size_t rows = (cells + static_cast<std::size_t>(row_length) - 1) / static_cast<std::size_t>(row_length);
+    if (rows != static_cast<std::size_t>(h) || row_length != w) {
+      throw_invalid("initial_wind", std::to_string(rows) + " rows of " + std::to_string(row_length) + " directions",
+                    "expected " + std::to_string(h) + " rows (y = 0.." + std::to_string(h - 1) + ") of " +
+                        std::to_string(w) + " directions (x = 0.." + std::to_string(w - 1) + ") for the " + grid);
+    }
+  } else if (cells != static_cast<std::size_t>(w) * static_cast<std::size_t>(h)) {
+    throw_invalid("initial_wind", "a string of " + std::to_string(cells) + " digits",
+                  "expected W·H = " + std::to_string(w * h) + " digits 0..7 (cell y·W + x) for the " + grid);
+  }
+}
+
+}  // namespace
+
 void SailingConfig::check_cells(const SailingConfig& config) {
   const int w = config.width;
   const int h = config.height;
@@ -107,6 +214,7 @@ void SailingConfig::check_cells(const SailingConfig& config) {
     require_in_range("start[2] (heading)", config.start->heading, 0, 7);
   }
   if (config.goal) env_params::require_cell("goal", *config.goal, w, h);
+  check_wind_field(config);
 }
 
 Sailing::Sailing(const SailingConfig& config) : config_(config) {
@@ -136,7 +244,11 @@ Sailing::Sailing(const SailingConfig& config) : config_(config) {
   initial_state_ = State(start, cells());
   Rng wind_rng(derive_seed(config.seed, {3}));
   for (int c = 0; c < cells(); ++c) {
-    initial_state_.set_wind(c, config.initial_wind ? *config.initial_wind : static_cast<int>(wind_rng.integer(8)));
+    if (!config.initial_wind_field.empty()) {
+      initial_state_.set_wind(c, config.initial_wind_field[static_cast<std::size_t>(c)]);
+    } else {
+      initial_state_.set_wind(c, config.initial_wind ? *config.initial_wind : static_cast<int>(wind_rng.integer(8)));
+    }
   }
 
   // Sound bounds: the shaping case lies in [-step_cost - 4√2 - shoal_penalty,

@@ -23,7 +23,8 @@ std::string label_slug(const std::string& label) {
   return slug.empty() ? "entry" : slug;
 }
 
-json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool record_trace, json* trace_out) {
+json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool record_trace, json* trace_out,
+            bool record_decisions) {
   const PlannerEntry& entry = config.entries.at(entry_index);
   const TrialSeeds seeds = trial_seeds(config.master_seed, trial, entry.label);
   json env_config = config.env_config;
@@ -33,7 +34,7 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   params["seed"] = seeds.planner;
   const json resolved = resolved_planner_config(entry.planner, params);
   EpisodeResult episode = run_episode_by_name(env, entry.planner, resolved, seeds.env_steps,
-                                              {.steps = config.steps, .record_trace = record_trace});
+                                              {.steps = config.steps, .record_trace = record_trace, .record_decisions = record_decisions});
 
   json record = {{"label", entry.label},
                  {"planner", entry.planner},
@@ -48,9 +49,14 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   const json statistics = decision_statistics_json(episode);
   for (const auto& [key, value] : statistics.items()) record[key] = value;
   if (record_trace && trace_out) {
+    // Everything `aags plan --from-trace` needs to rebuild the problem and the planner.
     episode.trace["env"] = config.env;
+    episode.trace["env_config"] = env_config;
     episode.trace["label"] = entry.label;
+    episode.trace["planner"] = entry.planner;
+    episode.trace["planner_config"] = resolved;
     episode.trace["trial"] = trial;
+    episode.trace["seeds"] = record.at("seeds");
     episode.trace["start"] = episode.start;
     *trace_out = std::move(episode.trace);
   }

@@ -110,7 +110,7 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
   run_jobs(jobs.size(), options.threads, [&](std::size_t index) {
     const auto [trial, entry] = jobs[index];
     json trace;
-    const json record = run_job(config, trial, entry, options.record_episodes, &trace);
+    const json record = run_job(config, trial, entry, options.record_episodes, &trace, options.record_decisions);
     if (options.record_episodes) {
       const std::string name = "trial-" + std::to_string(trial) + "_" + label_slug(config.entries[entry].label) + ".json";
       write_file_atomically(options.names.out_dir, dir / "episodes" / name, trace.dump() + "\n");

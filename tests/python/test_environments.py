@@ -122,3 +122,39 @@ def test_planning_on_sailing():
     with pytest.raises(TypeError, match="built-in environment"):
         aags.AAGS(type("M", (), {"reward_bounds": (0, 1), "actions": lambda s, x: [0],
                                  "step": lambda s, x, a, r: (x, 0.0, True)})()).run_episode()
+
+
+def test_sailing_initial_wind_field_rows_are_y_then_x():
+    # H = 2 rows of W = 3 directions: the wind of cell (x, y) is rows[y][x], as wind_field gives it.
+    rows = [[0, 1, 2], [3, 4, 5]]
+    env = aags.Sailing(size=[3, 2], initial_wind=rows)
+    s = env.reset()
+    assert env.wind_field(s).tolist() == rows
+    assert [s.wind(y * 3 + x) for y in range(2) for x in range(3)] == [0, 1, 2, 3, 4, 5]
+    assert env.config["initial_wind"] == rows
+    # The string of W·H digits (a trace's "wind") and a numpy array are the same field.
+    assert aags.Sailing(size=[3, 2], initial_wind="012345").reset() == s
+    assert aags.Sailing(size=[3, 2], initial_wind=np.array(rows)).reset() == s
+
+
+def test_sailing_state_fed_back_through_initial_wind():
+    env = aags.Sailing(size=12, seed=4, wind_change_prob=0.3)
+    s, rng = env.reset(), aags.Rng(11)
+    for t in range(5):
+        s = env.step(s, t % 3, rng)[0]
+    record = s.to_dict(env)
+    replay = aags.Sailing(size=12, seed=4, wind_change_prob=0.3,
+                          start=[record["x"], record["y"], record["heading"]], initial_wind=record["wind"])
+    assert replay.reset() == s and env.reset() != s
+    assert aags.Sailing(size=12, seed=4, start=list(s.pose), initial_wind=env.wind_field(s)).reset() == s
+
+
+def test_sailing_initial_wind_field_errors():
+    with pytest.raises(ValueError, match=r"initial_wind = 3 rows of 3 directions is invalid: expected 2 rows"):
+        aags.Sailing(size=[3, 2], initial_wind=[[0, 1, 2]] * 3)
+    with pytest.raises(ValueError, match=r"initial_wind\[1\]\[2\] = 8 is invalid: expected an integer in \[0, 7\]"):
+        aags.Sailing(size=[3, 2], initial_wind=[[0, 1, 2], [3, 4, 8]])
+    with pytest.raises(ValueError, match=r"initial_wind\[0\]\[0\] = 0.5 is invalid: expected an integer direction"):
+        aags.Sailing(size=[3, 2], initial_wind=[[0.5, 1, 2], [3, 4, 5]])
+    with pytest.raises(ValueError, match=r"initial_wind = a string of 5 digits is invalid: expected W·H = 6 digits"):
+        aags.Sailing(size=[3, 2], initial_wind="01234")

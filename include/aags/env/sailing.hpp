@@ -39,6 +39,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -141,6 +142,12 @@ struct SailingConfig {
   int height = 40;
   double wind_change_prob = 0.1;
   std::optional<int> initial_wind;  // none: every cell uniform over 0..7; else this for every cell
+  // A whole wind field, when "initial_wind" is H rows of W directions or a string of W·H
+  // digits: w(c) for cell c = y·W + x, the order of a trace's "wind" (overrides
+  // initial_wind; empty: none). initial_wind_row_length is the rows' length W for the rows
+  // form, 0 for the string form (to_json writes the form it read).
+  std::vector<std::uint8_t> initial_wind_field;
+  int initial_wind_row_length = 0;
   Rudder rudder = Rudder::broken;
   bool goal_terminal = false;
   int time_limit = 100;
@@ -151,12 +158,13 @@ struct SailingConfig {
 
   // The keys of make_env("sailing") (aags/params.hpp).
   static const params::Table<SailingConfig>& parameters();
-  // The rules between keys: start and goal inside the grid.
+  // The rules between keys: start and goal inside the grid, a wind field of W×H cells.
   static void check_cells(const SailingConfig& config);
 };
 
 namespace detail {
-// "initial_wind": "random" (none) or one direction 0..7 for every cell.
+// "initial_wind": "random" (none), one direction 0..7 for every cell, H rows of W
+// directions (initial_wind[y][x]) or a string of W·H digits 0..7 (cell y·W + x, a trace's "wind").
 params::Entry<SailingConfig> initial_wind_entry();
 // "start": [x, y, heading] (null: drawn).
 params::Entry<SailingConfig> sailing_start_entry();

@@ -26,6 +26,7 @@
 #include "aags/env/episode.hpp"
 #include "aags/env/factory.hpp"
 #include "aags/planners/decision.hpp"
+#include "aags/planners/decision_json.hpp"
 #include "aags/rng.hpp"
 
 namespace aags::experiment {
@@ -33,6 +34,9 @@ namespace aags::experiment {
 struct EpisodeOptions {
   int steps = -1;             // negative: the environment's time_limit()
   bool record_trace = false;  // fill EpisodeResult::trace
+  // With record_trace: also every step's decision, to_json(Decision)
+  // (aags/planners/decision_json.hpp), in the trace's "decisions".
+  bool record_decisions = false;
 };
 
 struct EpisodeResult {
@@ -42,7 +46,8 @@ struct EpisodeResult {
   nlohmann::json start;  // describe_pose(s_0): [x, y], for sailing [x, y, heading]
   nlohmann::json goal;   // [x, y]
   // With record_trace: describe_world(env) plus {"goal", "states": [describe_state(s_0), ...,
-  // describe_state(s_T)], "actions": [a_0, ...], "rewards": [r_0, ...]}. Otherwise null.
+  // describe_state(s_T)], "actions": [a_0, ...], "rewards": [r_0, ...]} and, with
+  // record_decisions, "decisions": [to_json(d_0), ...] (d_t made in states[t]). Otherwise null.
   nlohmann::json trace;
 };
 
@@ -63,10 +68,12 @@ namespace detail {
 template <Environment E>
 class TraceRecorder {
  public:
-  TraceRecorder(const E& env, const typename E::State& start) : env_(env) {
+  TraceRecorder(const E& env, const typename E::State& start, bool record_decisions)
+      : env_(env), record_decisions_(record_decisions) {
     states_.push_back(describe_state(env, start));
   }
   void record(const Decision& decision, const Transition<typename E::State>& transition) {
+    if (record_decisions_) decisions_.push_back(nlohmann::json(to_json(decision)));
     actions_.push_back(decision.action);
     rewards_.push_back(transition.reward);
     states_.push_back(describe_state(env_, transition.next));
@@ -77,11 +84,14 @@ class TraceRecorder {
     trace["states"] = std::move(states_);
     trace["actions"] = std::move(actions_);
     trace["rewards"] = std::move(rewards_);
+    if (record_decisions_) trace["decisions"] = std::move(decisions_);
     return trace;
   }
 
  private:
   const E& env_;
+  bool record_decisions_;
+  nlohmann::json decisions_ = nlohmann::json::array();
   nlohmann::json states_ = nlohmann::json::array();
   nlohmann::json actions_ = nlohmann::json::array();
   nlohmann::json rewards_ = nlohmann::json::array();
@@ -103,7 +113,7 @@ EpisodeResult run_episode(const E& env, Planner& planner, Rng& env_rng, const Ep
   result.start = describe_pose(env, state);
   result.goal = {env.goal().x, env.goal().y};
   std::optional<detail::TraceRecorder<E>> trace;
-  if (options.record_trace) trace.emplace(env, state);
+  if (options.record_trace) trace.emplace(env, state, options.record_decisions);
   result.decision_seconds.reserve(static_cast<std::size_t>(steps));
   result.decision_samples.reserve(static_cast<std::size_t>(steps));
   for (int t = 0; t < steps; ++t) {

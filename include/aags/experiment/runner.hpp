@@ -9,7 +9,10 @@
 //                  leaves complete lines and at most one partial last line, which a resumed
 //                  run drops; the file is fdatasync'ed before a run reports success;
 //   episodes/      with record_episodes: one per-step trace per job,
-//                  trial-<i>_<label slug>.json (written to a temporary name, then renamed).
+//                  trial-<i>_<label slug>.json (written to a temporary name, then renamed):
+//                  the episode's trace (episode_runner.hpp; with record_decisions its
+//                  "decisions") and env, env_config (make_env's input, seed included),
+//                  label, planner, planner_config (resolved), trial, seeds, start.
 // A record: label, planner, params (the resolved planner config, seed included), trial,
 // seeds {trial, env_steps, planner}, start, goal, every EpisodeMetrics field (to_json),
 // and the decision statistics of decision_statistics_json (episode_runner.hpp): decisions,
@@ -58,6 +61,7 @@ struct RunOptions {
   int shard_index = 0;
   int shard_count = 1;
   bool record_episodes = false;
+  bool record_decisions = false;  // with record_episodes: every step's decision in the trace
   bool progress = true;  // progress lines on stderr
   RunOptionNames names;
 };
@@ -73,7 +77,7 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options);
 
 // The record of one finished job (the line written to trials.jsonl).
 nlohmann::json run_job(const StudyConfig& config, int trial, std::size_t entry, bool record_trace,
-                       nlohmann::json* trace_out);
+                       nlohmann::json* trace_out, bool record_decisions = false);
 
 // "I/N" -> {I, N} with 0 <= I < N; throws InvalidArgument naming `field`.
 std::pair<int, int> parse_shard(const std::string& text, std::string_view field = "shard");

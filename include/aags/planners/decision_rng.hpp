@@ -7,6 +7,10 @@
 // So a seed fixes every decision and statistic, a decision does not depend on how many
 // draws the decisions before it made, and the model's stream is the same whatever the
 // planner's own draws.
+//
+// Replaying decision d of an episode in a fresh planner (`aags plan --from-trace`):
+// set_next_decision(d) before plan(), from the state the episode was in; without
+// reuse_graph the search depends on nothing else, so the decision is the recorded one.
 
 #include <cstdint>
 
@@ -26,6 +30,8 @@ class DecisionRngs {
     return d;
   }
   std::uint64_t decisions() const noexcept { return decisions_; }
+  // The next decision is number d.
+  void set_next_decision(std::uint64_t d) noexcept { decisions_ = d; }
 
   Rng choice;
   Rng model;

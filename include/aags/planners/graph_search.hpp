@@ -99,6 +99,9 @@ class GraphSearch {
     return decision;
   }
 
+  // The next plan() is decision number d of the seeding contract (decision_rng.hpp).
+  void set_next_decision(std::uint64_t d) noexcept { rngs_.set_next_decision(d); }
+
   // ---- Read-only views of the last search (tests, diagnostics) --------------------------
   const SearchGraph<State>& graph() const noexcept { return graph_; }
   NodeId root() const noexcept { return root_; }

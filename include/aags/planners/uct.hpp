@@ -78,6 +78,8 @@ class UctPlanner {
   }
 
   const UctConfig& config() const noexcept { return config_; }
+  // The next plan() is decision number d of the seeding contract (decision_rng.hpp).
+  void set_next_decision(std::uint64_t d) noexcept { rngs_.set_next_decision(d); }
 
   Decision plan(const State& s0) {
     const auto start = std::chrono::steady_clock::now();
