@@ -10,6 +10,8 @@
 //   planner "seed" derive_seed(S, {i, FNV-1a(name)}) (unless --planner-config gives one).
 // So every planner meets the same problems for one S (the paired design of a study), and an
 // episode is reproduced by `aags experiment` with master_seed S and that label.
+// `aags run --label L` keys the planner seed by L instead: episode i is then trial i of
+// the study entry labelled L (its record, timings aside, given the entry's params).
 // `aags plan --seed S` is the first decision of episode 0.
 //
 // Flags override planner-config keys: --alpha A -> "alpha", --budget N -> "budget",
@@ -43,6 +45,7 @@ struct PlannerArguments {
   std::string alpha;
   std::string budget;
   std::string horizon;
+  std::string label;  // the entry label of the seed scheme; empty: the planner's name
   bool json = false;
 };
 
@@ -73,9 +76,10 @@ inline std::uint64_t parse_seed(const std::string& text) {
   return parse_whole("--seed", text, "expected a whole number in [0, 2^64 - 1]");
 }
 
-// The seeds of episode i of `aags run --seed S` (the header comment).
+// The seeds of episode i of `aags run --seed S` (the header comment), with --label L in
+// place of the planner's name when given.
 inline experiment::TrialSeeds episode_seeds(const PlannerArguments& args, std::uint64_t master, std::uint64_t episode) {
-  return experiment::trial_seeds(master, static_cast<int>(episode), args.planner);
+  return experiment::trial_seeds(master, static_cast<int>(episode), args.label.empty() ? args.planner : args.label);
 }
 
 // The environment config of an episode whose trial seed is `trial_seed`: the --env-config

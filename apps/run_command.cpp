@@ -1,7 +1,8 @@
 // `aags run`: whole episodes of a planner on an environment, one summary line per episode
 // with the environment's episode metrics (aags/env/episode.hpp) and the decision statistics
 // in the schema of a study's records (decision_statistics_json, episode_runner.hpp):
-//   --json: {"episode", "seeds": {"trial", "env_steps", "planner"}, "env", "planner",
+//   --json: {"episode", "seeds": {"trial", "env_steps", "planner"} (those used: a "seed"
+//            of --env-config or --planner-config replaces the scheme's), "env", "planner",
 //            "planner_config" (resolved, seed included), "total_reward", "steps",
 //            "reef_steps", "initial_distance", "final_distance", "min_distance",
 //            "first_step_at_goal", "terminal", "decisions",
@@ -56,11 +57,19 @@ void print_readable(std::uint64_t index, std::uint64_t count, std::uint64_t seed
   std::cout << std::setprecision(6) << std::flush;
 }
 
+// The seeds an episode used: the scheme's, or the "seed" that --env-config or
+// --planner-config gave instead.
+nlohmann::json used_seeds(const RunArguments& args, const experiment::TrialSeeds& seeds, const nlohmann::json& config) {
+  return {{"trial", episode_env_config(args.planner, seeds.trial).at("seed")},
+          {"env_steps", seeds.env_steps},
+          {"planner", config.at("seed")}};
+}
+
 nlohmann::ordered_json json_line(const RunArguments& args, std::uint64_t index, const experiment::TrialSeeds& seeds,
                                  const nlohmann::json& config, const experiment::EpisodeResult& episode) {
   nlohmann::ordered_json line = {
       {"episode", index},
-      {"seeds", {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}}},
+      {"seeds", used_seeds(args, seeds, config)},
       {"env", args.planner.env},
       {"planner", args.planner.planner},
       {"planner_config", resolved_planner_config(args.planner.planner, config)}};
@@ -83,7 +92,7 @@ nlohmann::json trace_file(const RunArguments& args, std::uint64_t index, const e
   trace["planner"] = args.planner.planner;
   trace["planner_config"] = resolved_planner_config(args.planner.planner, config);
   trace["episode"] = index;
-  trace["seeds"] = {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}};
+  trace["seeds"] = used_seeds(args, seeds, config);
   trace["start"] = episode.start;
   return trace;
 }
@@ -146,6 +155,9 @@ void add_run_command(CLI::App& app) {
   command->add_option("--seed", args->planner.seed,
                       "master seed S (default 0): episode i is trial i of a study with master_seed S and the "
                       "planner's name as label");
+  command->add_option("--label", args->planner.label,
+                      "key the planner seed by this study entry label instead of the planner's name: episode i "
+                      "is then trial i of that entry");
   command->add_option("--first-episode", args->first_episode,
                       "run episodes I..I+K-1 instead of 0..K-1 (default 0): episode I alone is --first-episode I");
   command->add_option("--trace", args->trace,

@@ -157,7 +157,8 @@ const std::vector<Boundary> kBoundaries = {
     {"sailing", {{"initial_wind", 7}}, ""},
     {"sailing", {{"initial_wind", 8}}, "sailing env-config: initial_wind = 8 is invalid: expected an integer in [0, 7]"},
     {"sailing", {{"initial_wind", "calm"}},
-     "sailing env-config: initial_wind = \"calm\" is invalid: expected \"random\" or a direction 0..7 for every cell"},
+     "sailing env-config: initial_wind = \"calm\" is invalid: expected \"random\", a direction 0..7 for every cell, H "
+     "rows of W directions or a string of W·H digits 0..7 (character 0 is 'c')"},
     {"sailing", {{"time_limit", 0}}, "sailing env-config: time_limit = 0 is invalid: must be >= 1"},
     {"sailing", {{"step_cost", 0}}, ""},
     {"sailing", {{"step_cost", -0.5}}, "sailing env-config: step_cost = -0.5 is invalid: must be finite and >= 0"},

@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -287,7 +288,7 @@ TEST(PlanCli, ReplaysTheRecordedDecisionAtAMiddleStep) {
 // A study's recorded episode replays the same way (UCT and AAGS entries of the smoke study).
 TEST(PlanCli, ReplaysADecisionOfAStudysRecordedEpisode) {
   const std::string out = temp_path("study");
-  std::remove((out + "/trials.jsonl").c_str());
+  std::filesystem::remove_all(out);  // a study of an earlier run of this test
   const CliRun study = run_cli("experiment " + std::string(AAGS_SOURCE_DIR) + "/configs/smoke.json --out " + out +
                                " --trials 2 --record-episodes --trace-decisions --quiet");
   ASSERT_EQ(study.exit_code, 0) << study.err;
@@ -299,7 +300,35 @@ TEST(PlanCli, ReplaysADecisionOfAStudysRecordedEpisode) {
     ASSERT_EQ(replay.exit_code, 0) << replay.err;
     EXPECT_EQ(without_seconds(json::parse(replay.out)), without_seconds(trace.at("decisions").at(3))) << name;
   }
-  // Without --trace-decisions a study's traces have no decisions (and are unchanged).
+  // The record's seeds reproduce its episode: `aags run` with the study's master seed, the
+  // trial as --first-episode and the entry's label as --label (params without a seed).
+  json record;
+  std::ifstream trials(out + "/trials.jsonl");
+  for (std::string line; std::getline(trials, line);) {
+    const json r = json::parse(line);
+    if (r.at("trial") == 1 && r.at("label") == "AAGS alpha=1") record = r;
+  }
+  ASSERT_TRUE(record.is_object());
+  json params = record.at("params");
+  params.erase("seed");
+  const std::string episode_path = temp_path("study_episode.json");
+  const CliRun rerun = run_cli("run --env sailing --env-config '{\"size\": 12, \"shoal_width\": 3, \"time_limit\": 6}' "
+                               "--planner aags --planner-config '" + params.dump() + "' --seed 7 --first-episode 1 "
+                               "--label 'AAGS alpha=1' --trace " + episode_path + " --trace-decisions --json");
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  const json line = json::parse(rerun.out);
+  EXPECT_EQ(line.at("seeds"), record.at("seeds"));
+  EXPECT_EQ(line.at("planner_config"), record.at("params"));
+  for (const char* key : {"total_reward", "steps", "reef_steps", "min_distance", "samples"}) {
+    EXPECT_EQ(line.at(key), record.at(key)) << key;
+  }
+  const json study_trace = read_json_file(out + "/episodes/trial-1_AAGS_alpha_1.json");
+  const json run_trace = read_json_file(episode_path);
+  EXPECT_EQ(run_trace.at("states"), study_trace.at("states"));
+  for (std::size_t t = 0; t < 6; ++t) {
+    EXPECT_EQ(without_seconds(run_trace.at("decisions").at(t)), without_seconds(study_trace.at("decisions").at(t))) << t;
+  }
+  // Without --record-episodes, --trace-decisions is refused.
   const CliRun bad = run_cli("experiment " + std::string(AAGS_SOURCE_DIR) + "/configs/smoke.json --out " + out +
                              "-x --trace-decisions --quiet");
   EXPECT_EQ(bad.exit_code, 2);
