@@ -37,8 +37,8 @@ std::uint64_t apply_trace(PlanArguments& args) {
   PlannerArguments& p = args.planner;
   if (args.seed_given) {
     throw_invalid("--seed", p.seed,
-                  "cannot be combined with --from-trace: the trace's seeds are used (give \"seed\" in --planner-config "
-                  "to plan with another planner seed)");
+                  "cannot be combined with --from-trace: the trace's seeds are used (--planner-config '{\"seed\": N}' "
+                  "plans with another planner seed)");
   }
   const TraceStart start = read_trace_start(args.from_trace, args.step);
   if (p.env.empty()) {
@@ -51,8 +51,15 @@ std::uint64_t apply_trace(PlanArguments& args) {
   if (!user_config.is_object()) throw_invalid("--env-config", user_config.dump(), "expected a JSON object");
   p.env_config = replay_env_config(start, user_config).dump();
   if (p.planner.empty()) p.planner = start.planner;
-  if (p.planner_config.empty() && p.planner == start.planner && start.planner_config.is_object()) {
-    p.planner_config = start.planner_config.dump();
+  if (p.planner == start.planner && start.planner_config.is_object()) {
+    // --planner-config keys override the trace's config, as --budget etc. do.
+    nlohmann::json config = start.planner_config;
+    if (!p.planner_config.empty()) {
+      const nlohmann::json user = parse_json_argument("--planner-config", p.planner_config);
+      if (!user.is_object()) throw_invalid("--planner-config", user.dump(), "expected a JSON object");
+      for (const auto& [key, value] : user.items()) config[key] = value;
+    }
+    p.planner_config = config.dump();
   }
   return start.step;
 }
@@ -97,7 +104,15 @@ void run_plan(PlanArguments args) {
   }
   const std::uint64_t seed = parse_seed(p.seed);
   const experiment::TrialSeeds seeds = episode_seeds(p, seed, 0);
-  const AnyEnvironment env = make_episode_env(p, seeds.trial);
+  const AnyEnvironment env = [&] {
+    if (args.from_trace.empty()) return make_episode_env(p, seeds.trial);
+    try {
+      return make_episode_env(p, seeds.trial);
+    } catch (const InvalidArgument& error) {  // say which input the bad key came from
+      throw InvalidArgument("--from-trace " + args.from_trace + " --step " + args.step +
+                            " (the trace's env_config, --env-config and state " + args.step + "): " + error.what());
+    }
+  }();
   const nlohmann::json config = make_planner_config(p, seeds.planner);
   const Decision decision = plan_decision(env, p.env, p.planner, config, decision_index, args.graph);
   if (p.json) {

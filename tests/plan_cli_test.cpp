@@ -279,6 +279,16 @@ TEST(PlanCli, ReplaysTheRecordedDecisionAtAMiddleStep) {
   ASSERT_EQ(by_state.exit_code, 0) << by_state.err;
   EXPECT_EQ(without_seconds(json::parse(by_state.out)), without_seconds(recorded));
 
+  // --planner-config keys override the trace's config, the rest (α = 0.25) stays:
+  // H = (1 - α)·Q⁻ + α·Q⁺ with the trace's α, and the budget is the new one.
+  const CliRun bigger = run_cli("plan --from-trace " + trace_path + " --step 5 --planner-config '{\"budget\": 120}' --json");
+  ASSERT_EQ(bigger.exit_code, 0) << bigger.err;
+  const json what_if = json::parse(bigger.out);
+  EXPECT_EQ(what_if.at("samples"), 120);
+  for (const json& a : what_if.at("actions")) {
+    EXPECT_NEAR(a.at("value").get<double>(), 0.75 * a.at("lower").get<double>() + 0.25 * a.at("upper").get<double>(),
+                1e-9 * (1.0 + std::abs(a.at("value").get<double>())));
+  }
   // As decision 0 of a fresh planner (another index) the search draws other numbers.
   const CliRun first = run_cli("plan --from-trace " + trace_path + " --step 5 --decision-index 0 --json");
   ASSERT_EQ(first.exit_code, 0) << first.err;
@@ -377,7 +387,8 @@ TEST(PlanCli, FromTraceErrors) {
       {"plan --from-trace " + no_states + " --step 1", {"--from-trace = " + no_states, "holds no \"states\"",
                                                         "aags run --trace"}},
       {"plan --from-trace " + no_wind + " --step 2", {"states[2] has no \"wind\"", "whole sailing state"}},
-      {"plan --from-trace " + bad_wind + " --step 2", {"initial_wind = a string of 4 digits", "144 digits"}},
+      {"plan --from-trace " + bad_wind + " --step 2", {"--from-trace " + bad_wind + " --step 2 (the trace's env_config, --env-config and state 2): sailing env-config: "
+        "initial_wind = a string of 4 digits", "144 digits"}},
       {"plan --from-trace " + path + " --step 1 --env grid_world", {"--env = grid_world is invalid",
                                                                     "is an episode of \"sailing\""}},
       {"plan --from-trace " + path + " --step 1 --seed 4", {"--seed = 4 is invalid", "cannot be combined with --from-trace"}},

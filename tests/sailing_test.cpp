@@ -350,6 +350,7 @@ TEST(Sailing, InitialWindFieldErrorsNameTheShapeAndTheValue) {
   EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", "01234"}}),
               AllOf(HasSubstr("initial_wind = a string of 5 digits is invalid"),
                     HasSubstr("expected W·H = 6 digits 0..7 (cell y·W + x) for the 3x2 grid")));
+  EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", ""}}), HasSubstr("initial_wind = \"\" is invalid"));
   // Values outside 0..7.
   EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", {{0, 1, 2}, {3, 8, 5}}}}),
               HasSubstr("initial_wind[1][1] = 8 is invalid: expected an integer in [0, 7]"));
@@ -366,6 +367,13 @@ TEST(Sailing, InitialWindFieldErrorsNameTheShapeAndTheValue) {
               HasSubstr("initial_wind[0][1] = null is invalid"));
   EXPECT_THAT(sailing_error({{"size", grid}, {"initial_wind", 2.5}}),
               AllOf(HasSubstr("initial_wind = 2.5 is invalid"), HasSubstr("H rows of W directions")));
+  // Set in C++: a field one cell short of the grid is refused before anything reads it.
+  SailingConfig short_field;
+  short_field.width = 3;
+  short_field.height = 2;
+  short_field.initial_wind_field = {0, 1, 2, 3, 4};
+  short_field.initial_wind_row_length = 3;
+  EXPECT_THROW(Sailing{short_field}, InvalidArgument);
   // A field of the right shape is accepted, whatever the order of the keys.
   EXPECT_EQ(sailing_error({{"initial_wind", {{7, 7, 7}, {0, 0, 0}}}, {"size", grid}}), "no error");
 }

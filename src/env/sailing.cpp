@@ -103,6 +103,10 @@ void read_wind_string(SailingConfig& c, const std::string& text) {
   c.initial_wind_field.clear();
   c.initial_wind_row_length = 0;
   if (text == "random") return;
+  if (text.empty()) {
+    throw_invalid("initial_wind", "\"\"", "expected \"random\", a direction 0..7 for every cell, H rows of W directions "
+                                          "or a string of W·H digits 0..7");
+  }
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] < '0' || text[i] > '7') {
       throw_invalid("initial_wind", brief(text),
@@ -192,7 +196,7 @@ void check_wind_field(const SailingConfig& config) {
   const int row_length = config.initial_wind_row_length;
   if (row_length > 0) {
     const std::size_t rows = (cells + static_cast<std::size_t>(row_length) - 1) / static_cast<std::size_t>(row_length);
-    if (rows != static_cast<std::size_t>(h) || row_length != w) {
+    if (rows != static_cast<std::size_t>(h) || row_length != w || cells != static_cast<std::size_t>(w) * rows) {
       throw_invalid("initial_wind", std::to_string(rows) + " rows of " + std::to_string(row_length) + " directions",
                     "expected " + std::to_string(h) + " rows (y = 0.." + std::to_string(h - 1) + ") of " +
                         std::to_string(w) + " directions (x = 0.." + std::to_string(w - 1) + ") for the " + grid);
