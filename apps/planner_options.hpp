@@ -10,6 +10,8 @@
 //   planner "seed" derive_seed(S, {i, FNV-1a(name)}) (unless --planner-config gives one).
 // So every planner meets the same problems for one S (the paired design of a study), and an
 // episode is reproduced by `aags experiment` with master_seed S and that label.
+// `aags run --label L` keys the planner seed by L instead: episode i is then trial i of
+// the study entry labelled L (its record, timings aside, given the entry's params).
 // `aags plan --seed S` is the first decision of episode 0.
 //
 // Flags override planner-config keys: --alpha A -> "alpha", --budget N -> "budget",
@@ -43,14 +45,17 @@ struct PlannerArguments {
   std::string alpha;
   std::string budget;
   std::string horizon;
+  std::string label;  // the entry label of the seed scheme; empty: the planner's name
   bool json = false;
 };
 
-inline void add_planner_options(CLI::App& command, PlannerArguments& args) {
-  command.add_option("--env", args.env, "sailing, grid_world or grid_tunnel")->required();
+// `required`: CLI11 requires --env and --planner (`aags plan` checks them itself, since
+// --from-trace can name both).
+inline void add_planner_options(CLI::App& command, PlannerArguments& args, bool required = true) {
+  command.add_option("--env", args.env, "sailing, grid_world or grid_tunnel")->required(required);
   command.add_option("--env-config", args.env_config,
                      "environment config: inline JSON object or a file holding one (keys: docs/ENVIRONMENTS.md)");
-  command.add_option("--planner", args.planner, "aags, gbop or uct")->required();
+  command.add_option("--planner", args.planner, "aags, gbop or uct")->required(required);
   command.add_option("--planner-config", args.planner_config,
                      "planner config: inline JSON object or a file holding one (keys: docs/PLANNERS.md)");
   command.add_option("--alpha", args.alpha, "ambiguity attitude α in [0, 1] (aags; overrides the config's \"alpha\")");
@@ -71,17 +76,24 @@ inline std::uint64_t parse_seed(const std::string& text) {
   return parse_whole("--seed", text, "expected a whole number in [0, 2^64 - 1]");
 }
 
-// The seeds of episode i of `aags run --seed S` (the header comment).
+// The seeds of episode i of `aags run --seed S` (the header comment), with --label L in
+// place of the planner's name when given.
 inline experiment::TrialSeeds episode_seeds(const PlannerArguments& args, std::uint64_t master, std::uint64_t episode) {
-  return experiment::trial_seeds(master, static_cast<int>(episode), args.planner);
+  return experiment::trial_seeds(master, static_cast<int>(episode), args.label.empty() ? args.planner : args.label);
+}
+
+// The environment config of an episode whose trial seed is `trial_seed`: the --env-config
+// object with that seed unless it gives one (make_env checks it).
+inline nlohmann::json episode_env_config(const PlannerArguments& args, std::uint64_t trial_seed) {
+  nlohmann::json config = args.env_config.empty() ? nlohmann::json::object()
+                                                  : parse_json_argument("--env-config", args.env_config);
+  if (config.is_object() && !config.contains("seed")) config["seed"] = trial_seed;
+  return config;
 }
 
 // The environment of an episode whose trial seed is `trial_seed`.
 inline AnyEnvironment make_episode_env(const PlannerArguments& args, std::uint64_t trial_seed) {
-  nlohmann::json config = args.env_config.empty() ? nlohmann::json::object()
-                                                  : parse_json_argument("--env-config", args.env_config);
-  if (config.is_object() && !config.contains("seed")) config["seed"] = trial_seed;
-  return make_env(args.env, config);
+  return make_env(args.env, episode_env_config(args, trial_seed));
 }
 
 // The planner config of an episode: the --planner-config object, the flags over it, and
