@@ -1,6 +1,7 @@
 // `aags report DIR [--baseline LABEL] [--csv] [--json]`: the summary table of a study
-// per entry: mean and 95% bootstrap CI of total reward and reef steps, and the
-// paired difference to the baseline (the first UCT entry by default).
+// per entry: mean and 95% bootstrap CI of total reward and reef steps, the
+// paired difference to the baseline (the first UCT entry by default), and the mean
+// h_margin and vacuous_fraction of the decisions (report.hpp).
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -50,6 +51,8 @@ void add_report_command(CLI::App& app) {
         if (e.trials > 0) item["reward"] = interval_json(e.reward), item["reef_steps"] = interval_json(e.reef_steps);
         if (e.reward_difference) item["reward_difference"] = interval_json(*e.reward_difference);
         if (e.reef_difference) item["reef_difference"] = interval_json(*e.reef_difference);
+        item["h_margin"] = e.h_margin ? nlohmann::json(*e.h_margin) : nlohmann::json();
+        item["vacuous_fraction"] = e.vacuous_fraction ? nlohmann::json(*e.vacuous_fraction) : nlohmann::json();
         entries.push_back(item);
       }
       print_json_line({{"baseline", report.baseline ? nlohmann::json(*report.baseline) : nlohmann::json()},

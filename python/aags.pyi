@@ -205,6 +205,17 @@ class ActionStatistics:
     count: int
     def to_dict(self) -> dict: ...
 
+class DecisionDiagnostics:
+    """How informed a decision was (docs/PLANNERS.md, "Decision diagnostics"); NaN or an
+    empty list where the planner has no such quantity (to_dict: None)."""
+    root_counts: list[int]
+    max_depth: int
+    vacuous_fraction: float
+    known_edges: int
+    h_margin: float
+    frame_mass_root: list[float]
+    def to_dict(self) -> dict: ...
+
 class Decision:
     action: int
     samples: int
@@ -213,6 +224,7 @@ class Decision:
     seconds: float
     node_limit_reached: bool
     actions: list[ActionStatistics]
+    diagnostics: DecisionDiagnostics
     def to_dict(self) -> dict: ...
 
 class Planner:

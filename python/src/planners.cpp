@@ -330,7 +330,7 @@ and reward_bounds = (R_min, R_max); states are hashable values. config: an optio
 the same keys (e.g. loaded from a JSON file), overridden by the keyword arguments. A bad key
 or value raises aags.InvalidArgument (a ValueError) with the command line's message.
 
-plan(state) -> Decision (.action, .samples, .nodes, .trajectories, .seconds, .actions).)doc";
+plan(state) -> Decision (.action, .samples, .nodes, .trajectories, .seconds, .actions, .diagnostics).)doc";
   return text;
 }
 
@@ -390,6 +390,23 @@ void bind_decision(py::module_& m) {
         return out.str();
       });
 
+  py::class_<DecisionDiagnostics>(m, "DecisionDiagnostics",
+                                  "How informed a decision was (docs/PLANNERS.md, \"Decision diagnostics\"); "
+                                  "NaN or an empty list where the planner has no such quantity.")
+      .def_readonly("root_counts", &DecisionDiagnostics::root_counts, "Samples per root action, in the model's order.")
+      .def_readonly("max_depth", &DecisionDiagnostics::max_depth,
+                    "Steps of the deepest trajectory (UCT: tree steps, rollouts not counted).")
+      .def_readonly("vacuous_fraction", &DecisionDiagnostics::vacuous_fraction,
+                    "Share of expanded nodes whose bounds are still [V_min, V_max] (AAGS, GBOP; UCT: NaN).")
+      .def_readonly("known_edges", &DecisionDiagnostics::known_edges, "Edges that count as known (AAGS; else 0).")
+      .def_readonly("h_margin", &DecisionDiagnostics::h_margin,
+                    "(best - second-best root value) / (V_max - V_min); 1 with one root action.")
+      .def_readonly("frame_mass_root", &DecisionDiagnostics::frame_mass_root,
+                    "Per root action, the frame mass of its belief function (AAGS; 1 if unsampled; else empty).")
+      .def("to_dict", [](const DecisionDiagnostics& d) { return from_json(to_json(d)); },
+           "The diagnostics as a dict, NaN as None: Decision.to_dict()[\"diagnostics\"].")
+      .def("__repr__", [](const DecisionDiagnostics& d) { return "DecisionDiagnostics(" + to_json(d).dump() + ")"; });
+
   py::class_<Decision>(m, "Decision", "One decision and the statistics of the search that produced it.")
       .def_readonly("action", &Decision::action, "The recommended action.")
       .def_readonly("samples", &Decision::samples, "Generative-model calls spent (never above the budget).")
@@ -398,6 +415,7 @@ void bind_decision(py::module_& m) {
       .def_readonly("seconds", &Decision::seconds, "Wall time of the decision.")
       .def_readonly("node_limit_reached", &Decision::node_limit_reached, "The search stopped at max_nodes.")
       .def_readonly("actions", &Decision::actions, "ActionStatistics of every root action, in the model's order.")
+      .def_readonly("diagnostics", &Decision::diagnostics, "DecisionDiagnostics of the search.")
       .def("to_dict", [](const Decision& d) { return from_json(to_json(d)); },
            "The decision as a dict: the object `aags plan --json` prints (decision_json.hpp).")
       .def("__repr__", &decision_repr);
@@ -408,7 +426,8 @@ void bind_planners(py::module_& m) {
 
   py::class_<PlannerHandle>(m, "Planner", "Base class of aags.AAGS, aags.GBOP and aags.UCT.")
       .def("plan", &PlannerHandle::plan, py::arg("state"),
-           "One decision from `state`: a Decision (.action, .samples, .nodes, .trajectories, .seconds, .actions).")
+           "One decision from `state`: a Decision (.action, .samples, .nodes, .trajectories, .seconds, .actions, "
+           ".diagnostics).")
       .def("run_episode", &PlannerHandle::run_episode, py::arg("seed") = 0, py::arg("max_steps") = py::none(),
            R"doc(A whole episode on the planner's built-in environment, one plan() per step.
 

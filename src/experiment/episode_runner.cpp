@@ -3,6 +3,7 @@
 #include "aags/experiment/episode_runner.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "aags/planners/planner_registry.hpp"
 
@@ -16,7 +17,43 @@ double median_of(std::vector<double> values) {
   return n % 2 == 1 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
 }
 
+// Mean of the non-NaN values of one DiagnosticsRow member; null when there is none.
+nlohmann::json mean_of_present(const std::vector<DiagnosticsRow>& rows, double DiagnosticsRow::*member) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const DiagnosticsRow& row : rows) {
+    const double x = row.*member;
+    if (!std::isnan(x)) sum += x, ++n;
+  }
+  return n == 0 ? nlohmann::json(nullptr) : nlohmann::json(sum / static_cast<double>(n));
+}
+
+nlohmann::json diagnostics_json(const std::vector<DiagnosticsRow>& rows) {
+  return {{"max_depth", mean_of_present(rows, &DiagnosticsRow::max_depth)},
+          {"vacuous_fraction", mean_of_present(rows, &DiagnosticsRow::vacuous_fraction)},
+          {"known_edges", mean_of_present(rows, &DiagnosticsRow::known_edges)},
+          {"h_margin", mean_of_present(rows, &DiagnosticsRow::h_margin)},
+          {"chosen_root_count", mean_of_present(rows, &DiagnosticsRow::chosen_root_count)},
+          {"chosen_frame_mass", mean_of_present(rows, &DiagnosticsRow::chosen_frame_mass)}};
+}
+
 }  // namespace
+
+DiagnosticsRow diagnostics_row(const Decision& decision) {
+  const DecisionDiagnostics& d = decision.diagnostics;
+  DiagnosticsRow row;
+  row.max_depth = d.max_depth;
+  row.vacuous_fraction = d.vacuous_fraction;
+  row.known_edges = static_cast<double>(d.known_edges);
+  row.h_margin = d.h_margin;
+  for (std::size_t a = 0; a < decision.actions.size(); ++a) {
+    if (decision.actions[a].action != decision.action) continue;
+    row.chosen_root_count = static_cast<double>(decision.actions[a].count);
+    if (a < d.frame_mass_root.size()) row.chosen_frame_mass = d.frame_mass_root[a];
+    break;
+  }
+  return row;
+}
 
 nlohmann::json decision_statistics_json(const EpisodeResult& result) {
   const std::vector<double>& times = result.decision_seconds;
@@ -33,7 +70,8 @@ nlohmann::json decision_statistics_json(const EpisodeResult& result) {
           {"samples",
            {{"total", total_samples},
             {"per_decision_mean", n == 0 ? 0.0 : static_cast<double>(total_samples) / static_cast<double>(n)},
-            {"per_decision_max", max_samples}}}};
+            {"per_decision_max", max_samples}}},
+          {"diagnostics", diagnostics_json(result.decision_diagnostics)}};
 }
 
 EpisodeResult run_episode_by_name(const AnyEnvironment& env, std::string_view planner, const nlohmann::json& config,

@@ -47,6 +47,23 @@ namespace {
 StudyReport summarize_checked(const json& config, const std::vector<json>& records,
                               const std::optional<std::string>& baseline, std::string_view baseline_field);
 
+// Mean over the records of record["diagnostics"][key] where it is a number (older records
+// have no "diagnostics"; a planner without the quantity has null).
+std::optional<double> diagnostics_mean(const std::map<int, const json*>& trials, const char* key) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (const auto& [trial, record] : trials) {
+    const auto diagnostics = record->find("diagnostics");
+    if (diagnostics == record->end() || !diagnostics->is_object()) continue;
+    const auto value = diagnostics->find(key);
+    if (value == diagnostics->end() || !value->is_number()) continue;
+    sum += value->get<double>();
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  return sum / static_cast<double>(n);
+}
+
 }  // namespace
 
 StudyReport summarize(const json& config, const std::vector<json>& records, const std::optional<std::string>& baseline,
@@ -125,6 +142,8 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
     std::sort(medians.begin(), medians.end());
     summary.median_decision_seconds = quantile_sorted(medians, 0.5);
     summary.samples_per_decision = samples / static_cast<double>(trials.size());
+    summary.h_margin = diagnostics_mean(trials, "h_margin");
+    summary.vacuous_fraction = diagnostics_mean(trials, "vacuous_fraction");
     if (report.baseline) {
       std::vector<double> reward_diff, reef_diff;
       const auto& base = by_label[*report.baseline];
@@ -149,6 +168,14 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
 
 namespace {
 
+// A diagnostics mean with 4 decimals, "-" when absent.
+std::string optional_text(const std::optional<double>& x) {
+  if (!x) return "-";
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.4f", *x);
+  return buffer;
+}
+
 std::string interval_text(const Interval& i, const char* format) {
   char buffer[128];
   std::snprintf(buffer, sizeof buffer, format, i.mean, i.low, i.high);
@@ -163,9 +190,10 @@ std::string format_table(const StudyReport& report) {
   std::string out;
   char line[512];
   const std::string base = report.baseline ? *report.baseline : "(none)";
-  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s\n", static_cast<int>(width), "entry",
-                "trials", "total reward [95% CI]", "reef steps [95% CI]", ("reward - " + base).substr(0, 30).c_str(),
-                ("reef - " + base).substr(0, 24).c_str(), "ms/dec", "samples");
+  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s %8s %8s\n", static_cast<int>(width),
+                "entry", "trials", "total reward [95% CI]", "reef steps [95% CI]",
+                ("reward - " + base).substr(0, 30).c_str(), ("reef - " + base).substr(0, 24).c_str(), "ms/dec", "samples",
+                "h_margin", "vacuous");
   out += line;
   for (const auto& e : report.entries) {
     if (e.trials == 0) {
@@ -175,10 +203,11 @@ std::string format_table(const StudyReport& report) {
     }
     const std::string rd = e.reward_difference ? interval_text(*e.reward_difference, "%.1f [%.1f, %.1f]") : "-";
     const std::string fd = e.reef_difference ? interval_text(*e.reef_difference, "%.2f [%.2f, %.2f]") : "-";
-    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f\n", static_cast<int>(width),
+    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f %8s %8s\n", static_cast<int>(width),
                   e.label.c_str(), e.trials, interval_text(e.reward, "%.1f [%.1f, %.1f]").c_str(),
                   interval_text(e.reef_steps, "%.2f [%.2f, %.2f]").c_str(), rd.c_str(), fd.c_str(),
-                  1000.0 * e.median_decision_seconds, e.samples_per_decision);
+                  1000.0 * e.median_decision_seconds, e.samples_per_decision, optional_text(e.h_margin).c_str(),
+                  optional_text(e.vacuous_fraction).c_str());
     out += line;
   }
   return out;
@@ -188,7 +217,7 @@ std::string format_csv(const StudyReport& report) {
   std::string out =
       "label,planner,trials,reward_mean,reward_low,reward_high,reef_mean,reef_low,reef_high,baseline,paired,"
       "reward_diff_mean,reward_diff_low,reward_diff_high,reef_diff_mean,reef_diff_low,reef_diff_high,"
-      "median_decision_seconds,samples_per_decision\n";
+      "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction\n";
   auto number = [](double x) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.17g", x);
@@ -209,7 +238,9 @@ std::string format_csv(const StudyReport& report) {
            interval(any ? std::optional(e.reef_steps) : std::nullopt) + "," +
            (report.baseline ? quoted(*report.baseline) : std::string()) + "," + std::to_string(e.paired) + "," +
            interval(e.reward_difference) + "," + interval(e.reef_difference) + "," +
-           (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "\n";
+           (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
+           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "") +
+           "\n";
   }
   return out;
 }

@@ -35,10 +35,24 @@ struct EpisodeOptions {
   bool record_trace = false;  // fill EpisodeResult::trace
 };
 
+// The per-decision numbers of DecisionDiagnostics (decision.hpp) that an episode averages,
+// and two about the chosen action: its root count N(s_0, a_chosen) and (AAGS) its frame
+// mass. NaN where the planner has no such quantity.
+struct DiagnosticsRow {
+  double max_depth = 0.0;
+  double vacuous_fraction = DecisionDiagnostics::kAbsent;
+  double known_edges = 0.0;
+  double h_margin = DecisionDiagnostics::kAbsent;
+  double chosen_root_count = DecisionDiagnostics::kAbsent;
+  double chosen_frame_mass = DecisionDiagnostics::kAbsent;
+};
+DiagnosticsRow diagnostics_row(const Decision& decision);
+
 struct EpisodeResult {
   EpisodeMetrics metrics;
   std::vector<double> decision_seconds;         // wall time of each decision, in order
   std::vector<std::uint64_t> decision_samples;  // generative-model calls of each decision
+  std::vector<DiagnosticsRow> decision_diagnostics;  // of each decision
   nlohmann::json start;  // describe_pose(s_0): [x, y], for sailing [x, y, heading]
   nlohmann::json goal;   // [x, y]
   // With record_trace: describe_world(env) plus {"goal", "states": [describe_state(s_0), ...,
@@ -48,7 +62,10 @@ struct EpisodeResult {
 
 // The per-decision statistics of an episode, the one schema of study records and of
 // `aags run --json`: {"decisions": n, "decision_seconds": {"median", "mean", "max"},
-// "samples": {"total", "per_decision_mean", "per_decision_max"}} (zeros when n = 0).
+// "samples": {"total", "per_decision_mean", "per_decision_max"}} (zeros when n = 0),
+// "diagnostics": {"max_depth", "vacuous_fraction", "known_edges", "h_margin",
+// "chosen_root_count", "chosen_frame_mass"}: each the mean over the decisions that have it
+// (DiagnosticsRow not NaN), null when none has.
 nlohmann::json decision_statistics_json(const EpisodeResult& result);
 
 // Does nothing with a step: the default observer of run_episode.
@@ -106,10 +123,12 @@ EpisodeResult run_episode(const E& env, Planner& planner, Rng& env_rng, const Ep
   if (options.record_trace) trace.emplace(env, state);
   result.decision_seconds.reserve(static_cast<std::size_t>(steps));
   result.decision_samples.reserve(static_cast<std::size_t>(steps));
+  result.decision_diagnostics.reserve(static_cast<std::size_t>(steps));
   for (int t = 0; t < steps; ++t) {
     const Decision decision = planner.plan(state);
     result.decision_seconds.push_back(decision.seconds);
     result.decision_samples.push_back(decision.samples);
+    result.decision_diagnostics.push_back(diagnostics_row(decision));
     Transition<State> transition = env.step(state, decision.action, env_rng);
     tracker.record(transition);
     if (trace) trace->record(decision, transition);

@@ -48,6 +48,12 @@ struct EntrySummary {
   std::optional<Interval> reef_difference;
   double median_decision_seconds = 0.0;  // median over trials of the per-episode median
   double samples_per_decision = 0.0;     // mean over trials
+  // Decision diagnostics (docs/PLANNERS.md): the mean over trials of each episode's mean
+  // h_margin and vacuous_fraction (trials.jsonl "diagnostics"), over the trials that have
+  // it; none when no trial has (records written before the diagnostics existed, or UCT's
+  // vacuous_fraction).
+  std::optional<double> h_margin;
+  std::optional<double> vacuous_fraction;
 };
 
 struct StudyReport {

@@ -45,8 +45,9 @@
 // is not searched: no sample, no action statistics, L = U = 0.
 //
 // The rules AAGS gives the skeleton: backup (the bounds above, a*, τ), known (the test
-// above), max_idle_trajectories, recommendation_value (H), and its per-node / per-edge
-// extras (τ, a*, the memoised belief function of each edge).
+// above), max_idle_trajectories, recommendation_value (H), diagnose_root (the frame mass
+// of each root action's belief function), and its per-node / per-edge extras (τ, a*, the
+// memoised belief function of each edge).
 // Config keys beyond the paper's parameters: beta_scale (1 = the paper's β, 0 = propagate
 // every change above `tolerance`, used by the exact-oracle tests), tolerance, max_nodes,
 // reuse_graph, max_idle_trajectories.
@@ -134,6 +135,19 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     chosen_.push_back(0);
     edge_belief_.resize(edges, nullptr);
     edge_belief_count_.resize(edges, 0);
+  }
+  // DecisionDiagnostics::frame_mass_root: m(Θ ∪ {L, U}) of each root action's belief
+  // function; 1 for an unsampled action (the vacuous belief function).
+  void diagnose_root(DecisionDiagnostics& diagnostics) {
+    const auto& graph = this->graph_;
+    const NodeId root = this->root_;
+    diagnostics.frame_mass_root.resize(graph.num_actions(root), 1.0);
+    for (std::size_t a = 0; a < graph.num_actions(root); ++a) {
+      const EdgeId edge = graph.edge_id(root, a);
+      if (graph.edge(edge).count == 0) continue;
+      const MassFunction& mass = belief(edge).mass();
+      diagnostics.frame_mass_root[a] = mass.mass_of(mass.frame());
+    }
   }
   void begin_decision() {
     if (dist2belief_.cache_size() > kMaxBeliefCache) {  // the memo would grow without bound

@@ -2,7 +2,10 @@
 // What every planner returns from one decision: the chosen action and the statistics of
 // the search that produced it (POMDPs.jl's action_info: the user gets both).
 
+#include <cmath>
 #include <cstdint>
+#include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,6 +21,51 @@ struct ActionStatistics {
   std::uint64_t count = 0;  // samples of (s0, a)
 };
 
+// How informed the decision was: cheap summaries of the search, filled by every planner once
+// per decision in O(nodes + edges) (docs/PLANNERS.md, "Decision diagnostics", says what
+// each tells). A quantity a planner does not have is NaN (a number) or empty (a list).
+struct DecisionDiagnostics {
+  static constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
+
+  // N(s0, a) per root action, in the model's order (the counts of Decision::actions).
+  std::vector<std::uint64_t> root_counts;
+  // Steps of the deepest trajectory of this search. AAGS, GBOP: transitions from the root
+  // (model calls and free empirical steps; the terminal one included); UCT: steps in the
+  // tree (selection and the expansion step), rollout steps not counted. 0: not searched.
+  int max_depth = 0;
+  // AAGS, GBOP: among the expanded nodes of the graph (at least one action sampled), the
+  // share whose bounds still equal [V_min, V_max] within the propagation tolerance tol
+  // (|L - V_min| <= tol and |U - V_max| <= tol). NaN: no expanded node; UCT (no bounds).
+  double vacuous_fraction = kAbsent;
+  // Edges of the graph that count as known (AAGS: N(s,a) >= N(ε, c_req, k), stepped from
+  // the empirical distribution without a model call). GBOP and UCT never know a pair: 0.
+  std::uint64_t known_edges = 0;
+  // (best - second-best recommendation value at the root) / (V_max - V_min), the values of
+  // Decision::actions (AAGS: H, GBOP: Q⁻, UCT: the mean, V_min if untried). One root
+  // action: 1 (the choice is forced). NaN: no root action. V_max = V_min: 0.
+  double h_margin = kAbsent;
+  // AAGS only, per root action: the mass m(Θ ∪ {L, U}) of its belief function on the
+  // frame, after discounting (docs/ALGORITHMS.md §3). An unsampled action's belief
+  // function is vacuous: 1, which is what makes its bounds [V_min, V_max]. GBOP, UCT: empty.
+  std::vector<double> frame_mass_root;
+};
+
+// h_margin of DecisionDiagnostics from the root actions' recommendation values.
+inline double recommendation_margin(std::span<const ActionStatistics> actions, double v_min, double v_max) {
+  if (actions.empty()) return DecisionDiagnostics::kAbsent;
+  if (actions.size() == 1) return 1.0;
+  double best = -INFINITY, second = -INFINITY;
+  for (const ActionStatistics& a : actions) {
+    if (a.value > best) {
+      second = best;
+      best = a.value;
+    } else if (a.value > second) {
+      second = a.value;
+    }
+  }
+  return v_max > v_min ? (best - second) / (v_max - v_min) : 0.0;
+}
+
 struct Decision {
   Action action = 0;
   std::uint64_t samples = 0;       // generative-model calls spent (never above the budget)
@@ -26,6 +74,7 @@ struct Decision {
   double seconds = 0.0;            // wall time of the decision
   bool node_limit_reached = false; // the search stopped at max_nodes
   std::vector<ActionStatistics> actions;  // one per root action, in the model's order
+  DecisionDiagnostics diagnostics;
 };
 
 }  // namespace aags

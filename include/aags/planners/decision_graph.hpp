@@ -33,7 +33,7 @@
 #include "aags/planners/aags.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/planners/gbop.hpp"
-#include "aags/planners/decision_json.hpp"  // to_json(Decision)
+#include "aags/planners/decision_json.hpp"  // decision_summary_json
 #include "aags/planners/search_graph.hpp"
 #include "aags/planners/uct.hpp"
 #include "aags/planners/value_bounds.hpp"
@@ -257,7 +257,7 @@ nlohmann::ordered_json decision_graph_json(const M& model, const Planner& planne
               {"v_min", values.lower},
               {"v_max", values.upper},
               {"environment", std::move(environment)},
-              {"decision", to_json(decision)},
+              {"decision", decision_summary_json(decision)},
               {"root", search["root"]},
               {"nodes", std::move(search["nodes"])},
               {"edges", std::move(search["edges"])}};

@@ -29,6 +29,10 @@
 //      recommendation: argmax_a value(s_0, a) of the rule (AAGS: H, GBOP: Q⁻), exact ties
 //      broken by the choice RNG. The Decision reports per root action Q⁻, Q⁺, that value
 //      and N(s_0, a).
+//   5. The diagnostics (decision.hpp, DecisionDiagnostics), one pass over the nodes and
+//      edges: root counts, the deepest trajectory, the share of expanded nodes still at
+//      [V_min, V_max], the known edges, the root's margin; the rule's diagnose_root adds
+//      its per-root-action extras (AAGS: the frame masses).
 //
 // The rules (CRTP: the planner derives from GraphSearch<Planner, M, Config, Statistics>
 // and shadows the hooks it changes; the skeleton is a friend of nothing else):
@@ -39,13 +43,15 @@
 //             known(e) / kHasKnownPairs      never known: every step calls the model
 //             max_idle_trajectories()        no idle limit
 //             new_node_bounds(via)           [V_min, V_max]
-//             on_new_node(n), on_clear(), begin_decision(), end_search()   nothing
+//             on_new_node(n), on_clear(), begin_decision(), end_search(),
+//             diagnose_root(diagnostics)     nothing
 // Config must have the fields gamma, budget, horizon, seed, max_nodes, reuse_graph,
 // tolerance (and validate()); Statistics must derive from GraphSearchStatistics.
 
 #include <algorithm>
 #include <cassert>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -94,6 +100,7 @@ class GraphSearch {
     stats_.stopped_idle = idle >= max_idle;
     self().end_search();
     recommend(decision);
+    diagnose(decision);
     decision.nodes = graph_.size();
     decision.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return decision;
@@ -138,6 +145,7 @@ class GraphSearch {
   void on_clear() {}
   void begin_decision() {}
   void end_search() {}
+  void diagnose_root(DecisionDiagnostics&) {}
 
   // ---- Helpers for the rules ------------------------------------------------------------
   // r̄_i + γ·[L(s'_i), U(s'_i)]; a terminal outcome is worth its reward only.
@@ -206,7 +214,8 @@ class GraphSearch {
     path_.assign(1, root_);
     std::uint64_t calls = 0;
     NodeId node = root_;
-    for (int depth = 0; depth < config_.horizon; ++depth) {
+    int depth = 0;  // transitions taken, for DecisionDiagnostics::max_depth
+    for (; depth < config_.horizon; ++depth) {
       if (graph_.num_actions(node) == 0) break;
       // Budget spent and no pair can be known: the next step would need the model.
       if (!Derived::kHasKnownPairs && decision.samples == config_.budget) break;
@@ -232,10 +241,14 @@ class GraphSearch {
         next = o.node;
         terminal = o.terminal;
       }
-      if (terminal) break;  // the terminal successor's value is 0: nothing to recompute there
+      if (terminal) {  // the terminal successor's value is 0: nothing to recompute there
+        ++depth;
+        break;
+      }
       path_.push_back(next);
       node = next;
     }
+    decision.diagnostics.max_depth = std::max(decision.diagnostics.max_depth, depth);
     return calls;
   }
 
@@ -273,6 +286,33 @@ class GraphSearch {
                                   recommendation_values_[a], graph_.edge(e).count});
     }
     if (n_root > 0) decision.action = graph_.actions(root_)[argmax_random_tie(recommendation_values_, rngs_.choice)];
+  }
+
+  // Step 5 of the header: O(nodes + edges).
+  void diagnose(Decision& decision) {
+    DecisionDiagnostics& diagnostics = decision.diagnostics;
+    diagnostics.root_counts.reserve(decision.actions.size());
+    for (const ActionStatistics& a : decision.actions) diagnostics.root_counts.push_back(a.count);
+    diagnostics.h_margin = recommendation_margin(decision.actions, v_min_, v_max_);
+    std::uint64_t expanded = 0, vacuous = 0;
+    for (NodeId node = 0; node < graph_.size(); ++node) {
+      const EdgeId first = graph_.first_edge(node);
+      const EdgeId end = first + static_cast<EdgeId>(graph_.num_actions(node));
+      bool sampled = false;
+      for (EdgeId e = first; e < end; ++e) {
+        if (graph_.edge(e).count == 0) continue;
+        sampled = true;
+        if constexpr (Derived::kHasKnownPairs) diagnostics.known_edges += self().known(e) ? 1 : 0;
+      }
+      if (!sampled) continue;
+      ++expanded;
+      if (std::abs(bounds_.node_lower[node] - v_min_) <= tolerance_ &&
+          std::abs(bounds_.node_upper[node] - v_max_) <= tolerance_) {
+        ++vacuous;
+      }
+    }
+    if (expanded > 0) diagnostics.vacuous_fraction = static_cast<double>(vacuous) / static_cast<double>(expanded);
+    self().diagnose_root(diagnostics);
   }
 
   PropagationQueue queue_;

@@ -39,6 +39,10 @@
 // Decision, lower = upper = value = Q(s_0, a); an action never tried reports count 0 and
 // V_min = R_min/(1-γ) (and is recommended only if no root action was tried at all).
 //
+// Diagnostics (decision.hpp, DecisionDiagnostics): root counts = N(s_0, a); max_depth = the
+// most tree steps of one simulation (rollouts not counted); h_margin over the means above;
+// vacuous_fraction NaN (no bounds), known_edges 0, frame_mass_root empty.
+//
 // Randomness: the planners' one contract (decision_rng.hpp): decision d reseeds from
 // derive_seed(seed, {d, 0}) (untried-action choices, rollout actions) and
 // derive_seed(seed, {d, 1}) (the model's steps, in the tree and in rollouts), so a seed
@@ -74,7 +78,9 @@ class UctPlanner {
         config_((config.validate(), std::move(config))),
         rngs_(config_.seed),
         tree_(static_cast<std::size_t>(config_.max_nodes)) {
-    v_min_ = value_bounds(model.reward_bounds(), config_.gamma).lower;
+    const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
+    v_min_ = values.lower;
+    v_max_ = values.upper;
   }
 
   const UctConfig& config() const noexcept { return config_; }
@@ -93,8 +99,10 @@ class UctPlanner {
     while (samples_ < config_.budget && tree_.num_actions(root_) > 0) {  // every simulation calls the model
       simulate();
       ++decision.trajectories;
+      decision.diagnostics.max_depth = std::max(decision.diagnostics.max_depth, static_cast<int>(path_.size()));
     }
     recommend(decision);
+    diagnose(decision);
     decision.samples = samples_;
     decision.nodes = tree_.size();
     decision.node_limit_reached = node_limit_reached_;
@@ -152,6 +160,13 @@ class UctPlanner {
       if (means_[e] > means_[b] || (means_[e] == means_[b] && visits_[e] > visits_[b])) best = a;
     }
     if (n > 0) decision.action = tree_.actions(root_)[best == n ? 0 : best];
+  }
+
+  // DecisionDiagnostics: what applies to a tree of means (root counts, margin; max_depth is
+  // kept by plan()); no bounds (vacuous_fraction NaN), no known pairs, no belief functions.
+  void diagnose(Decision& decision) const {
+    for (const ActionStatistics& a : decision.actions) decision.diagnostics.root_counts.push_back(a.count);
+    decision.diagnostics.h_margin = recommendation_margin(decision.actions, v_min_, v_max_);
   }
 
   // UCB1: an untried action first (uniformly, by the choice RNG), otherwise
@@ -244,6 +259,7 @@ class UctPlanner {
   DecisionRngs rngs_;
   SearchTree<State> tree_;
   double v_min_ = 0.0;
+  double v_max_ = 0.0;
   std::uint64_t samples_ = 0;
   bool node_limit_reached_ = false;
   NodeId root_ = kNoNode;
