@@ -8,6 +8,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -162,6 +163,63 @@ TEST(EpisodeRunner, DecisionStatisticsByHand) {
   const json none = decision_statistics_json(EpisodeResult{});
   EXPECT_EQ(none.at("decisions"), 0u);
   EXPECT_EQ(none.at("samples").at("per_decision_mean"), 0.0);
+  EXPECT_TRUE(none.at("diagnostics").at("h_margin").is_null());  // no decision: no mean
+}
+
+TEST(EpisodeRunner, DiagnosticsMeansByHand) {
+  // Three decisions; NaN (a quantity the planner lacks) is left out of its mean:
+  // max_depth (2 + 4 + 6)/3 = 4, vacuous (0.5 + 1)/2 = 0.75, known (0 + 3 + 6)/3 = 3,
+  // h_margin (0.1 + 0.2 + 0.6)/3 = 0.3, chosen count (1 + 2 + 6)/3 = 3, frame all NaN: null.
+  EpisodeResult episode;
+  episode.decision_seconds = {0.0, 0.0, 0.0};
+  episode.decision_samples = {1, 1, 1};
+  const double nan = DecisionDiagnostics::kAbsent;
+  episode.decision_diagnostics = {{2, 0.5, 0, 0.1, 1, nan}, {4, nan, 3, 0.2, 2, nan}, {6, 1.0, 6, 0.6, 6, nan}};
+  const json d = decision_statistics_json(episode).at("diagnostics");
+  EXPECT_DOUBLE_EQ(d.at("max_depth").get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(d.at("vacuous_fraction").get<double>(), 0.75);
+  EXPECT_DOUBLE_EQ(d.at("known_edges").get<double>(), 3.0);
+  EXPECT_NEAR(d.at("h_margin").get<double>(), 0.3, 1e-15);
+  EXPECT_DOUBLE_EQ(d.at("chosen_root_count").get<double>(), 3.0);
+  EXPECT_TRUE(d.at("chosen_frame_mass").is_null());
+  EXPECT_EQ(d.size(), 6u);
+}
+
+TEST(EpisodeRunner, DiagnosticsRowTakesTheChosenActionsEntries) {
+  Decision decision;
+  decision.action = 7;
+  decision.actions = {{3, 0, 0, 0, 4}, {7, 0, 0, 0, 9}};
+  decision.diagnostics.max_depth = 12;
+  decision.diagnostics.known_edges = 5;
+  decision.diagnostics.h_margin = 0.25;
+  decision.diagnostics.frame_mass_root = {0.7, 0.4};
+  const DiagnosticsRow row = diagnostics_row(decision);
+  EXPECT_EQ(row.max_depth, 12.0);
+  EXPECT_EQ(row.known_edges, 5.0);
+  EXPECT_EQ(row.h_margin, 0.25);
+  EXPECT_TRUE(std::isnan(row.vacuous_fraction));
+  EXPECT_EQ(row.chosen_root_count, 9.0);  // action 7 is the second root action
+  EXPECT_EQ(row.chosen_frame_mass, 0.4);
+  decision.diagnostics.frame_mass_root.clear();  // GBOP, UCT
+  EXPECT_TRUE(std::isnan(diagnostics_row(decision).chosen_frame_mass));
+}
+
+TEST(EpisodeRunner, EpisodeKeepsEveryDecisionsDiagnostics) {
+  // A whole AAGS episode by name: one row per decision, the record's means are theirs.
+  const AnyEnvironment env = make_env(
+      "grid_world", {{"size", 7}, {"start", {1, 1}}, {"goal", {4, 1}}, {"slip_prob", 0.2}, {"time_limit", 6}});
+  const EpisodeResult episode = run_episode_by_name(env, "aags", {{"budget", 100}, {"horizon", 8}, {"seed", 4}}, 5);
+  ASSERT_EQ(episode.decision_diagnostics.size(), episode.decision_samples.size());
+  ASSERT_FALSE(episode.decision_diagnostics.empty());
+  double depth = 0.0;
+  for (const DiagnosticsRow& row : episode.decision_diagnostics) {
+    depth += row.max_depth;
+    EXPECT_GE(row.max_depth, 1.0);
+    EXPECT_LE(row.max_depth, 8.0);
+    EXPECT_FALSE(std::isnan(row.chosen_frame_mass));  // AAGS has frame masses
+  }
+  const json d = decision_statistics_json(episode).at("diagnostics");
+  EXPECT_DOUBLE_EQ(d.at("max_depth").get<double>(), depth / static_cast<double>(episode.decision_diagnostics.size()));
 }
 
 }  // namespace

@@ -60,6 +60,44 @@ TEST(PlanCli, JsonShapeForEveryPlanner) {
   }
 }
 
+TEST(PlanCli, JsonHasTheDiagnosticsObject) {
+  // Every planner's decision carries "diagnostics" with the six keys of DecisionDiagnostics;
+  // what a planner lacks is null (a number) or [] (a list).
+  for (const char* planner : {"aags", "gbop", "uct"}) {
+    const CliRun run = run_cli("plan " + kGrid + " --planner " + planner + " --budget 300 --json");
+    ASSERT_EQ(run.exit_code, 0) << planner << ": " << run.err;
+    const json d = json_lines(run.out).at(0);
+    ASSERT_TRUE(d.contains("diagnostics")) << planner;
+    const json& diag = d.at("diagnostics");
+    std::vector<std::string> keys;
+    for (const auto& [key, value] : diag.items()) keys.push_back(key);
+    EXPECT_THAT(keys, ::testing::UnorderedElementsAre("root_counts", "max_depth", "vacuous_fraction", "known_edges",
+                                                      "h_margin", "frame_mass_root"))
+        << planner;
+    ASSERT_EQ(diag.at("root_counts").size(), 5u);
+    std::uint64_t root_samples = 0;
+    for (std::size_t a = 0; a < 5; ++a) {
+      EXPECT_EQ(diag.at("root_counts")[a], d.at("actions")[a].at("count"));
+      root_samples += diag.at("root_counts")[a].get<std::uint64_t>();
+    }
+    EXPECT_GT(root_samples, 0u);
+    EXPECT_GE(diag.at("max_depth").get<int>(), 1);
+    EXPECT_TRUE(diag.at("known_edges").is_number_unsigned());
+    const double margin = diag.at("h_margin").get<double>();
+    EXPECT_GE(margin, 0.0);
+    if (std::string(planner) == "uct") {
+      EXPECT_TRUE(diag.at("vacuous_fraction").is_null());
+      EXPECT_EQ(diag.at("frame_mass_root"), json::array());
+    } else {
+      const double vacuous = diag.at("vacuous_fraction").get<double>();
+      EXPECT_GE(vacuous, 0.0);
+      EXPECT_LE(vacuous, 1.0);
+      EXPECT_LE(margin, 1.0);
+      EXPECT_EQ(diag.at("frame_mass_root").size(), std::string(planner) == "aags" ? 5u : 0u);
+    }
+  }
+}
+
 TEST(PlanCli, AgreesWithTheLibrary) {
   // `plan --seed S`: episode 0 of `run --seed S`, i.e. trial 0 of a study with master seed S
   // and the planner's name as label (planner_options.hpp).

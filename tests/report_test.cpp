@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -136,6 +137,41 @@ TEST(Summarize, MeansAndPairedDifferencesEqualTheHandComputation) {
   EXPECT_THROW(aags::experiment::summarize(hand_config(), hand_records(), std::string("GBOP")), aags::InvalidArgument);
 }
 
+// AAGS records with diagnostics: h_margin 0.1, 0.2 and (trial 2) null, vacuous 0.5, 1.0,
+// 0.75; UCT records (of hand_records) written before the diagnostics existed, except trial
+// 0, which has h_margin 0.4 and vacuous_fraction null (UCT has no bounds).
+std::vector<json> records_with_diagnostics() {
+  std::vector<json> records = hand_records();
+  const double margins[3] = {0.1, 0.2, 0.0};
+  const double vacuous[3] = {0.5, 1.0, 0.75};
+  for (json& r : records) {
+    const int trial = r.at("trial").get<int>();
+    if (r.at("label") == "AAGS") {
+      r["diagnostics"] = {{"h_margin", trial == 2 ? json() : json(margins[trial])}, {"vacuous_fraction", vacuous[trial]}};
+    } else if (trial == 0) {
+      r["diagnostics"] = {{"h_margin", 0.4}, {"vacuous_fraction", nullptr}};
+    }
+  }
+  return records;
+}
+
+TEST(Summarize, DiagnosticsMeansOverTheRecordsThatHaveThem) {
+  const auto report = aags::experiment::summarize(hand_config(), records_with_diagnostics(), std::nullopt);
+  const auto& uct = report.entries[0];
+  const auto& aags_entry = report.entries[1];
+  ASSERT_TRUE(aags_entry.h_margin && aags_entry.vacuous_fraction);
+  EXPECT_NEAR(*aags_entry.h_margin, 0.15, 1e-15);  // (0.1 + 0.2)/2: trial 2's null is left out
+  EXPECT_DOUBLE_EQ(*aags_entry.vacuous_fraction, 0.75);  // (0.5 + 1 + 0.75)/3
+  ASSERT_TRUE(uct.h_margin);
+  EXPECT_DOUBLE_EQ(*uct.h_margin, 0.4);  // trial 0 only: the others are old records
+  EXPECT_FALSE(uct.vacuous_fraction);
+  EXPECT_FALSE(report.entries[2].h_margin);  // no records at all
+  // Old records only: the rest of the report is as before, the diagnostics absent.
+  const auto old = aags::experiment::summarize(hand_config(), hand_records(), std::nullopt);
+  EXPECT_FALSE(old.entries[1].h_margin);
+  EXPECT_DOUBLE_EQ(old.entries[1].reward.mean, aags_entry.reward.mean);
+}
+
 std::string read_file(const fs::path& path) {
   std::ifstream file(path);
   std::ostringstream text;
@@ -169,6 +205,10 @@ TEST(ReportCommand, TableAndCsvFromAHandMadeStudyDirectory) {
   EXPECT_THAT(uct, testing::StartsWith("\"UCT\",uct,4,25,"));
   EXPECT_THAT(aags_row, testing::StartsWith("\"AAGS\",aags,3,24.66666666666666"));
   EXPECT_THAT(aags_row, testing::HasSubstr(",\"UCT\",3,4.666666666666667"));
+  // Records without diagnostics: the last two columns are empty, the table shows "-".
+  EXPECT_THAT(header, testing::EndsWith(",samples_per_decision,h_margin,vacuous_fraction"));
+  EXPECT_THAT(aags_row, testing::EndsWith(",,"));
+  EXPECT_THAT(table, testing::HasSubstr("h_margin"));
 
   // An unknown baseline: exit 2, nothing on stdout.
   const std::string bad = std::string(AAGS_CLI_PATH) + " report " + dir.string() + " --baseline GBOP > " +
@@ -177,6 +217,49 @@ TEST(ReportCommand, TableAndCsvFromAHandMadeStudyDirectory) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_TRUE(read_file(dir / "out2.txt").empty());
   EXPECT_THAT(read_file(dir / "err2.txt"), testing::HasSubstr("--baseline"));
+  fs::remove_all(dir);
+}
+
+TEST(ReportCommand, ShowsTheDiagnosticsMeans) {
+  const fs::path dir = fs::temp_directory_path() / ("aags_report_diag_test_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.json") << hand_config().dump(2);
+  {
+    std::ofstream lines(dir / "trials.jsonl");
+    for (const json& r : records_with_diagnostics()) lines << r.dump() << '\n';
+  }
+  const std::string base = std::string(AAGS_CLI_PATH) + " report " + dir.string();
+  ASSERT_EQ(std::system((base + " --csv > " + (dir / "out.txt").string()).c_str()), 0);
+  const std::string table = read_file(dir / "out.txt");
+  std::istringstream table_rows(table);
+  std::string table_header, table_uct, table_aags;
+  std::getline(table_rows, table_header);
+  std::getline(table_rows, table_uct);
+  std::getline(table_rows, table_aags);
+  EXPECT_THAT(table_header, testing::EndsWith("h_margin  vacuous"));
+  EXPECT_THAT(table_aags, testing::EndsWith("0.1500   0.7500"));
+  EXPECT_THAT(table_uct, testing::EndsWith("0.4000        -"));
+  std::istringstream csv(read_file(dir / "summary.csv"));
+  std::string header, uct, aags_row;
+  std::getline(csv, header);
+  std::getline(csv, uct);
+  std::getline(csv, aags_row);
+  // The last two fields: h_margin, vacuous_fraction (empty when absent).
+  const auto last_two = [](const std::string& row) {
+    const std::size_t second = row.rfind(',');
+    const std::size_t first = row.rfind(',', second - 1);
+    return std::pair{row.substr(first + 1, second - first - 1), row.substr(second + 1)};
+  };
+  EXPECT_NEAR(std::stod(last_two(aags_row).first), 0.15, 1e-15);
+  EXPECT_EQ(std::stod(last_two(aags_row).second), 0.75);
+  EXPECT_EQ(std::stod(last_two(uct).first), 0.4);
+  EXPECT_EQ(last_two(uct).second, "");
+  ASSERT_EQ(std::system((base + " --json > " + (dir / "out.json").string()).c_str()), 0);
+  const json summary = json::parse(read_file(dir / "out.json"));
+  EXPECT_NEAR(summary.at("entries")[1].at("h_margin").get<double>(), 0.15, 1e-15);
+  EXPECT_DOUBLE_EQ(summary.at("entries")[1].at("vacuous_fraction").get<double>(), 0.75);
+  EXPECT_TRUE(summary.at("entries")[0].at("vacuous_fraction").is_null());
   fs::remove_all(dir);
 }
 

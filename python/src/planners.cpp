@@ -405,7 +405,11 @@ void bind_decision(py::module_& m) {
                     "Per root action, the frame mass of its belief function (AAGS; 1 if unsampled; else empty).")
       .def("to_dict", [](const DecisionDiagnostics& d) { return from_json(to_json(d)); },
            "The diagnostics as a dict, NaN as None: Decision.to_dict()[\"diagnostics\"].")
-      .def("__repr__", [](const DecisionDiagnostics& d) { return "DecisionDiagnostics(" + to_json(d).dump() + ")"; });
+      .def("__repr__", [](const DecisionDiagnostics& d) {
+        std::ostringstream out;
+        out << "DecisionDiagnostics(" << to_json(d).dump() << ")";
+        return out.str();
+      });
 
   py::class_<Decision>(m, "Decision", "One decision and the statistics of the search that produced it.")
       .def_readonly("action", &Decision::action, "The recommended action.")

@@ -347,3 +347,50 @@ def test_uct_without_rollouts_asks_actions_per_new_tree_node_only():
     planner = aags.UCT(ring, budget=500, horizon=20, seed=5, rollout=0)
     decision = planner.plan(0)
     assert ring.action_calls == decision.nodes
+
+
+class TwoStep:
+    """s0 --0 (r 0.3)--> s1 --either (r 0.8, terminal)--> end; s0 --1 (r 0.6)--> s2 --either
+    (r 0.2, terminal)--> end. Deterministic, the actions of s1 (s2) identical: a search does
+    not depend on how ties are broken."""
+
+    reward_bounds = (0.0, 1.0)
+    ROOT = {0: ("s1", 0.3), 1: ("s2", 0.6)}
+    LAST = {"s1": 0.8, "s2": 0.2}
+
+    def actions(self, state):
+        return [] if state == "end" else [0, 1]
+
+    def step(self, state, action, rng):
+        if state == "s0":
+            nxt, r = self.ROOT[action]
+            return nxt, r, False
+        return "end", self.LAST[state], True
+
+
+def test_decision_diagnostics_by_hand():
+    # Budget 4: two trajectories s0 -> s_a -> end, one per root action (after the first,
+    # Q⁺ of the sampled root action is below V_max). Every sampled edge has N = 1, k = 1:
+    # frame mass f = 1 - c(0.2, 1, 1)·0.9, g = 1 - f. At α = 1/2 the unsampled action of s1
+    # (s2) has the greater H (q < V/2), so s1 and s2 stay [0, V]: 2 of the 3 expanded nodes
+    # are vacuous; H(s0, 1) - H(s0, 0) = g·(0.6 - 0.3). V = 1/(1 - 0.95) = 20.
+    v = 1.0 / (1.0 - 0.95)
+    f = 1.0 - aags.confidence("logistic", 0.2, 1, 1) * 0.9
+    d = aags.AAGS(TwoStep(), alpha=0.5, budget=4, horizon=5, seed=1).plan("s0")
+    diag = d.diagnostics
+    assert diag.root_counts == [1, 1]
+    assert diag.max_depth == 2
+    assert diag.vacuous_fraction == pytest.approx(2.0 / 3.0, abs=1e-15)
+    assert diag.known_edges == 0
+    assert diag.h_margin == pytest.approx((1.0 - f) * 0.3 / v, abs=1e-12)
+    assert diag.frame_mass_root == pytest.approx([f, f], abs=1e-12)
+    assert d.to_dict()["diagnostics"] == diag.to_dict()
+    assert diag.to_dict()["root_counts"] == [1, 1]
+    # UCT: no bounds (NaN; None in the dict), no belief functions; Q(s0, a) = r_a + γ·q_a.
+    u = aags.UCT(TwoStep(), budget=4, seed=1).plan("s0").diagnostics
+    assert math.isnan(u.vacuous_fraction)
+    assert u.to_dict()["vacuous_fraction"] is None
+    assert u.frame_mass_root == []
+    assert u.h_margin == pytest.approx(((0.3 + 0.95 * 0.8) - (0.6 + 0.95 * 0.2)) / v, abs=1e-12)
+    g = aags.GBOP(TwoStep(), budget=4, horizon=5, seed=1).plan("s0").diagnostics
+    assert g.root_counts == [1, 1] and g.known_edges == 0 and g.frame_mass_root == []
