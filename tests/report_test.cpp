@@ -238,8 +238,8 @@ TEST(ReportCommand, ShowsTheDiagnosticsMeans) {
   std::getline(table_rows, table_uct);
   std::getline(table_rows, table_aags);
   EXPECT_THAT(table_header, testing::EndsWith("h_margin  vacuous"));
-  EXPECT_THAT(table_aags, testing::EndsWith("0.1500   0.7500"));
-  EXPECT_THAT(table_uct, testing::EndsWith("0.4000        -"));
+  EXPECT_THAT(table_aags, testing::EndsWith(" 0.15     0.75"));
+  EXPECT_THAT(table_uct, testing::EndsWith(" 0.4        -"));
   std::istringstream csv(read_file(dir / "summary.csv"));
   std::string header, uct, aags_row;
   std::getline(csv, header);

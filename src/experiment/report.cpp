@@ -168,11 +168,11 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
 
 namespace {
 
-// A diagnostics mean with 4 decimals, "-" when absent.
+// A diagnostics mean with 4 significant digits (margins reach 1e-4 on sailing), "-" when absent.
 std::string optional_text(const std::optional<double>& x) {
   if (!x) return "-";
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.4f", *x);
+  std::snprintf(buffer, sizeof buffer, "%.4g", *x);
   return buffer;
 }
 
