@@ -22,7 +22,7 @@
 // Search (the loop is graph_search.hpp's, which AAGS and GBOP share). Each trajectory
 // starts at the root and, at the CURRENT node ([R] Alg. 2 writes s_0), takes
 // a = argmax_b Q⁺(s,b) (exact ties broken by the seeded RNG). If (s,a) is not known,
-// N(s,a) < N(ε, c_req, k) (k = observed outcomes, at most K_max; docs/ALGORITHMS.md §4), the generative
+// N(s,a) < N(ε, c_req, k) (k from confidence_outcomes, as for the belief functions; docs/ALGORITHMS.md §4), the generative
 // model is called (one unit of budget); otherwise the successor is drawn from the empirical
 // distribution n_i/N (free, and not recorded: it carries no new information). It stops at a
 // terminal transition or at depth D.
@@ -49,7 +49,8 @@
 // extras (τ, a*, the memoised belief function of each edge).
 // Config keys beyond the paper's parameters: beta_scale (1 = the paper's β, 0 = propagate
 // every change above `tolerance`, used by the exact-oracle tests), tolerance, max_nodes,
-// reuse_graph, max_idle_trajectories.
+// reuse_graph, max_idle_trajectories; the belief-function variants confidence_outcomes,
+// belief, released_frame, released_intervals (dist2belief.hpp) and released_merge (below).
 // Recommendation: argmax_a H(s_0, a) (Eq. 3; [R] Alg. 2's last line swaps α and 1-α),
 // exact ties broken by the seeded RNG.
 //
@@ -109,7 +110,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   double node_threshold(NodeId node) const { return node_threshold_[node]; }
   // Index (into graph().actions(node)) of the Hurwicz-chosen action a* at the last recomputation.
   std::size_t chosen_action(NodeId node) const { return chosen_[node]; }
-  // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k).
+  // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k), k = the confidence_outcomes rule's k.
   bool known(EdgeId edge) const {
     const Edge& e = this->graph_.edge(edge);
     const std::size_t k = std::clamp<std::size_t>(e.successors.size(), 1, static_cast<std::size_t>(this->config_.k_max));
