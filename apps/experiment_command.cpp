@@ -1,5 +1,8 @@
 // `aags experiment CONFIG.json --out DIR`: runs a study (docs/ALGORITHMS.md §9). See
 // include/aags/experiment/runner.hpp for the files it writes and how seeds are derived.
+// Ctrl-C: no further job starts, the jobs in flight finish and are written, the summary line
+// says "interrupted": true and the exit code is 130; `--resume` runs the rest.
+#include <atomic>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -9,6 +12,7 @@
 #include "aags/experiment/study.hpp"
 #include "cli_util.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 namespace aags::cli {
 namespace {
@@ -39,12 +43,18 @@ void run_experiment(const ExperimentArguments& args) {
   std::tie(options.shard_index, options.shard_count) = experiment::parse_shard(args.shard, "--shard");
   options.record_episodes = args.record_episodes;
   options.progress = !args.quiet;
+  static std::atomic<bool> stop{false};
+  options.stop = &stop;
+  install_sigint_handler(&stop);
   const experiment::RunSummary summary = experiment::run_study(config, options);
-  print_json_line({{"out", args.out},
-                   {"jobs", summary.jobs_total},
-                   {"skipped", summary.jobs_skipped},
-                   {"run", summary.jobs_run},
-                   {"seconds", summary.seconds}});
+  nlohmann::json line = {{"out", args.out},
+                         {"jobs", summary.jobs_total},
+                         {"skipped", summary.jobs_skipped},
+                         {"run", summary.jobs_run},
+                         {"seconds", summary.seconds}};
+  if (summary.interrupted) line["interrupted"] = true;
+  print_json_line(line);
+  if (summary.interrupted) throw Interrupted{};
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // The `aags` command-line tool. Each subcommand is in apps/<name>_command.cpp.
 // Exit codes: 0 success; 2 a user error (a bad argument or config, an unreadable input, an
 // unwritable output, a full disk, standard output that cannot be written), one line
-// "aags: error: ..." on stderr; 3 an internal error. Never killed by SIGPIPE (a closed pipe
+// "aags: error: ..." on stderr; 3 an internal error; 130 interrupted by Ctrl-C after writing
+// what is consistent (apps/interrupt.hpp). Never killed by SIGPIPE (a closed pipe
 // on stdout is reported as a write error).
 #include <unistd.h>
 
@@ -21,6 +22,7 @@
 #include "aags/error.hpp"
 #include "aags/version.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 namespace {
 
@@ -92,6 +94,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     app.exit(e);
     return finish_output();
+  } catch (const aags::cli::Interrupted&) {
+    // Ctrl-C: what the command wrote is complete (apps/interrupt.hpp).
+    const int output = finish_output();
+    return output != 0 ? output : aags::cli::kInterruptedExitCode;
   } catch (const CLI::ParseError& e) {
     std::cerr << "aags: error: " << e.what() << " (see aags --help)\n";
     return 2;

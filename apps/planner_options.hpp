@@ -13,10 +13,11 @@
 // `aags plan --seed S` is the first decision of episode 0.
 //
 // Flags override planner-config keys: --alpha A -> "alpha", --budget N -> "budget",
-// --horizon D -> "horizon". A planner without such a key rejects it (its from_json lists the
+// --horizon D -> "horizon", --max-seconds T -> "max_seconds". A planner without such a key rejects it (its from_json lists the
 // keys it accepts).
 
 #include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <system_error>
@@ -43,6 +44,7 @@ struct PlannerArguments {
   std::string alpha;
   std::string budget;
   std::string horizon;
+  std::string max_seconds;
   bool json = false;
 };
 
@@ -56,6 +58,9 @@ inline void add_planner_options(CLI::App& command, PlannerArguments& args) {
   command.add_option("--alpha", args.alpha, "ambiguity attitude α in [0, 1] (aags; overrides the config's \"alpha\")");
   command.add_option("--budget", args.budget, "generative-model calls per decision, >= 1 (overrides \"budget\")");
   command.add_option("--horizon", args.horizon, "search depth, >= 1 (overrides \"horizon\")");
+  command.add_option("--max-seconds", args.max_seconds,
+                     "time limit per decision in seconds, >= 0, 0 = none; the budget or the limit, whichever comes "
+                     "first, ends a search (overrides \"max_seconds\")");
   command.add_flag("--json", args.json, "JSON output, one object per line");
 }
 
@@ -100,6 +105,15 @@ inline nlohmann::json make_planner_config(const PlannerArguments& args, std::uin
       throw_invalid("--alpha", args.alpha, "expected a number in [0, 1]");
     }
     config["alpha"] = alpha;
+  }
+  if (!args.max_seconds.empty()) {
+    double seconds = 0.0;
+    const char* end = args.max_seconds.data() + args.max_seconds.size();
+    const auto [ptr, error] = std::from_chars(args.max_seconds.data(), end, seconds);
+    if (error != std::errc() || ptr != end || !(seconds >= 0.0) || !std::isfinite(seconds)) {
+      throw_invalid("--max-seconds", args.max_seconds, "expected a number of seconds >= 0 (0 = no time limit)");
+    }
+    config["max_seconds"] = seconds;
   }
   for (const auto& [flag, key, text] : {std::tuple{"--budget", "budget", &args.budget},
                                         std::tuple{"--horizon", "horizon", &args.horizon}}) {

@@ -9,7 +9,8 @@
 //            "samples": {"total", "per_decision_mean", "per_decision_max"}}
 //   otherwise one readable line per episode.
 // A progress line goes to stderr only when stderr is a terminal. Seeds: the study's scheme
-// (apps/planner_options.hpp).
+// (apps/planner_options.hpp). Ctrl-C stops the running search after its current trajectory;
+// the episode it was in is dropped (every line written is a whole episode), exit code 130.
 #include <unistd.h>
 
 #include <cstdio>
@@ -20,6 +21,7 @@
 
 #include "aags/experiment/episode_runner.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "planner_options.hpp"
 
 namespace aags::cli {
@@ -75,6 +77,7 @@ void run_episodes(const RunArguments& args) {
   make_episode_env(args.planner, episode_seeds(args.planner, master, 0).trial);
   make_planner_config(args.planner, episode_seeds(args.planner, master, 0).planner);
 
+  install_sigint_handler();
   const bool progress = isatty(STDERR_FILENO) == 1;
   for (std::uint64_t i = 0; i < count; ++i) {
     const experiment::TrialSeeds seeds = episode_seeds(args.planner, master, i);
@@ -84,6 +87,7 @@ void run_episodes(const RunArguments& args) {
     const experiment::EpisodeResult episode =
         experiment::run_episode_by_name(env, args.planner.planner, config, seeds.env_steps);
     if (progress) std::cerr << "\r\033[K" << std::flush;
+    if (interrupt_requested()) throw Interrupted{};  // the episode was broken off: not written
     if (args.planner.json) {
       std::cout << json_line(args, i, seeds, config, episode).dump() << '\n' << std::flush;
     } else {

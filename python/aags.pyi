@@ -212,6 +212,7 @@ class Decision:
     trajectories: int
     seconds: float
     node_limit_reached: bool
+    stop_reason: str  # 'budget', 'max_seconds', 'idle', 'node_limit', 'interrupted', 'terminal_root'
     actions: list[ActionStatistics]
     def to_dict(self) -> dict: ...
 
@@ -235,6 +236,7 @@ class AAGS(Planner):
         epsilon: float = 0.2,  # accuracy ε of dist2belief (released code: 0.2)
         confidence: float = 0.9,  # required confidence c_req of "known" (s, a)
         budget: int = 500,  # generative-model calls per decision (paper: 500)
+        max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         horizon: int = 50,  # trajectory depth D (paper: 50)
         confidence_model: str = "logistic",  # confidence model of dist2belief (docs/CONFIDENCE.md)
         k_max: int = 12,  # K_max: outcomes per (s, a) before merging ([R])
@@ -258,6 +260,7 @@ class UCT(Planner):
         c: float = 8.0,  # exploration constant of UCB1 (paper: 8)
         gamma: float = 0.95,  # discount γ (paper: 0.95)
         budget: int = 500,  # generative-model calls per decision, tree and rollouts (paper: 500)
+        max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         rollout: int = 25,  # random rollout length (paper: 25)
         horizon: int = 50,  # tree depth limit
         seed: int = 0,  # seed of the planner's generator
@@ -274,6 +277,7 @@ class GBOP(Planner):
         *,
         gamma: float = 0.95,  # discount γ
         budget: int = 500,  # generative-model calls per decision
+        max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         horizon: int = 50,  # trajectory depth D
         seed: int = 0,  # seed of the planner's random choices
         max_nodes: int = 1000000,  # node cap of the graph

@@ -397,6 +397,9 @@ void bind_decision(py::module_& m) {
       .def_readonly("trajectories", &Decision::trajectories, "Trajectories sampled from the root.")
       .def_readonly("seconds", &Decision::seconds, "Wall time of the decision.")
       .def_readonly("node_limit_reached", &Decision::node_limit_reached, "The search stopped at max_nodes.")
+      .def_property_readonly(
+          "stop_reason", [](const Decision& d) { return std::string(to_string(d.stop_reason)); },
+          "What ended the search: 'budget', 'max_seconds', 'idle', 'node_limit', 'interrupted' or 'terminal_root'.")
       .def_readonly("actions", &Decision::actions, "ActionStatistics of every root action, in the model's order.")
       .def("to_dict", [](const Decision& d) { return from_json(to_json(d)); },
            "The decision as a dict: the object `aags plan --json` prints (decision_json.hpp).")

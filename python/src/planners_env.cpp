@@ -1,6 +1,8 @@
 // Planners on the built-in environments (aags.Sailing, aags.GridWorld, aags.GridTunnel):
 // the planner template is instantiated with the concrete C++ environment, so nothing of
-// Python is on the hot path, and the GIL is released while planning.
+// Python is on the hot path, and the GIL is released while planning. Ctrl-C raises
+// KeyboardInterrupt in the caller after the current trajectory (interrupt.hpp).
+#include <atomic>
 #include <optional>
 #include <vector>
 
@@ -13,6 +15,7 @@
 #include "aags/experiment/episode_runner.hpp"
 #include "aags/inspect.hpp"
 #include "graph.hpp"
+#include "interrupt.hpp"
 #include "aags/experiment/runner.hpp"
 #include "aags/experiment/study.hpp"
 #include "planners.hpp"
@@ -49,8 +52,12 @@ class EnvironmentPlanner final : public AnyPlanner {
   Decision plan(py::handle state) override {
     const State s = state_from<State>(state);
     if constexpr (std::is_same_v<Env, Sailing>) check_state(env_, s);
-    py::gil_scoped_release release;
-    last_ = planner_->plan(s);
+    InterruptibleCall interruptible;
+    {
+      py::gil_scoped_release release;
+      last_ = planner_->plan(s);
+    }
+    interruptible.finish();  // raises KeyboardInterrupt after Ctrl-C
     return *last_;
   }
 
@@ -74,6 +81,7 @@ class EnvironmentPlanner final : public AnyPlanner {
     std::vector<Cell> positions{env_.position(env_.initial_state())};
     experiment::EpisodeResult episode;
     last_.reset();  // the episode's decisions are not kept
+    InterruptibleCall interruptible;
     {
       py::gil_scoped_release release;
       Rng rng(seed);
@@ -85,6 +93,7 @@ class EnvironmentPlanner final : public AnyPlanner {
             positions.push_back(env_.position(transition.next));
           });
     }
+    interruptible.finish();  // raises KeyboardInterrupt after Ctrl-C (the episode was broken off)
     py::dict result = from_json(to_json(episode.metrics)).cast<py::dict>();
     result["seed"] = seed;
     result["actions"] = actions;
@@ -137,10 +146,14 @@ void bind_experiment(py::module_& m) {
         options.record_episodes = record_episodes;
         options.progress = progress;
         experiment::RunSummary summary;
+        std::atomic<bool> stop{false};
+        options.stop = &stop;
+        InterruptibleCall interruptible(&stop);  // Ctrl-C: the jobs in flight are written, then KeyboardInterrupt
         {
           py::gil_scoped_release release;
           summary = experiment::run_study(study, options);
         }
+        interruptible.finish();
         py::list records;
         for (const nlohmann::json& record : experiment::read_trials(options.out_dir)) records.append(from_json(record));
         py::dict result;
@@ -158,7 +171,8 @@ void bind_experiment(py::module_& m) {
 config: the study config as a dict (the JSON of configs/*.json); out_dir: where config.json
 and trials.jsonl (one record per finished (trial, planner)) are written; threads (0: all
 cores), resume, shard ("I/N"), record_episodes as on the command line. The GIL is released
-while the study runs. Returns {"jobs_total", "jobs_skipped", "jobs_run", "seconds",
+while the study runs; Ctrl-C lets the jobs in flight finish and be written, then raises
+KeyboardInterrupt (resume=True runs the rest). Returns {"jobs_total", "jobs_skipped", "jobs_run", "seconds",
 "records"}, records being every line of trials.jsonl as a dict. A bad config or option
 raises ValueError (aags.InvalidArgument) naming the keyword; an output that cannot be
 written (a full disk, a file size limit, permissions) raises OSError (aags.IoError).)doc");

@@ -10,13 +10,14 @@
 
 namespace aags::experiment {
 
-void run_jobs(std::size_t count, int threads, const std::function<void(std::size_t)>& job) {
+void run_jobs(std::size_t count, int threads, const std::function<void(std::size_t)>& job,
+              const std::atomic<bool>* stop) {
   std::atomic<std::size_t> next{0};
   std::atomic<bool> failed{false};
   std::exception_ptr first_error;
   std::mutex error_mutex;
   auto worker = [&] {
-    while (!failed.load()) {
+    while (!failed.load() && (stop == nullptr || !stop->load())) {
       const std::size_t index = next.fetch_add(1);
       if (index >= count) return;
       try {

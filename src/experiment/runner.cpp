@@ -119,11 +119,12 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
     const std::size_t count = finished.fetch_add(1) + 1;
     const std::lock_guard guard(progress_mutex);
     progress.update(count);
-  });
+  }, options.stop);
   appender.close();
   progress.update(finished.load(), true);
 
   summary.jobs_run = finished.load();
+  summary.interrupted = summary.jobs_run < jobs.size();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return summary;
 }

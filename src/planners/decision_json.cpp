@@ -17,6 +17,7 @@ nlohmann::ordered_json to_json(const Decision& decision) {
                                 {"trajectories", decision.trajectories},
                                 {"seconds", decision.seconds},
                                 {"node_limit_reached", decision.node_limit_reached},
+                                {"stop_reason", to_string(decision.stop_reason)},
                                 {"actions", std::move(actions)}};
 }
 

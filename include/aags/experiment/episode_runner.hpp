@@ -115,6 +115,9 @@ EpisodeResult run_episode(const E& env, Planner& planner, Rng& env_rng, const Ep
     if (trace) trace->record(decision, transition);
     on_step(decision, transition);
     if (transition.terminal) break;
+    // Ctrl-C (aags/interrupt.hpp): the episode is broken off here; the caller, who asked
+    // for interrupts, knows by interrupt_requested() that it is incomplete.
+    if (decision.stop_reason == StopReason::interrupted) break;
     state = std::move(transition.next);
   }
   result.metrics = tracker.metrics();

@@ -27,6 +27,7 @@
 // Messages name the inputs by RunOptionNames / MergeNames: the library's field names by
 // default (Python's keyword arguments), the command line's flags when it passes them.
 
+#include <atomic>
 #include <cstdint>
 #include <filesystem>
 #include <set>
@@ -60,6 +61,10 @@ struct RunOptions {
   bool record_episodes = false;
   bool progress = true;  // progress lines on stderr
   RunOptionNames names;
+  // When set (e.g. by a SIGINT handler), no further job starts; the jobs in flight finish and
+  // are written (RunSummary::interrupted). Not the search interrupt (aags/interrupt.hpp):
+  // a record is only ever written from a search run to its end.
+  const std::atomic<bool>* stop = nullptr;
 };
 
 struct RunSummary {
@@ -67,6 +72,7 @@ struct RunSummary {
   std::size_t jobs_skipped = 0;  // already in trials.jsonl (resume)
   std::size_t jobs_run = 0;
   double seconds = 0.0;
+  bool interrupted = false;  // RunOptions::stop ended the run before every job was run
 };
 
 RunSummary run_study(const StudyConfig& config, const RunOptions& options);

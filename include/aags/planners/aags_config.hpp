@@ -20,6 +20,7 @@ struct AagsConfig {
   double epsilon = 0.2;
   double confidence = 0.9;  // paper δ = 0.1
   std::uint64_t budget = 500;
+  double max_seconds = 0.0;  // time limit per decision; 0 = none (search_clock.hpp)
   int horizon = 50;
   std::string confidence_model = "logistic";
   int k_max = 12;
@@ -52,6 +53,8 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
        number("epsilon", &C::epsilon, open_closed(0, 1), "accuracy ε of dist2belief (released code: 0.2)"),
        number("confidence", &C::confidence, open(0, 1), "required confidence c_req of \"known\" (s, a)"),
        number("budget", &C::budget, at_least(1), "generative-model calls per decision (paper: 500)"),
+       number("max_seconds", &C::max_seconds, at_least(0),
+              "time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search"),
        number("horizon", &C::horizon, at_least(1), "trajectory depth D (paper: 50)"),
        choice("confidence_model", &C::confidence_model, ConfidenceModel::names(),
               "confidence model of dist2belief (docs/CONFIDENCE.md)"),

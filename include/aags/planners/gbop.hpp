@@ -40,6 +40,7 @@
 #include <span>
 #include <vector>
 
+#include "aags/interrupt.hpp"
 #include "aags/model.hpp"
 #include "aags/mass_function.hpp"  // Interval
 #include "aags/planners/decision.hpp"
@@ -123,6 +124,9 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
     auto& stats = this->stats_;
     auto& bounds = this->bounds_;
     for (stats.final_sweeps = 1; stats.final_sweeps <= kMaxFinalSweeps; ++stats.final_sweeps) {
+      // Ctrl-C: the bounds after the sweeps so far are still valid bounds (each sweep only
+      // applies the backups); the decision returns now rather than after O(nodes) more work.
+      if (stats.final_sweeps > 1 && interrupt_requested()) break;
       double change = 0.0;
       for (NodeId node = static_cast<NodeId>(this->graph_.size()); node-- > 0;) {
         const double lower = bounds.node_lower[node], upper = bounds.node_upper[node];

@@ -14,6 +14,7 @@ namespace aags {
 struct GbopConfig {
   double gamma = 0.95;
   std::uint64_t budget = 500;
+  double max_seconds = 0.0;  // time limit per decision; 0 = none (search_clock.hpp)
   int horizon = 50;
   std::uint64_t seed = 0;
   std::uint64_t max_nodes = 1'000'000;
@@ -35,6 +36,8 @@ inline const params::Table<GbopConfig>& GbopConfig::parameters() {
       "gbop config",
       {number("gamma", &C::gamma, open(0, 1), "discount γ"),
        number("budget", &C::budget, at_least(1), "generative-model calls per decision"),
+       number("max_seconds", &C::max_seconds, at_least(0),
+              "time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search"),
        number("horizon", &C::horizon, at_least(1), "trajectory depth D"),
        number("seed", &C::seed, any(), "seed of the planner's random choices"),
        number("max_nodes", &C::max_nodes, closed(1, 4294967294.0), "node cap of the graph"),

@@ -12,7 +12,9 @@
 //      {d, 1} for the model's steps). Clear the graph unless reuse_graph (and not full).
 //      Add s_0 and recompute it. A root without actions is not searched.
 //   2. Trajectories, while samples < budget, fewer than max_idle_trajectories consecutive
-//      trajectories made no model call, and no new state was refused by max_nodes:
+//      trajectories made no model call, no new state was refused by max_nodes, and (checked
+//      after each trajectory, search_clock.hpp) neither max_seconds has passed nor an
+//      interrupt was requested; Decision::stop_reason says which ended the search:
 //        from the root, at the CURRENT node s: a = select(s) (default: argmax_b Q⁺(s,b),
 //        exact ties broken by the choice RNG); if (s,a) is known, the successor is drawn
 //        from the empirical distribution n_i/N(s,a) (free: not recorded, it carries no new
@@ -40,8 +42,8 @@
 //             max_idle_trajectories()        no idle limit
 //             new_node_bounds(via)           [V_min, V_max]
 //             on_new_node(n), on_clear(), begin_decision(), end_search()   nothing
-// Config must have the fields gamma, budget, horizon, seed, max_nodes, reuse_graph,
-// tolerance (and validate()); Statistics must derive from GraphSearchStatistics.
+// Config must have the fields gamma, budget, max_seconds, horizon, seed, max_nodes,
+// reuse_graph, tolerance (and validate()); Statistics must derive from GraphSearchStatistics.
 
 #include <algorithm>
 #include <cassert>
@@ -56,6 +58,7 @@
 #include "aags/model.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/planners/decision_rng.hpp"
+#include "aags/planners/search_clock.hpp"
 #include "aags/planners/search_graph.hpp"
 #include "aags/planners/value_bounds.hpp"
 
@@ -77,25 +80,39 @@ class GraphSearch {
   const Config& config() const noexcept { return config_; }
 
   Decision plan(const State& s0) {
-    const auto start = std::chrono::steady_clock::now();
+    const SearchClock clock(config_.max_seconds);
     rngs_.next_decision();
     stats_ = {};
     start_decision(s0);
     Decision decision;
     std::uint64_t idle = 0;
     const std::uint64_t max_idle = self().max_idle_trajectories();
-    const bool searchable = graph_.num_actions(root_) > 0;  // a root without actions is not searched
-    while (searchable && decision.samples < config_.budget && idle < max_idle && !decision.node_limit_reached) {
-      const std::uint64_t calls = run_trajectory(decision);
-      ++decision.trajectories;
-      idle = calls == 0 ? idle + 1 : 0;
-      backpropagate();
+    decision.stop_reason = StopReason::terminal_root;  // a root without actions is not searched
+    if (graph_.num_actions(root_) > 0) {
+      for (;;) {
+        if (decision.samples >= config_.budget) {
+          decision.stop_reason = StopReason::budget;
+        } else if (idle >= max_idle) {
+          decision.stop_reason = StopReason::idle;
+        } else if (decision.node_limit_reached) {
+          decision.stop_reason = StopReason::node_limit;
+        } else {
+          const std::uint64_t calls = run_trajectory(decision);
+          ++decision.trajectories;
+          idle = calls == 0 ? idle + 1 : 0;
+          backpropagate();
+          const std::optional<StopReason> stop = clock.check();
+          if (!stop) continue;
+          decision.stop_reason = *stop;
+        }
+        break;
+      }
     }
     stats_.stopped_idle = idle >= max_idle;
     self().end_search();
     recommend(decision);
     decision.nodes = graph_.size();
-    decision.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    decision.seconds = clock.elapsed_seconds();
     return decision;
   }
 

@@ -12,12 +12,14 @@
 //                     however it was reached;
 //     NodePerHistory  (UCT: a closed-loop tree) one node per (parent edge, state, terminal
 //                     flag): equal states reached through different histories stay distinct.
-//   Either way the index maps a hash of the key to candidate node ids (a multimap) and exact
-//   equality (operator== on the stored state, == on the edge and flag) decides among them:
-//   never a hash alone, never a string of a state, so colliding states stay distinct nodes.
-//   Each state is stored once (large states, e.g. sailing's wind field, are not duplicated
-//   as map keys). A lookup is O(1) expected: a sampled successor is found without scanning
-//   the node's other children.
+//   Either way the index maps a hash of the key to candidate node ids (HashIndex below: open
+//   addressing in one flat array, so a lookup costs one or two cache misses however large the
+//   graph, and an insertion no allocation) and exact equality (operator== on the stored
+//   state, == on the edge and flag) decides among them: never a hash alone, never a string
+//   of a state, so colliding states stay distinct nodes. Each state is stored once (large
+//   states, e.g. sailing's wind field, are not duplicated as map keys). A lookup is O(1)
+//   expected: a sampled successor is found without scanning the node's other children, and
+//   its outcome in the edge's list without scanning the edge's other outcomes (record()).
 // * Actions of a node are asked of the model only when the node is created (insert() takes
 //   a callable and calls it for a new node only): model.actions(s) once per state.
 // * Parents of each node (distinct nodes with an edge into it) for backpropagation. Cycles
@@ -27,6 +29,7 @@
 // * max_nodes caps the number of nodes: insert() returns kNoNode when the storage is full.
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <concepts>
@@ -37,7 +40,6 @@
 #include <ranges>
 #include <span>
 #include <type_traits>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -92,6 +94,76 @@ struct NodePerHistory {
   static bool same_arrival(Arrival stored, Arrival arrival) noexcept { return stored == arrival; }
 };
 
+// A hash index: full hashes to 32-bit values, several values per hash allowed (the caller's
+// `match` decides among the candidates, e.g. by exact state equality). Linear probing in a
+// power-of-two array of (hash, value) slots kept at most half full; the probe starts at a
+// Fibonacci-mixed hash (identity hashes such as std::hash<int> of consecutive keys would
+// otherwise form one long cluster). O(1) expected per lookup and insertion; clear() is
+// O(capacity) and keeps the capacity (a planner reuses it decision after decision).
+class HashIndex {
+ public:
+  static constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
+
+  std::size_t size() const noexcept { return size_; }
+  std::size_t capacity() const noexcept { return slots_.size(); }
+  std::size_t bytes() const noexcept { return slots_.capacity() * sizeof(Slot); }
+
+  void clear() {
+    std::fill(slots_.begin(), slots_.end(), Slot{});
+    size_ = 0;
+  }
+  // Room for `entries` without rehashing.
+  void reserve(std::size_t entries) {
+    if (2 * entries > slots_.size()) rehash(std::bit_ceil(std::max<std::size_t>(2 * entries, 16)));
+  }
+
+  // The first value stored under `hash` for which match(value) holds, or kEmpty.
+  template <class Match>
+  std::uint32_t find(std::size_t hash, Match&& match) const {
+    if (size_ == 0) return kEmpty;
+    for (std::size_t i = home(hash);; i = (i + 1) & mask_) {
+      const Slot& slot = slots_[i];
+      if (slot.value == kEmpty) return kEmpty;
+      if (slot.hash == hash && match(slot.value)) return slot.value;
+    }
+  }
+  void insert(std::size_t hash, std::uint32_t value) {
+    assert(value != kEmpty);
+    if (2 * (size_ + 1) > slots_.size()) rehash(std::max<std::size_t>(16, 2 * slots_.size()));
+    place(hash, value);
+    ++size_;
+  }
+
+ private:
+  struct Slot {
+    std::size_t hash = 0;
+    std::uint32_t value = kEmpty;
+  };
+
+  std::size_t home(std::size_t hash) const noexcept {
+    return static_cast<std::size_t>((static_cast<std::uint64_t>(hash) * 0x9e3779b97f4a7c15ULL) >> shift_);
+  }
+  void place(std::size_t hash, std::uint32_t value) {
+    std::size_t i = home(hash);
+    while (slots_[i].value != kEmpty) i = (i + 1) & mask_;
+    slots_[i] = {hash, value};
+  }
+  void rehash(std::size_t capacity) {
+    std::vector<Slot> old(capacity);
+    old.swap(slots_);
+    mask_ = capacity - 1;
+    shift_ = 64 - std::countr_zero(capacity);
+    for (const Slot& slot : old) {
+      if (slot.value != kEmpty) place(slot.hash, slot.value);
+    }
+  }
+
+  std::vector<Slot> slots_;
+  std::size_t size_ = 0;
+  std::size_t mask_ = 0;
+  int shift_ = 64;
+};
+
 template <HashableState State, class Identity = NodePerState>
 class SearchGraph {
  public:
@@ -108,6 +180,7 @@ class SearchGraph {
 
   void clear() {
     index_.clear();
+    outcome_index_.clear();
     states_.clear();
     arrivals_.clear();
     outcome_slot_.clear();
@@ -122,6 +195,9 @@ class SearchGraph {
   // sailing that is 1.6 kB each). Untouched capacity costs address space only.
   void reserve(std::size_t nodes) {
     nodes = std::min(nodes, max_nodes_);
+    // Not index_: its slots are written when allocated (an array of 2^21 for a budget of 10⁶
+    // would fault in 32 MB before the first trajectory, against max_seconds); it doubles as
+    // it fills, and keeps its capacity across decisions.
     states_.reserve(nodes);
     parents_.reserve(nodes);
     first_edge_.reserve(nodes + 1);
@@ -153,7 +229,7 @@ class SearchGraph {
     } else {
       append_actions(actions);
     }
-    index_.emplace(hash, id);
+    index_.insert(hash, id);
     states_.push_back(std::forward<S>(state));
     if constexpr (Identity::kTree) {
       arrivals_.push_back(arrival);
@@ -200,7 +276,7 @@ class SearchGraph {
     Edge& e = edges_[edge_id(node, action_index)];
     ++e.count;
     ++samples_;
-    const std::size_t i = find_outcome(e, next, terminal);
+    const std::size_t i = find_outcome(edge_id(node, action_index), e, next, terminal);
     if (i != kNoSlot) {
       Successor& o = e.successors[i];
       ++o.count;
@@ -208,7 +284,11 @@ class SearchGraph {
       return i;
     }
     e.successors.push_back({next, 1, reward, terminal});
-    if constexpr (Identity::kTree) outcome_slot_[next] = static_cast<std::uint32_t>(e.successors.size() - 1);
+    if constexpr (Identity::kTree) {
+      outcome_slot_[next] = static_cast<std::uint32_t>(e.successors.size() - 1);
+    } else {
+      index_outcomes(edge_id(node, action_index), e);
+    }
     auto& parents = parents_[next];
     if (std::find(parents.begin(), parents.end(), node) == parents.end()) parents.push_back(node);
     return e.successors.size() - 1;
@@ -224,8 +304,7 @@ class SearchGraph {
     for (const Edge& e : edges_) bytes += e.successors.capacity() * sizeof(Successor);
     for (const auto& p : parents_) bytes += p.capacity() * sizeof(NodeId);
     // unordered_multimap: one heap node (hash, id, next pointer) per entry plus the buckets.
-    bytes += index_.size() * (sizeof(std::size_t) + sizeof(NodeId) + 2 * sizeof(void*)) +
-             index_.bucket_count() * sizeof(void*);
+    bytes += index_.bytes() + outcome_index_.bytes();
     return bytes;
   }
 
@@ -233,15 +312,12 @@ class SearchGraph {
   static constexpr std::size_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
 
   NodeId find(const State& state, Arrival arrival, std::size_t hash) const {
-    const auto [begin, end] = index_.equal_range(hash);
-    for (auto it = begin; it != end; ++it) {
-      const NodeId id = it->second;
+    return index_.find(hash, [&](NodeId id) {
       if constexpr (Identity::kTree) {
-        if (!Identity::same_arrival(arrivals_[id], arrival)) continue;
+        if (!Identity::same_arrival(arrivals_[id], arrival)) return false;
       }
-      if (states_[id] == state) return id;
-    }
-    return kNoNode;
+      return states_[id] == state;
+    });
   }
 
   template <std::ranges::input_range Range>
@@ -255,24 +331,49 @@ class SearchGraph {
     first_edge_.push_back(static_cast<EdgeId>(actions_.size()));
   }
 
-  // Index of the outcome (next, terminal) in e's successor list, or kNoSlot. In a tree the
-  // successor node determines its outcome (its arrival holds the edge and the flag), so its
-  // slot is stored with it: O(1). In a graph the list is scanned: O(k), the same order as
-  // the recomputation of that edge's bounds which follows every sample.
-  std::size_t find_outcome(const Edge& e, NodeId next, bool terminal) const {
+  // Index of the outcome (next, terminal) in e's successor list, or kNoSlot: O(1) expected.
+  // In a tree the successor node determines its outcome (its arrival holds the edge and the
+  // flag), so its slot is stored with it. In a graph a short list is scanned; an edge with
+  // more than kScannedOutcomes outcomes (on sailing every sample of a root edge is a new
+  // successor: thousands) has its outcomes in outcome_index_, hashed by (edge, node, flag).
+  std::size_t find_outcome(EdgeId edge, const Edge& e, NodeId next, bool terminal) const {
     if constexpr (Identity::kTree) {
       const std::size_t slot = outcome_slot_[next];
       return slot < e.successors.size() && e.successors[slot].node == next ? slot : kNoSlot;
     } else {
+      if (e.successors.size() > kScannedOutcomes) {
+        // A candidate slot names this edge's outcome (next, terminal) exactly when it matches:
+        // each outcome appears once in an edge's list, so a hash collision cannot mislead.
+        const std::uint32_t slot = outcome_index_.find(outcome_hash(edge, next, terminal), [&](std::uint32_t i) {
+          return i < e.successors.size() && e.successors[i].node == next && e.successors[i].terminal == terminal;
+        });
+        return slot == HashIndex::kEmpty ? kNoSlot : slot;
+      }
       for (std::size_t i = 0; i < e.successors.size(); ++i) {
         if (e.successors[i].node == next && e.successors[i].terminal == terminal) return i;
       }
       return kNoSlot;
     }
   }
+  static std::size_t outcome_hash(EdgeId edge, NodeId next, bool terminal) noexcept {
+    return NodePerHistory::hash(static_cast<std::size_t>(next) << 1 | (terminal ? 1U : 0U), Arrival{edge, false});
+  }
+  // After an outcome was appended to `e`: indexes the edge's outcomes once it has more than
+  // kScannedOutcomes (all of them when it first does, then each new one).
+  void index_outcomes(EdgeId edge, const Edge& e) {
+    const std::size_t k = e.successors.size();
+    if (k <= kScannedOutcomes) return;
+    for (std::size_t i = k == kScannedOutcomes + 1 ? 0 : k - 1; i < k; ++i) {
+      outcome_index_.insert(outcome_hash(edge, e.successors[i].node, e.successors[i].terminal),
+                            static_cast<std::uint32_t>(i));
+    }
+  }
+
+  static constexpr std::size_t kScannedOutcomes = 16;  // outcomes of an edge found by a scan
 
   std::size_t max_nodes_;
-  std::unordered_multimap<std::size_t, NodeId> index_;  // hash of the key -> candidates
+  HashIndex index_;          // hash of the key -> candidate nodes
+  HashIndex outcome_index_;  // NodePerState: (edge, node, flag) -> slot, edges above kScannedOutcomes
   std::vector<State> states_;
   std::vector<Arrival> arrivals_;            // per node, NodePerHistory only
   std::vector<std::uint32_t> outcome_slot_;  // per node, NodePerHistory only: index in its edge's successors

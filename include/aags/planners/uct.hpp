@@ -29,7 +29,9 @@
 //     the path gets N(s_k, a_k) += 1 and Q(s_k, a_k) += (G_k − Q(s_k, a_k)) / N(s_k, a_k).
 //
 // Budget: every call of the generative model, in the tree and in rollouts, costs 1; the
-// search stops when `budget` calls are spent and never exceeds it. A simulation that runs
+// search stops when `budget` calls are spent and never exceeds it, or earlier when
+// max_seconds has passed or an interrupt was requested (checked after each simulation,
+// search_clock.hpp; Decision::stop_reason says which). A simulation that runs
 // out of budget mid-way is truncated there (its remaining return counts 0) and still backed
 // up. When the tree holds max_nodes nodes, new successors are not stored (the rollout runs
 // from them all the same) and Decision::node_limit_reached is set.
@@ -57,6 +59,7 @@
 #include "aags/model.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/planners/decision_rng.hpp"
+#include "aags/planners/search_clock.hpp"
 #include "aags/planners/search_graph.hpp"
 #include "aags/planners/uct_config.hpp"
 #include "aags/planners/value_bounds.hpp"
@@ -80,7 +83,7 @@ class UctPlanner {
   const UctConfig& config() const noexcept { return config_; }
 
   Decision plan(const State& s0) {
-    const auto start = std::chrono::steady_clock::now();
+    const SearchClock clock(config_.max_seconds);
     rngs_.next_decision();
     tree_.clear();
     visits_.clear();
@@ -90,15 +93,20 @@ class UctPlanner {
     root_ = add_node(s0, Arrival{});
 
     Decision decision;
+    decision.stop_reason = tree_.num_actions(root_) > 0 ? StopReason::budget : StopReason::terminal_root;
     while (samples_ < config_.budget && tree_.num_actions(root_) > 0) {  // every simulation calls the model
       simulate();
       ++decision.trajectories;
+      if (const std::optional<StopReason> stop = clock.check()) {
+        decision.stop_reason = *stop;
+        break;
+      }
     }
     recommend(decision);
     decision.samples = samples_;
     decision.nodes = tree_.size();
     decision.node_limit_reached = node_limit_reached_;
-    decision.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    decision.seconds = clock.elapsed_seconds();
     return decision;
   }
 

@@ -15,6 +15,7 @@ struct UctConfig {
   double c = 8.0;
   double gamma = 0.95;
   std::uint64_t budget = 500;
+  double max_seconds = 0.0;  // time limit per decision; 0 = none (search_clock.hpp)
   int rollout = 25;
   int horizon = 50;
   std::uint64_t seed = 0;
@@ -37,6 +38,8 @@ inline const params::Table<UctConfig>& UctConfig::parameters() {
       {number("c", &C::c, at_least(0), "exploration constant of UCB1 (paper: 8)"),
        number("gamma", &C::gamma, open(0, 1), "discount γ (paper: 0.95)"),
        number("budget", &C::budget, at_least(1), "generative-model calls per decision, tree and rollouts (paper: 500)"),
+       number("max_seconds", &C::max_seconds, at_least(0),
+              "time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search"),
        number("rollout", &C::rollout, at_least(0), "random rollout length (paper: 25)"),
        number("horizon", &C::horizon, at_least(1), "tree depth limit"),
        number("seed", &C::seed, any(), "seed of the planner's generator"),
