@@ -103,6 +103,36 @@ def plot(results, figure, compare=None, compare_label="before"):
     fig.savefig(figure, dpi=120)
 
 
+def markdown(results, compare=None, compare_label="before"):
+    """The docs table: µs per sample (CPU) per planner and budget, warm and cold, with the
+    earlier results beside; the ratio of warm to warm at budget 500; peak RSS; cold page faults."""
+    def find(source, planner, budget, warm):
+        for r in source or []:
+            if r["planner"] == planner and r["budget"] == budget and r["warm"] == warm and "seconds_per_sample" in r:
+                return r
+        return None
+    head = "| planner | budget |"
+    if compare:
+        head += f" warm, {compare_label} | cold, {compare_label} |"
+    head += " warm | cold | warm / warm at 500 | peak RSS | page faults, cold |"
+    lines = [head, "|" + "---|" * (head.count("|") - 1)]
+    names = {"Aags": "AAGS", "Gbop": "GBOP", "Uct": "UCT"}
+    for planner in ["Aags", "Gbop", "Uct"]:
+        base = find(results, planner, 500, True)
+        for budget in sorted({r["budget"] for r in results if r["planner"] == planner}):
+            warm, cold = find(results, planner, budget, True), find(results, planner, budget, False)
+            cell = lambda r: f"{r['seconds_per_sample'] * 1e6:.2f} µs" if r else "—"
+            row = f"| {names[planner]} | {budget:,} |".replace(",", " ")
+            if compare:
+                row += f" {cell(find(compare, planner, budget, True))} | {cell(find(compare, planner, budget, False))} |"
+            ratio = f"{warm['seconds_per_sample'] / base['seconds_per_sample']:.2f}×" if warm and base else "—"
+            rss = max((r["max_rss_mb"] for r in (warm, cold) if r), default=None)
+            faults = f"{cold['page_faults']:,.0f}".replace(",", " ") if cold else "—"
+            row += f" {cell(warm)} | {cell(cold)} | {ratio} | {f'{rss:,.0f} MB'.replace(',', ' ') if rss else '—'} | {faults} |"
+            lines.append(row)
+    return "\n".join(lines)
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("binary")
@@ -117,6 +147,7 @@ def main():
     parser.add_argument("--max-rss-gb", type=float, default=6.0)
     parser.add_argument("--timeout", type=float, default=900.0, help="seconds per configuration")
     parser.add_argument("--plot-only", action="store_true")
+    parser.add_argument("--markdown", action="store_true", help="print the docs table (with --compare beside)")
     parser.add_argument("--resume", action="store_true", help="keep the rows already in --json, run the others")
     args = parser.parse_args()
 
@@ -141,6 +172,12 @@ def main():
                     print(json.dumps(row), flush=True)
                     with open(args.json, "w") as f:
                         json.dump(results, f, indent=1)
+    compare_rows = None
+    if args.compare:
+        with open(args.compare) as f:
+            compare_rows = json.load(f)
+    if args.markdown:
+        print(markdown(results, compare_rows, args.compare_label))
     if args.figure:
         compare = None
         if args.compare:

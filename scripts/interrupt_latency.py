@@ -74,14 +74,15 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("cli")
     parser.add_argument("--repeat", type=int, default=5)
+    parser.add_argument("--cli-only", action="store_true", help="skip the Python measurements")
     args = parser.parse_args()
     for planner in ["aags", "gbop", "uct"]:
         cli = [cli_latency(args.cli, planner) for _ in range(args.repeat)]
-        py = [python_latency(planner.upper()) for _ in range(args.repeat)]
+        py = [] if args.cli_only else [python_latency(planner.upper()) for _ in range(args.repeat)]
         print(json.dumps({
             "planner": planner,
             "cli_seconds_median": statistics.median(c[0] for c in cli), "cli_seconds_max": max(c[0] for c in cli),
-            "python_seconds_median": statistics.median(py), "python_seconds_max": max(py),
+            "python_seconds_median": statistics.median(py) if py else None, "python_seconds_max": max(py, default=None),
             "samples_at_interrupt_median": statistics.median(c[1] for c in cli)}), flush=True)
 
 
