@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -159,7 +160,12 @@ TEST_F(InterruptCli, RunDropsTheBrokenOffEpisodeAndExits130) {
       {"run"}, concat({"--env", "sailing", "--env-config", R"({"size": 40, "time_limit": 3})"},
                       {"--planner", "aags", "--budget", "20000", "--episodes", "100000", "--json"}));
   const int code = interrupt(
-      args, [&] { return std::count(out().begin(), out().end(), '\n') >= 2; }, std::chrono::milliseconds(0));
+      args,
+      [&] {
+        const std::string text = out();
+        return std::count(text.begin(), text.end(), '\n') >= 2;
+      },
+      std::chrono::milliseconds(0));
   ASSERT_EQ(code, 130) << err();
   const std::string text = out();
   ASSERT_FALSE(text.empty());

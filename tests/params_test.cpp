@@ -50,12 +50,12 @@ std::string error_of(const std::string& table, const json& config) {
 // out by hand (every key, so a key added without a default here fails).
 const std::vector<std::pair<std::string, json>> kDefaults = {
     {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
-              {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
+              {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
               {"seed", 0}, {"max_nodes", 1000000}, {"reuse_graph", false}, {"max_idle_trajectories", 50},
               {"beta_scale", 1.0}, {"tolerance", 1e-9}}},
-    {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
+    {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
-    {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
+    {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
              {"max_nodes", 1000000}}},
     {"sailing", {{"size", {40, 40}}, {"wind_change_prob", 0.1}, {"initial_wind", "random"}, {"rudder", "broken"},
                  {"goal_terminal", false}, {"time_limit", 100}, {"start", nullptr}, {"goal", nullptr},
@@ -88,9 +88,10 @@ TEST(ParameterTables, KeysInTableOrder) {
     for (const json& p : parameter_table(table).parameters) out.push_back(p["name"]);
     return out;
   };
-  EXPECT_THAT(names("uct"), ::testing::ElementsAre("c", "gamma", "budget", "rollout", "horizon", "seed", "max_nodes"));
-  EXPECT_THAT(names("gbop"),
-              ::testing::ElementsAre("gamma", "budget", "horizon", "seed", "max_nodes", "reuse_graph", "tolerance"));
+  EXPECT_THAT(names("uct"),
+              ::testing::ElementsAre("c", "gamma", "budget", "max_seconds", "rollout", "horizon", "seed", "max_nodes"));
+  EXPECT_THAT(names("gbop"), ::testing::ElementsAre("gamma", "budget", "max_seconds", "horizon", "seed", "max_nodes",
+                                                    "reuse_graph", "tolerance"));
   EXPECT_THAT(names("grid_world"), ::testing::ElementsAre("size", "slip_prob", "start", "goal", "trap", "trap_radius",
                                                           "goal_radius", "step_cost", "time_limit", "seed"));
 }
@@ -117,6 +118,12 @@ const std::vector<Boundary> kBoundaries = {
     {"aags", {{"confidence", 1}}, "aags config: confidence = 1 is invalid: must be in (0, 1)"},
     {"aags", {{"budget", 0}}, "aags config: budget = 0 is invalid: must be >= 1"},
     {"aags", {{"budget", 1}}, ""},
+    {"aags", {{"max_seconds", 0}}, ""},
+    {"aags", {{"max_seconds", 0.001}}, ""},
+    {"aags", {{"max_seconds", -0.5}}, "aags config: max_seconds = -0.5 is invalid: must be >= 0"},
+    {"gbop", {{"max_seconds", -1}}, "gbop config: max_seconds = -1 is invalid: must be >= 0"},
+    {"uct", {{"max_seconds", -1}}, "uct config: max_seconds = -1 is invalid: must be >= 0"},
+    {"uct", {{"max_seconds", 30}}, ""},
     {"aags", {{"horizon", 0}}, "aags config: horizon = 0 is invalid: must be >= 1"},
     {"aags", {{"horizon", 1}}, ""},
     {"aags", {{"k_max", 1}}, "aags config: k_max = 1 is invalid: must be in 2..16"},
@@ -199,11 +206,11 @@ TEST(ParameterTables, ValidateOnTheStructNamesTheField) {
 TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_EQ(error_of("aags", {{"alpah", 0.5}}),
             "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, epsilon, confidence, budget, "
-            "horizon, confidence_model, k_max, dist2belief, seed, max_nodes, reuse_graph, max_idle_trajectories, "
+            "max_seconds, horizon, confidence_model, k_max, dist2belief, seed, max_nodes, reuse_graph, max_idle_trajectories, "
             "beta_scale, tolerance (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
-            "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, rollout, horizon, seed, "
-            "max_nodes (did you mean \"rollout\"?)");
+            "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, max_seconds, rollout, "
+            "horizon, seed, max_nodes (did you mean \"rollout\"?)");
   EXPECT_EQ(error_of("grid_tunnel", {{"zzzzzzzz", 1}}),
             "grid_tunnel env-config: zzzzzzzz = 1 is invalid: unknown key; allowed keys: size, slip_prob, start, goal, "
             "trap, trap_radius, goal_radius, step_cost, time_limit, seed");
@@ -237,12 +244,12 @@ TEST(ParameterTables, WrongTypesAndNonObjects) {
 TEST(ParameterTables, RoundTrip) {
   const std::vector<std::pair<std::string, json>> cases = {
       {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
-                {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"}, {"seed", 42},
+                {"max_seconds", 1.5}, {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"}, {"seed", 42},
                 {"max_nodes", 1234}, {"reuse_graph", true}, {"max_idle_trajectories", 3}, {"beta_scale", 0.0},
                 {"tolerance", 1e-6}}},
-      {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
+      {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
-      {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
+      {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
       {"sailing", {{"size", {12, 10}}, {"wind_change_prob", 0.5}, {"initial_wind", 3}, {"rudder", "symmetric"},
                    {"goal_terminal", true}, {"time_limit", 7}, {"start", {1, 2, 3}}, {"goal", {4, 5}},
                    {"reef_reward", -1.0}, {"goal_reward", 2.0}, {"step_cost", 0.5}, {"shoal_penalty", 0.25},

@@ -80,6 +80,39 @@ TEST(SearchGraph, RecordCountsMeansTerminalFlagsAndParents) {
   EXPECT_GT(g.bookkeeping_bytes(), 3 * sizeof(int));
 }
 
+TEST(SearchGraph, AnEdgeWithManyOutcomesFindsEachOutcomeAgain) {
+  // Beyond 16 outcomes an edge's outcomes are hashed (record()): 300 successors, each with
+  // a terminal twin, recorded in two rounds of a fixed shuffled order; every sample must land
+  // on its own outcome (slot of first observation, count, mean) whichever path finds it.
+  SearchGraph<int> g;
+  const NodeId root = g.insert(-1, std::vector<int>{0, 1});
+  std::vector<NodeId> children;
+  for (int i = 0; i < 300; ++i) children.push_back(g.insert(i, std::vector<int>{0}));
+  std::vector<std::pair<std::size_t, bool>> order;
+  for (std::size_t i = 0; i < children.size(); ++i) order.push_back({(i * 7919) % children.size(), i % 3 == 0});
+  std::vector<std::size_t> slot_of(2 * children.size(), 0);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const auto [i, terminal] = order[k];
+    slot_of[2 * i + terminal] = g.record(root, 0, children[i], 1.0, terminal);
+    EXPECT_EQ(slot_of[2 * i + terminal], k);  // a new outcome, appended
+  }
+  for (const auto& [i, terminal] : order) {
+    EXPECT_EQ(g.record(root, 0, children[i], 3.0, terminal), slot_of[2 * i + terminal]);
+  }
+  // The twins never sampled are new outcomes still, and so is the other action's edge.
+  EXPECT_EQ(g.record(root, 0, children[order[0].first], 5.0, !order[0].second), order.size());
+  EXPECT_EQ(g.record(root, 1, children[0], 5.0, false), 0u);
+  const Edge& e = g.edge(root, 0);
+  ASSERT_EQ(e.successors.size(), order.size() + 1);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    EXPECT_EQ(e.successors[k].node, children[order[k].first]);
+    EXPECT_EQ(e.successors[k].terminal, order[k].second);
+    EXPECT_EQ(e.successors[k].count, 2u);
+    EXPECT_DOUBLE_EQ(e.successors[k].mean_reward, 2.0);
+  }
+  EXPECT_EQ(e.count, 2 * order.size() + 1);
+}
+
 TEST(SearchGraph, MaxNodesCapsInsertion) {
   SearchGraph<int> g(2);
   EXPECT_NE(g.insert(10, std::vector<int>{0}), kNoNode);
