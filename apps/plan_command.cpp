@@ -1,20 +1,22 @@
 // `aags plan`: one decision of a planner from an environment's start state, or from a
 // recorded state of an episode (--from-trace FILE --step T, apps/trace_replay.hpp).
 //   --json: {"action", "samples", "nodes", "trajectories", "seconds", "node_limit_reached",
-//            "actions": [{"action", "lower", "upper", "value", "count"}, ...]}
+//            "stop_reason", "diagnostics", "actions": [{"action", "lower", "upper", "value", "count"}, ...]}
 //            (to_json(Decision), aags/planners/decision_json.hpp)
 //   otherwise a short report and a table of the root actions.
 // --graph FILE.json: also the search's decision graph (apps/plan_graph.hpp, docs/INSPECT.md).
 // --decision-index D: the decision is number D of the planner's seeding contract
 // (aags/planners/decision_rng.hpp); default 0, or T with --from-trace, so that with the
 // trace's planner config (its default) the replayed decision is the recorded decision T.
-// Seeds and flag overrides: apps/planner_options.hpp.
+// Seeds and flag overrides: apps/planner_options.hpp. Ctrl-C stops the search after its current
+// trajectory; its decision is printed (stop_reason "interrupted") and the exit code is 130.
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "aags/planners/decision_json.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "plan_graph.hpp"
 #include "planner_options.hpp"
 #include "trace_replay.hpp"
@@ -76,7 +78,8 @@ void print_readable(const PlanArguments& plan, std::uint64_t seed, std::uint64_t
   std::cout << ": action " << decision.action << '\n'
             << "samples " << decision.samples << ", nodes " << decision.nodes << ", trajectories "
             << decision.trajectories << ", " << std::fixed << std::setprecision(3) << decision.seconds * 1e3 << " ms"
-            << (decision.node_limit_reached ? " (node limit reached)" : "") << '\n';
+            << (decision.node_limit_reached ? " (node limit reached)" : "") << ", stopped by "
+            << to_string(decision.stop_reason) << '\n';
   std::cout << std::setw(8) << "action" << std::setw(14) << "lower" << std::setw(14) << "upper" << std::setw(14)
             << "value" << std::setw(10) << "count" << '\n';
   for (const ActionStatistics& a : decision.actions) {
@@ -114,12 +117,14 @@ void run_plan(PlanArguments args) {
     }
   }();
   const nlohmann::json config = make_planner_config(p, seeds.planner);
+  install_sigint_handler();
   const Decision decision = plan_decision(env, p.env, p.planner, config, decision_index, args.graph);
   if (p.json) {
     std::cout << to_json(decision).dump() << '\n';
   } else {
     print_readable(args, seed, decision_index, decision);
   }
+  if (interrupt_requested()) throw Interrupted{};
 }
 
 }  // namespace

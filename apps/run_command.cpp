@@ -16,7 +16,8 @@
 // {"env", "env_config" (make_env's input, seed included), "planner", "planner_config"
 // (resolved), "episode", "seeds", "start"}, the input of `aags plan --from-trace`.
 // A progress line goes to stderr only when stderr is a terminal. Seeds: the study's scheme
-// (apps/planner_options.hpp).
+// (apps/planner_options.hpp). Ctrl-C stops the running search after its current trajectory;
+// the episode it was in is dropped (every line written is a whole episode), exit code 130.
 #include <unistd.h>
 
 #include <cstdio>
@@ -28,6 +29,7 @@
 #include "aags/experiment/episode_runner.hpp"
 #include "aags/experiment/files.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "planner_options.hpp"
 
 namespace aags::cli {
@@ -120,6 +122,7 @@ void run_episodes(const RunArguments& args) {
   make_episode_env(args.planner, episode_seeds(args.planner, master, first).trial);
   make_planner_config(args.planner, episode_seeds(args.planner, master, first).planner);
 
+  install_sigint_handler();
   const bool progress = isatty(STDERR_FILENO) == 1;
   const experiment::EpisodeOptions options{.record_trace = !args.trace.empty(),
                                            .record_decisions = args.trace_decisions};
@@ -131,6 +134,7 @@ void run_episodes(const RunArguments& args) {
     experiment::EpisodeResult episode =
         experiment::run_episode_by_name(env, args.planner.planner, config, seeds.env_steps, options);
     if (progress) std::cerr << "\r\033[K" << std::flush;
+    if (interrupt_requested()) throw Interrupted{};  // the episode was broken off: not written
     if (options.record_trace) {
       experiment::write_file_atomically("--trace", args.trace,
                                         trace_file(args, i, seeds, config, episode).dump() + "\n");
