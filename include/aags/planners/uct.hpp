@@ -165,6 +165,7 @@ class UctPlanner {
   // DecisionDiagnostics: what applies to a tree of means (root counts, margin; max_depth is
   // kept by plan()); no bounds (vacuous_fraction NaN), no known pairs, no belief functions.
   void diagnose(Decision& decision) const {
+    decision.diagnostics.root_counts.reserve(decision.actions.size());
     for (const ActionStatistics& a : decision.actions) decision.diagnostics.root_counts.push_back(a.count);
     decision.diagnostics.h_margin = recommendation_margin(decision.actions, v_min_, v_max_);
   }
