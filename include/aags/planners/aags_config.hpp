@@ -131,7 +131,21 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
        choice("profile", &C::profile, {"paper", "released"}, "a named set of keys")},
       [](const C& c) { c.belief_rules().validate(); },
       Profiles{"profile",
-               {{"paper", nlohmann::json::object()},
+               // The paper's rules as specified, listed so that "paper" keeps meaning them
+               // when a default changes (configs/sailing-paper.json pins this profile).
+               {{"paper",
+                 {{"node_bound", "hurwicz"},
+                  {"expand", "optimistic"},
+                  {"recommend", "hurwicz"},
+                  {"belief", "fixed_epsilon"},
+                  {"released_node_init", false},
+                  {"released_horizon_leaf", false},
+                  {"released_delta", false},
+                  {"released_propagation", false},
+                  {"released_known", false},
+                  {"released_frame", false},
+                  {"released_intervals", false},
+                  {"released_merge", false}}},
                 // The released code's rules, search and dist2belief, each its own key.
                 {"released",
                  {{"released_node_init", true},
