@@ -24,7 +24,7 @@ env = aags.Sailing(seed=2023)
 planner = aags.{planner}(env, budget=10**9, seed=1)
 print("planning", flush=True)
 try:
-    planner.plan(env.initial_state())
+    planner.plan(env.initial_state)
 except KeyboardInterrupt:
     print(time.monotonic(), flush=True)
 """

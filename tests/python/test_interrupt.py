@@ -20,7 +20,7 @@ env = aags.Sailing(seed=2023)
 planner = aags.{planner}(env, budget=10**9, horizon=50, seed=1)
 print("planning", flush=True)
 try:
-    planner.plan(env.initial_state())
+    planner.plan(env.initial_state)
 except KeyboardInterrupt:
     print("KeyboardInterrupt", time.monotonic(), flush=True)
     raise
@@ -54,7 +54,8 @@ def test_sigint_raises_keyboard_interrupt_while_planning_without_the_gil(planner
     assert any(line.startswith("KeyboardInterrupt") for line in lines), (lines, err)
     assert "returned" not in lines
     assert "KeyboardInterrupt" in err  # the traceback of the uncaught exception
-    assert code == 1  # Python's exit code for an uncaught KeyboardInterrupt raised in code
+    # An uncaught KeyboardInterrupt ends Python by SIGINT itself (as the shell expects).
+    assert code == -signal.SIGINT
 
 
 def test_sigint_during_run_episode_raises_keyboard_interrupt():
@@ -69,7 +70,7 @@ print("returned", flush=True)
     exit_code, lines, err, _ = interrupt_child(code)
     assert "returned" not in lines
     assert "KeyboardInterrupt" in err
-    assert exit_code == 1
+    assert exit_code == -signal.SIGINT
 
 
 def test_a_user_handler_that_does_not_raise_gets_the_interrupted_decision():
@@ -83,7 +84,7 @@ signal.signal(signal.SIGINT, lambda signum, frame: seen.append(signum))
 env = aags.Sailing(seed=2023)
 planner = aags.AAGS(env, budget=10**9, seed=1)
 print("planning", flush=True)
-d = planner.plan(env.initial_state())
+d = planner.plan(env.initial_state)
 print(d.stop_reason, d.samples < 10**9, seen == [signal.SIGINT], flush=True)
 """
     exit_code, lines, err, _ = interrupt_child(code)
@@ -99,10 +100,10 @@ env = aags.Sailing(seed=2023)
 planner = aags.GBOP(env, budget=10**9, seed=1)
 print("planning", flush=True)
 try:
-    planner.plan(env.initial_state())
+    planner.plan(env.initial_state)
 except KeyboardInterrupt:
     pass
-d = aags.GBOP(env, budget=300, seed=1).plan(env.initial_state())
+d = aags.GBOP(env, budget=300, seed=1).plan(env.initial_state)
 print(d.stop_reason, d.samples, flush=True)
 """
     exit_code, lines, err, _ = interrupt_child(code)
@@ -113,11 +114,11 @@ print(d.stop_reason, d.samples, flush=True)
 @pytest.mark.parametrize("planner", [aags.AAGS, aags.GBOP, aags.UCT])
 def test_stop_reason_and_max_seconds(planner):
     env = aags.Sailing(seed=2023)
-    d = planner(env, budget=400, seed=1).plan(env.initial_state())
+    d = planner(env, budget=400, seed=1).plan(env.initial_state)
     assert d.stop_reason == "budget"
     assert d.to_dict()["stop_reason"] == "budget"
     # A budget of 10^9 samples takes hours; 0.05 s ends the search long before.
-    d = planner(env, budget=10**9, max_seconds=0.05, max_nodes=200000, seed=1).plan(env.initial_state())
+    d = planner(env, budget=10**9, max_seconds=0.05, max_nodes=200000, seed=1).plan(env.initial_state)
     assert d.stop_reason == "max_seconds"
     assert 0 < d.samples < 10**9
     with pytest.raises(ValueError, match="max_seconds = -1"):
