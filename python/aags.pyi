@@ -272,7 +272,7 @@ class AAGS(Planner):
         released_delta: bool = False,  # [released] Δ(s) = 0.1 in τ(s) at every node
         released_propagation: bool = False,  # [released] backpropagation: the trajectory's nodes once each in a seeded random order; a node never queues the parent that created it
         released_known: bool = False,  # [released] (s, a) is known when N(s, a) > t(ε, 1 - confidence) = 17.64 at the defaults, whatever k
-        profile: str = "paper",  # a named set of keys (`paper`: the defaults; `released`: released_delta = true, released_horizon_leaf = true, released_known = true, released_node_init = true, released_propagation = true; explicit keys override the profile)
+        profile: str = "paper",  # a named set of keys (`paper`: belief = "fixed_epsilon", expand = "optimistic", node_bound = "hurwicz", recommend = "hurwicz", released_delta = false, released_frame = false, released_horizon_leaf = false, released_intervals = false, released_known = false, released_merge = false, released_node_init = false, released_propagation = false; `released`: released_delta = true, released_frame = true, released_horizon_leaf = true, released_intervals = true, released_known = true, released_merge = true, released_node_init = true, released_propagation = true; explicit keys override the profile)
     ) -> None: ...
     # END GENERATED
 
