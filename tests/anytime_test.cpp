@@ -19,6 +19,7 @@
 #include "aags/planners/gbop.hpp"
 #include "aags/planners/uct.hpp"
 
+#include "same_decision.hpp"
 #include "test_models.hpp"
 
 namespace aags {
@@ -125,18 +126,7 @@ TYPED_TEST(Anytime, AnUnreachedTimeLimitChangesNothing) {
   for (int decision = 0; decision < 3; ++decision) {
     const Decision a = unlimited.plan(decision);
     const Decision b = limited.plan(decision);
-    EXPECT_EQ(a.action, b.action);
-    EXPECT_EQ(a.samples, b.samples);
-    EXPECT_EQ(a.trajectories, b.trajectories);
-    EXPECT_EQ(a.nodes, b.nodes);
-    EXPECT_EQ(a.stop_reason, b.stop_reason);
-    ASSERT_EQ(a.actions.size(), b.actions.size());
-    for (std::size_t i = 0; i < a.actions.size(); ++i) {
-      EXPECT_EQ(a.actions[i].lower, b.actions[i].lower);
-      EXPECT_EQ(a.actions[i].upper, b.actions[i].upper);
-      EXPECT_EQ(a.actions[i].value, b.actions[i].value);
-      EXPECT_EQ(a.actions[i].count, b.actions[i].count);
-    }
+    aags::testing::expect_same_decision(a, b);
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Runs the built `aags` binary (AAGS_CLI_PATH, defined by tests/CMakeLists.txt) the way a
 // user would, for the command-line tests: its exit code, stdout and stderr.
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,6 +16,26 @@
 #include <nlohmann/json.hpp>
 
 namespace aags::testing_cli {
+
+// Starts the aags binary with `args` (no shell) in a child process, its stdout and stderr
+// written to the files `out_path` and `err_path` (e.g. "/dev/null"); returns the child's pid
+// for waitpid / kill.
+inline pid_t spawn_cli(const std::vector<std::string>& args, const std::string& out_path,
+                       const std::string& err_path) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::dup2(::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 1);
+    ::dup2(::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644), 2);
+    std::vector<std::string> copy = args;
+    std::string program = AAGS_CLI_PATH;
+    std::vector<char*> argv = {program.data()};
+    for (auto& a : copy) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
 
 struct CliRun {
   int exit_code;

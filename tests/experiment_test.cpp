@@ -30,6 +30,7 @@
 #include "aags/experiment/runner.hpp"
 #include "aags/experiment/study.hpp"
 #include "aags/rng.hpp"
+#include "cli_runner.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -55,21 +56,7 @@ std::string read_file(const fs::path& path) {
 // Runs the aags binary with `args` (no shell), capturing stdout and stderr.
 Result run_cli(const std::vector<std::string>& args, const fs::path& scratch) {
   const fs::path out_path = scratch / "stdout.txt", err_path = scratch / "stderr.txt";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(out, 1);
-    ::dup2(err, 2);
-    std::vector<char*> argv;
-    std::string program = AAGS_CLI_PATH;
-    argv.push_back(program.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    _exit(127);
-  }
+  const pid_t pid = aags::testing_cli::spawn_cli(args, out_path.string(), err_path.string());
   int status = 0;
   ::waitpid(pid, &status, 0);
   Result result;
@@ -182,22 +169,7 @@ TEST_F(ExperimentTest, RecordsDoNotDependOnTheThreadCount) {
 }
 
 // Starts `aags experiment ...` in the background (stdout and stderr to /dev/null).
-pid_t start_cli(const std::vector<std::string>& args) {
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int null = ::open("/dev/null", O_WRONLY);
-    ::dup2(null, 1);
-    ::dup2(null, 2);
-    std::vector<std::string> copy = args;
-    std::string program = AAGS_CLI_PATH;
-    std::vector<char*> argv = {program.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
+pid_t start_cli(const std::vector<std::string>& args) { return aags::testing_cli::spawn_cli(args, "/dev/null", "/dev/null"); }
 
 // Checks what a killed run left in trials.jsonl: complete lines that parse as records, no
 // (trial, label) twice, at most one partial line and only at the end. Returns the number

@@ -25,6 +25,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_runner.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -51,21 +53,7 @@ class InterruptCli : public ::testing::Test {
   // Starts the binary with `args`, stdout and stderr to files of the scratch directory.
   pid_t start(const std::vector<std::string>& args) {
     const fs::path out = scratch_ / "stdout.txt", err = scratch_ / "stderr.txt";
-    const pid_t pid = fork();
-    if (pid == 0) {
-      const int out_fd = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err_fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      ::dup2(out_fd, 1);
-      ::dup2(err_fd, 2);
-      std::vector<std::string> copy = args;
-      std::string program = AAGS_CLI_PATH;
-      std::vector<char*> argv = {program.data()};
-      for (auto& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      ::execv(program.c_str(), argv.data());
-      _exit(127);
-    }
-    return pid;
+    return aags::testing_cli::spawn_cli(args, out.string(), err.string());
   }
 
   // Whether `pid` catches SIGINT (its handler is installed).

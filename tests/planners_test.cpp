@@ -22,6 +22,7 @@
 
 #include "aags/error.hpp"
 #include "aags/planners/decision_json.hpp"
+#include "same_decision.hpp"
 #include "test_models.hpp"
 
 namespace aags {
@@ -102,20 +103,7 @@ TEST_P(AllPlanners, NeverExceedsTheBudget) {
   }
 }
 
-// Two decisions are the same search: same action, statistics and root bounds.
-void expect_same_decision(const Decision& a, const Decision& b) {
-  EXPECT_EQ(a.action, b.action);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.nodes, b.nodes);
-  EXPECT_EQ(a.trajectories, b.trajectories);
-  ASSERT_EQ(a.actions.size(), b.actions.size());
-  for (std::size_t i = 0; i < a.actions.size(); ++i) {
-    EXPECT_EQ(a.actions[i].lower, b.actions[i].lower);
-    EXPECT_EQ(a.actions[i].upper, b.actions[i].upper);
-    EXPECT_EQ(a.actions[i].value, b.actions[i].value);
-    EXPECT_EQ(a.actions[i].count, b.actions[i].count);
-  }
-}
+using aags::testing::expect_same_decision;
 
 TEST_P(AllPlanners, SameSeedSameDecision) {
   const TabularModel stochastic = testing::make_stochastic();
