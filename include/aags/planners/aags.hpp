@@ -150,6 +150,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
                                             : NodeBound::kHurwicz;
     expand_all_first_ = c.expand == "all_first";
     recommend_conditioned_ = c.recommend == "conditioned";
+    backup_variants_ = node_bound_ != NodeBound::kHurwicz || c.released_node_init || c.released_horizon_leaf ||
+                       c.released_delta || c.released_merge;
   }
 
   // ---- Read-only views of the last search beyond GraphSearch's --------------------------
@@ -297,18 +299,22 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     }
   }
 
+  // The edge's memoised belief function; looked up again only when N(s, a) has changed (the
+  // lookup is kept out of line: the check is on the hottest path, the lookup rare).
   const BeliefFunction& belief(EdgeId edge) {
-    const Edge& e = this->graph_.edge(edge);
-    if (edge_belief_count_[edge] != e.count) {
-      scratch_counts_.resize(e.successors.size());
-      for (std::size_t i = 0; i < e.successors.size(); ++i) scratch_counts_[i] = e.successors[i].count;
-      edge_belief_[edge] = &dist2belief_(scratch_counts_);
-      edge_belief_count_[edge] = e.count;
-    }
+    if (edge_belief_count_[edge] != this->graph_.edge(edge).count) [[unlikely]] refresh_belief(edge);
     return *edge_belief_[edge];
+  }
+  [[gnu::noinline]] void refresh_belief(EdgeId edge) {
+    const Edge& e = this->graph_.edge(edge);
+    scratch_counts_.resize(e.successors.size());
+    for (std::size_t i = 0; i < e.successors.size(); ++i) scratch_counts_[i] = e.successors[i].count;
+    edge_belief_[edge] = &dist2belief_(scratch_counts_);
+    edge_belief_count_[edge] = e.count;
   }
 
   // Q⁻(s,a), Q⁺(s,a) of a sampled edge: the belief function's lower and upper expectations.
+  template <bool kVariants>
   void backup_edge(EdgeId edge) {
     const Edge& e = this->graph_.edge(edge);
     const BeliefFunction& m = belief(edge);
@@ -324,7 +330,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     }
     const std::span<const double> lower(scratch_lower_.data(), k), upper(scratch_upper_.data(), k);
     auto& bounds = this->bounds_;
-    if (this->config_.released_merge && k + 1 >= static_cast<std::size_t>(this->config_.k_max)) {
+    if (kVariants && this->config_.released_merge && k + 1 >= static_cast<std::size_t>(this->config_.k_max)) {
       bounds.edge_lower[edge] = released_merge_expectation(e, lower, /*upper=*/false);
       bounds.edge_upper[edge] = released_merge_expectation(e, upper, /*upper=*/true);
       return;
@@ -373,22 +379,31 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   }
 
   // Recomputes Q⁻, Q⁺ of every action of `node` (which has actions), then a*, L, U; returns τ.
-  double backup(NodeId node) {
+  // The paper's rules take the lean instantiation: the variants' bookkeeping (sampled-only
+  // a*, kept initial bounds, max node bounds, the released Δ and merge) costs a few
+  // instructions per action on the hottest path, so it is compiled in only when a variant
+  // that needs it is on (backup_variants_, set once at construction).
+  double backup(NodeId node) { return backup_variants_ ? backup_impl<true>(node) : backup_impl<false>(node); }
+
+  template <bool kVariants>
+  double backup_impl(NodeId node) {
     const auto& graph = this->graph_;
     auto& bounds = this->bounds_;
     const double alpha = this->config_.alpha, gamma = this->config_.gamma, tol = this->tolerance_;
     const std::size_t n = graph.num_actions(node);
     double best_h = -INFINITY;
     double second_h = -INFINITY;
-    double best_sampled_h = -INFINITY;  // node_bound = sampled
+    [[maybe_unused]] double best_sampled_h = -INFINITY;  // node_bound = sampled
     if (scratch_node_h_.size() < n) scratch_node_h_.resize(n);  // scratch only grows
     for (std::size_t a = 0; a < n; ++a) {
       const EdgeId edge = graph.edge_id(node, a);
       const bool sampled = graph.edge(edge).count > 0;
-      if (sampled) backup_edge(edge);
+      if (sampled) backup_edge<kVariants>(edge);
       const double h = hurwicz(bounds.edge_lower[edge], bounds.edge_upper[edge], alpha);
       scratch_node_h_[a] = h;
-      if (sampled) best_sampled_h = std::max(best_sampled_h, h);
+      if constexpr (kVariants) {
+        if (sampled) best_sampled_h = std::max(best_sampled_h, h);
+      }
       if (h > best_h) {
         second_h = best_h;
         best_h = h;
@@ -396,21 +411,25 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
         second_h = h;
       }
     }
-    const bool any_sampled = best_sampled_h > -INFINITY;
-    if (!any_sampled && keep_initial_[node] != 0) {  // released_node_init / _horizon_leaf
-      node_threshold_[node] = tol;
-      return tol;
-    }
-    keep_initial_[node] = 0;
     std::size_t best = 0;  // a*: the first action within tol of the greatest H
-    if (node_bound_ == NodeBound::kSampled && any_sampled) {  // ... among the sampled actions
-      while (graph.edge(node, best).count == 0 || scratch_node_h_[best] < best_sampled_h - tol) ++best;
+    if constexpr (kVariants) {
+      const bool any_sampled = best_sampled_h > -INFINITY;
+      if (!any_sampled && keep_initial_[node] != 0) {  // released_node_init / _horizon_leaf
+        node_threshold_[node] = tol;
+        return tol;
+      }
+      keep_initial_[node] = 0;
+      if (node_bound_ == NodeBound::kSampled && any_sampled) {  // ... among the sampled actions
+        while (graph.edge(node, best).count == 0 || scratch_node_h_[best] < best_sampled_h - tol) ++best;
+      } else {
+        while (scratch_node_h_[best] < best_h - tol) ++best;
+      }
     } else {
       while (scratch_node_h_[best] < best_h - tol) ++best;
     }
     const EdgeId chosen = graph.edge_id(node, best);
     chosen_[node] = best;
-    if (node_bound_ == NodeBound::kMax) {
+    if (kVariants && node_bound_ == NodeBound::kMax) {
       double lower = -INFINITY, upper = -INFINITY;
       for (std::size_t a = 0; a < n; ++a) {
         const EdgeId edge = graph.edge_id(node, a);
@@ -423,7 +442,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       bounds.node_lower[node] = bounds.edge_lower[chosen];
       bounds.node_upper[node] = bounds.edge_upper[chosen];
     }
-    const double delta = this->config_.released_delta ? 0.1 : n > 1 ? best_h - second_h : 0.0;
+    const double delta = kVariants && this->config_.released_delta ? 0.1 : n > 1 ? best_h - second_h : 0.0;
     node_threshold_[node] = std::max(this->config_.beta_scale * (1.0 - gamma) / gamma * delta, tol);
     return node_threshold_[node];
   }
@@ -434,6 +453,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   NodeBound node_bound_ = NodeBound::kHurwicz;
   bool expand_all_first_ = false;
   bool recommend_conditioned_ = false;
+  bool backup_variants_ = false;  // a variant that backup_impl<true> handles is on
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
   // Per node.
   std::vector<double> node_threshold_;
