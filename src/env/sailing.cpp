@@ -293,10 +293,17 @@ double Sailing::reward(int departure_wind, int new_heading, Cell next) const noe
   return value;
 }
 
-void Sailing::update_wind(State& state, Rng& rng) const {
+void Sailing::update_wind(State& state, Rng& shared_rng) const {
   const auto n = static_cast<std::uint32_t>(cells());
+  // A local copy of the generator: the compiler cannot keep a referenced generator's state in
+  // registers across the writes to the wind words (they might alias it), and this loop is
+  // most of a study's time. The draws are the same; the state is written back at the end.
+  Rng rng = shared_rng;
   const std::uint32_t k = changes_(rng);
-  if (k == 0) return;
+  if (k == 0) {
+    shared_rng = rng;
+    return;
+  }
   std::uint64_t sign_bits = 0;
   int signs_left = 0;
   auto turn = [&](std::uint32_t cell) {
@@ -317,6 +324,7 @@ void Sailing::update_wind(State& state, Rng& rng) const {
     chosen[t >> 6] |= std::uint64_t{1} << (t & 63);
     turn(t);
   }
+  shared_rng = rng;
 }
 
 Transition<SailingState> Sailing::step(const State& state, Action action, Rng& rng) const {
