@@ -152,11 +152,12 @@ class GridWorld(_Environment):
         size: Union[int, Sequence[int]] = [50, 50],  # grid size: N (N × N) or [W, H]
         slip_prob: float = 0.1,  # probability of staying in place instead of moving
         start: Optional[Sequence[int]] = None,  # start cell (null: drawn from the seed)
-        goal: Optional[Sequence[int]] = None,  # goal cell, terminal (null: drawn from the seed)
+        goal: Optional[Sequence[int]] = None,  # goal cell (null: drawn from the seed)
         trap: Optional[Sequence[int]] = None,  # centre of the trap's reward bump (null: no trap)
         trap_radius: float = 5.0,  # radius of the trap's bump
         goal_radius: float = 5.0,  # radius of the goal's reward bump
         step_cost: float = 0.01,  # cost of every step
+        goal_terminal: bool = True,  # the goal ends the episode (false: it pays each step spent on it)
         time_limit: int = 100,  # steps of an episode
         seed: int = 0,  # draws an absent start (stream 1) and goal (stream 2)
     ) -> None: ...
@@ -172,11 +173,12 @@ class GridTunnel(GridWorld):
         size: Union[int, Sequence[int]] = [35, 11],  # grid size: N (N × N) or [W, H]
         slip_prob: float = 0.0,  # probability of staying in place instead of moving
         start: Optional[Sequence[int]] = [25, 5],  # start cell (null: drawn from the seed)
-        goal: Optional[Sequence[int]] = [10, 5],  # goal cell, terminal (null: drawn from the seed)
+        goal: Optional[Sequence[int]] = [10, 5],  # goal cell (null: drawn from the seed)
         trap: Optional[Sequence[int]] = [27, 5],  # centre of the trap's reward bump (null: no trap)
         trap_radius: float = 5.0,  # radius of the trap's bump
         goal_radius: float = 5.0,  # radius of the goal's reward bump
         step_cost: float = 0.01,  # cost of every step
+        goal_terminal: bool = True,  # the goal ends the episode (false: it pays each step spent on it)
         time_limit: int = 100,  # steps of an episode
         seed: int = 0,  # draws an absent start (stream 1) and goal (stream 2)
     ) -> None: ...

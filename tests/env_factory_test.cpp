@@ -109,6 +109,8 @@ TEST(MakeEnv, GridDefaults) {
   EXPECT_EQ(tunnel.goal(), (Cell{10, 5}));
   EXPECT_EQ(tunnel.initial_state(), (GridState{25, 5}));
   EXPECT_EQ(tunnel.trap(), (Cell{27, 5}));
+  EXPECT_TRUE(tunnel.config().goal_terminal);
+  EXPECT_FALSE(std::get<GridWorld>(make_env("grid_tunnel", {{"goal_terminal", false}})).config().goal_terminal);
   const GridWorld custom =
       std::get<GridWorld>(make_env("grid_tunnel", {{"trap", {20, 3}}, {"trap_radius", 2}, {"slip_prob", 0.5}}));
   EXPECT_EQ(custom.trap(), (Cell{20, 3}));

@@ -59,6 +59,27 @@ TEST(GridWorld, RewardCasesAndTerminalGoal) {
   EXPECT_NEAR(step_from(env, {13, 10}, 2).reward, 1.0 - 10.0 / 25.0, 1e-12);  // to (13,11): d = √10
 }
 
+TEST(GridWorld, GoalNotTerminalPaysEveryStepOnIt) {
+  GridConfig config = open_grid();
+  config.goal_terminal = false;
+  const GridWorld env(config);
+  // Arriving pays 1 and the episode goes on; standing on the goal ("stay") pays 1 again.
+  auto t = step_from(env, {9, 10}, 3);
+  EXPECT_DOUBLE_EQ(t.reward, 1.0);
+  EXPECT_FALSE(t.terminal);
+  t = step_from(env, {10, 10}, 4);
+  EXPECT_EQ(t.next, (GridState{10, 10}));
+  EXPECT_DOUBLE_EQ(t.reward, 1.0);
+  EXPECT_FALSE(t.terminal);
+  // The tunnel with this key: the goal (1 per step) is worth more than the trap (0.49 per step).
+  GridConfig tunnel = grid_tunnel_config();
+  tunnel.goal_terminal = false;
+  const GridWorld tunnel_env(tunnel);
+  EXPECT_DOUBLE_EQ(step_from(tunnel_env, {10, 5}, 4).reward, 1.0);
+  EXPECT_FALSE(step_from(tunnel_env, {10, 5}, 4).terminal);
+  EXPECT_NEAR(step_from(tunnel_env, {27, 5}, 4).reward, 0.49, 1e-12);
+}
+
 TEST(GridWorld, RewardAtDistanceRootTen) {
   const GridWorld env(open_grid());
   // (13,11): goal - p' = (-3,-1), d² = 10 -> 1 - 10/25 = 0.6.

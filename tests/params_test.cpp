@@ -67,9 +67,9 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
                  {"reef_reward", -400.0}, {"goal_reward", 1100.0}, {"step_cost", 0.01}, {"shoal_penalty", 0.1},
                  {"shoal_width", 10}, {"goal_radius", 5.0}, {"near_goal_bonus", 1000.0}, {"seed", 0}}},
     {"grid_world", {{"size", {50, 50}}, {"slip_prob", 0.1}, {"start", nullptr}, {"goal", nullptr}, {"trap", nullptr},
-                    {"trap_radius", 5.0}, {"goal_radius", 5.0}, {"step_cost", 0.01}, {"time_limit", 100}, {"seed", 0}}},
+                    {"trap_radius", 5.0}, {"goal_radius", 5.0}, {"step_cost", 0.01}, {"goal_terminal", true}, {"time_limit", 100}, {"seed", 0}}},
     {"grid_tunnel", {{"size", {35, 11}}, {"slip_prob", 0.0}, {"start", {25, 5}}, {"goal", {10, 5}}, {"trap", {27, 5}},
-                     {"trap_radius", 5.0}, {"goal_radius", 5.0}, {"step_cost", 0.01}, {"time_limit", 100}, {"seed", 0}}},
+                     {"trap_radius", 5.0}, {"goal_radius", 5.0}, {"step_cost", 0.01}, {"goal_terminal", true}, {"time_limit", 100}, {"seed", 0}}},
 };
 
 TEST(ParameterTables, DefaultsAreThePapersValues) {
@@ -98,7 +98,7 @@ TEST(ParameterTables, KeysInTableOrder) {
   EXPECT_THAT(names("gbop"), ::testing::ElementsAre("gamma", "budget", "max_seconds", "horizon", "seed", "max_nodes",
                                                     "reuse_graph", "tolerance"));
   EXPECT_THAT(names("grid_world"), ::testing::ElementsAre("size", "slip_prob", "start", "goal", "trap", "trap_radius",
-                                                          "goal_radius", "step_cost", "time_limit", "seed"));
+                                                          "goal_radius", "step_cost", "goal_terminal", "time_limit", "seed"));
 }
 
 struct Boundary {
@@ -221,7 +221,7 @@ TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
             "horizon, seed, max_nodes (did you mean \"rollout\"?)");
   EXPECT_EQ(error_of("grid_tunnel", {{"zzzzzzzz", 1}}),
             "grid_tunnel env-config: zzzzzzzz = 1 is invalid: unknown key; allowed keys: size, slip_prob, start, goal, "
-            "trap, trap_radius, goal_radius, step_cost, time_limit, seed");
+            "trap, trap_radius, goal_radius, step_cost, goal_terminal, time_limit, seed");
   // The study reader uses the same check for its own keys.
   const json study = {{"env", "grid_world"}, {"trails", 3}, {"trials", 1}, {"master_seed", 0},
                       {"planners", {{{"planner", "uct"}}}}};
@@ -276,7 +276,7 @@ TEST(ParameterTables, RoundTrip) {
                    {"reef_reward", -1.0}, {"goal_reward", 2.0}, {"step_cost", 0.5}, {"shoal_penalty", 0.25},
                    {"shoal_width", 2}, {"goal_radius", 3.0}, {"near_goal_bonus", 4.0}, {"seed", 99}}},
       {"grid_world", {{"size", {7, 3}}, {"slip_prob", 0.5}, {"start", {1, 1}}, {"goal", {6, 2}}, {"trap", {3, 1}},
-                      {"trap_radius", 2.0}, {"goal_radius", 1.5}, {"step_cost", 0.0}, {"time_limit", 9}, {"seed", 1}}},
+                      {"trap_radius", 2.0}, {"goal_radius", 1.5}, {"step_cost", 0.0}, {"goal_terminal", false}, {"time_limit", 9}, {"seed", 1}}},
   };
   for (const auto& [table, config] : cases) {
     EXPECT_EQ(resolve(table, config), config) << table;

@@ -70,7 +70,7 @@ Transition<GridState> GridWorld::step(const State& state, Action action, Rng& rn
     const Cell moved{state.x + kGridMoveDx[action], state.y + kGridMoveDy[action]};
     if (moved.x >= 0 && moved.x < config_.width && moved.y >= 0 && moved.y < config_.height) next = moved;
   }
-  return {{next.x, next.y}, reward(next), next == goal_};
+  return {{next.x, next.y}, reward(next), config_.goal_terminal && next == goal_};
 }
 
 nlohmann::json GridWorld::to_json() const {

@@ -4,7 +4,8 @@
 //
 // Actions: 0 S (0,-1), 1 W (-1,0), 2 N (0,1), 3 E (1,0), 4 stay (0,0). With probability
 // slip_prob the agent stays in place instead of moving; a move that leaves the grid stays.
-// The goal is terminal. Reward of arriving at p', d = ||goal - p'||, d_trap = ||trap - p'||:
+// The goal is terminal unless goal_terminal is false (then standing on it pays 1 per step, the
+// tunnel as its caption intends: the goal worth more than the trap). Reward of arriving at p', d = ||goal - p'||, d_trap = ||trap - p'||:
 //   with a trap and d_trap < trap_radius:  -step_cost + (1 - (d_trap/trap_radius)²)/2
 //   else if d < goal_radius:               1 - (d/goal_radius)²
 //   else:                                  -step_cost
@@ -50,6 +51,7 @@ struct GridConfig {
   double trap_radius = 5.0;
   double goal_radius = 5.0;
   double step_cost = 0.01;
+  bool goal_terminal = true;
   int time_limit = 100;
   std::uint64_t seed = 0;
 
@@ -75,11 +77,12 @@ inline const params::Table<GridConfig>& GridConfig::parameters() {
                                  }),
        number("slip_prob", &C::slip_prob, closed(0, 1), "probability of staying in place instead of moving"),
        env_params::cell_entry<C>("start", &C::start, "start cell (null: drawn from the seed)"),
-       env_params::cell_entry<C>("goal", &C::goal, "goal cell, terminal (null: drawn from the seed)"),
+       env_params::cell_entry<C>("goal", &C::goal, "goal cell (null: drawn from the seed)"),
        env_params::cell_entry<C>("trap", &C::trap, "centre of the trap's reward bump (null: no trap)"),
        number("trap_radius", &C::trap_radius, above(0), "radius of the trap's bump"),
        number("goal_radius", &C::goal_radius, above(0), "radius of the goal's reward bump"),
        number("step_cost", &C::step_cost, at_least(0), "cost of every step"),
+       flag("goal_terminal", &C::goal_terminal, "the goal ends the episode (false: it pays each step spent on it)"),
        number("time_limit", &C::time_limit, at_least(1), "steps of an episode"),
        number("seed", &C::seed, any(), "draws an absent start (stream 1) and goal (stream 2)")},
       &GridConfig::check_cells);
