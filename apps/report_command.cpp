@@ -1,7 +1,10 @@
-// `aags report DIR [--baseline LABEL] [--csv] [--json]`: the summary table of a study
-// per entry: mean and 95% bootstrap CI of total reward and reef steps, the
-// paired difference to the baseline (the first UCT entry by default), and the mean
-// h_margin and vacuous_fraction of the decisions (report.hpp).
+// `aags report DIR [--baseline LABEL [--pair-by KEY]] [--reference LABEL] [--csv] [--json]`:
+// the summary table of a study per entry: mean and 95% bootstrap CI of total reward and reef
+// steps, the paired difference to the baseline (the first UCT entry by default; with
+// --pair-by, the baseline entry with the entry's value of KEY), the mean h_margin and
+// vacuous_fraction of the decisions, and with --reference (a study of mode "decisions")
+// the agreement of the first decisions with the reference entry's (report.hpp).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <optional>
@@ -25,6 +28,8 @@ void add_report_command(CLI::App& app) {
   struct Arguments {
     std::string dir;
     std::optional<std::string> baseline;
+    std::optional<std::string> pair_by;
+    std::optional<std::string> reference;
     bool csv = false;
     bool json = false;
   };
@@ -32,13 +37,27 @@ void add_report_command(CLI::App& app) {
   CLI::App* command = app.add_subcommand("report", "Summary of a study: means, 95% bootstrap CIs, paired differences");
   command->add_option("DIR", args->dir, "Study directory written by `aags experiment`")->required();
   command->add_option("--baseline", args->baseline, "Label of the baseline entry (default: the first UCT entry)");
+  command->add_option("--pair-by", args->pair_by,
+                      "Compare each entry with the baseline entry of its value of this params key (e.g. budget: AAGS at "
+                      "budget b with UCT at budget b); --baseline then names the sweep's label, e.g. UCT for \"UCT "
+                      "budget=500\"");
+  command->add_option("--reference", args->reference,
+                      "Label of the reference entry: per entry, the share of trials whose first action equals the "
+                      "reference's, with the chance level and a 95% Wilson CI (studies of \"mode\": \"decisions\")");
   command->add_flag("--csv", args->csv, "Also write DIR/summary.csv");
   command->add_flag("--json", args->json, "Print the summary as one JSON line instead of a table");
   command->callback([args] {
     const std::filesystem::path dir = args->dir;
     const nlohmann::json config = experiment::read_config_file(dir);
     const auto records = experiment::read_trials(dir);
-    const experiment::StudyReport report = experiment::summarize(config, records, args->baseline, "--baseline");
+    experiment::ReportOptions options;
+    options.baseline = args->baseline;
+    options.pair_by = args->pair_by;
+    options.reference = args->reference;
+    options.baseline_field = "--baseline";
+    options.pair_by_field = "--pair-by";
+    options.reference_field = "--reference";
+    const experiment::StudyReport report = experiment::summarize(config, records, options);
     if (args->csv) {
       experiment::write_file_atomically("--csv", dir / "summary.csv", experiment::format_csv(report));
     }
@@ -53,11 +72,25 @@ void add_report_command(CLI::App& app) {
         if (e.reef_difference) item["reef_difference"] = interval_json(*e.reef_difference);
         item["h_margin"] = e.h_margin ? nlohmann::json(*e.h_margin) : nlohmann::json();
         item["vacuous_fraction"] = e.vacuous_fraction ? nlohmann::json(*e.vacuous_fraction) : nlohmann::json();
+        item["baseline"] = e.baseline ? nlohmann::json(*e.baseline) : nlohmann::json();
+        if (report.reference) {
+          if (e.agreement) {
+            const experiment::Agreement& a = *e.agreement;
+            item["agreement"] = {{"compared", a.compared}, {"agreed", a.agreed}, {"rate", interval_json(a.rate)},
+                                 {"chance", a.chance},
+                                 {"kappa", std::isfinite(a.kappa) ? nlohmann::json(a.kappa) : nlohmann::json()}};
+          } else {
+            item["agreement"] = nullptr;
+          }
+        }
         entries.push_back(item);
       }
-      print_json_line({{"baseline", report.baseline ? nlohmann::json(*report.baseline) : nlohmann::json()},
-                       {"expected_trials", report.expected_trials},
-                       {"entries", entries}});
+      nlohmann::json summary = {{"baseline", report.baseline ? nlohmann::json(*report.baseline) : nlohmann::json()},
+                                {"expected_trials", report.expected_trials},
+                                {"entries", entries}};
+      if (report.pair_by) summary["pair_by"] = *report.pair_by;
+      if (report.reference) summary["reference"] = *report.reference;
+      print_json_line(summary);
     } else {
       std::cout << experiment::format_table(report);
     }

@@ -1,13 +1,20 @@
 #!/usr/bin/python3
 """Figures of a study directory written by `aags experiment` (paper Figs. 1, 3-5).
 
-Usage: /usr/bin/python3 scripts/plot_results.py DIR [--out FIGDIR] [--window W]
+Usage: /usr/bin/python3 scripts/plot_results.py DIR [--out FIGDIR] [--window W] [--by KEY]
                                                 [--episode-label LABEL] [--episode-trial I]
 
 Writes PNGs into FIGDIR (default DIR/figures):
   reward_vs_distance.png  total reward against initial start-goal distance, two panels:
-                          (a) UCT, GBOP and AAGS alpha=0, (b) AAGS per alpha (paper Fig. 5);
+                          (a) UCT, GBOP and AAGS alpha=0, (b) AAGS per swept key, e.g. per
+                          alpha (paper Fig. 5) or per budget;
   reef_vs_distance.png    reef steps against initial distance, same panels (paper Fig. 4);
+  by_KEY.png              sailing studies that sweep KEY (a params key whose value differs
+                          between entries of one planner, e.g. alpha or budget; or --by KEY):
+                          (a) mean total reward and (b) mean reef steps against KEY with 95%
+                          normal intervals (mean +- 1.96 SE over the trials), one line per
+                          series (the entries that differ only in KEY, named by their label
+                          without " KEY=value"), an entry without KEY a dashed level;
   tunnel_paths.png        grid studies with --record-episodes: the agent's path for each
                           alpha (columns) and horizon (rows) (paper Fig. 1);
   sailing_episode.png     sailing studies with --record-episodes: one episode drawn over
@@ -78,10 +85,115 @@ def entry_groups(config, records):
     return baselines, per_alpha
 
 
+def value_text(value):
+    """A sweep value as a label shows it (study.hpp): a string as is, anything else as JSON."""
+    return value if isinstance(value, str) else json.dumps(value)
+
+
+def entry_value(entry, records, key):
+    """The entry's value of `key`: its config params' (as written), else its records' resolved params'."""
+    if key in entry.get("params", {}):
+        return entry["params"][key]
+    for r in records:
+        if r["label"] == entry["label"] and key in r.get("params", {}):
+            return r["params"][key]
+    return None
+
+
+def swept_keys(config, planners=None):
+    """The params keys whose value differs between two config entries of one planner, in
+    the order of their first appearance (only the entries of `planners` when given)."""
+    keys, values = [], {}
+    for entry in config["planners"]:
+        if planners is not None and entry["planner"] not in planners:
+            continue
+        for key, value in entry.get("params", {}).items():
+            if key == "seed":
+                continue
+            seen = values.setdefault((entry["planner"], key), [])
+            if value not in seen:
+                seen.append(value)
+            if len(seen) > 1 and key not in keys:
+                keys.append(key)
+    return keys
+
+
+def series_by_key(config, records, key):
+    """[(name, [(value, records), ...]), ...] in config order: entries that differ only in
+    `key` form one series, named by the label without " key=value"; an entry without the
+    key is a series with the value None."""
+    by_label = {}
+    for r in records:
+        by_label.setdefault(r["label"], []).append(r)
+    series = {}
+    for entry in config["planners"]:
+        rs = by_label.get(entry["label"], [])
+        if not rs:
+            continue
+        value = entry_value(entry, records, key)
+        others = {k: v for k, v in entry.get("params", {}).items() if k != key}
+        group = (entry["planner"], json.dumps(others, sort_keys=True))
+        name = entry["label"]
+        if value is not None:
+            token = f" {key}={value_text(value)}"
+            name = name.replace(token, "", 1) if token in name else name.replace(value_text(value), key)
+        series.setdefault(group, [name, []])[1].append((value, rs))
+    return [(name, points) for name, points in series.values()]
+
+
+def plot_by_key(config, records, key, path):
+    """Mean total reward (a) and reef steps (b) against `key`, one line per series."""
+    groups = series_by_key(config, records, key)
+    xs = [v for _, points in groups for v, _ in points if isinstance(v, (int, float)) and not isinstance(v, bool)]
+    numeric = len(xs) > 0 and all(isinstance(v, (int, float)) and not isinstance(v, bool)
+                                  for _, points in groups for v, _ in points if v is not None)
+    categories = [] if numeric else sorted({value_text(v) for _, points in groups for v, _ in points if v is not None})
+    log_x = numeric and min(xs) > 0 and max(xs) / min(xs) >= 20
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8))
+    for ax, metric, ylabel, title in [(axes[0], "total_reward", "total reward", f"(a) total reward per {key}"),
+                                      (axes[1], "reef_steps", "reef steps", f"(b) reef steps per {key}")]:
+        for index, (name, points) in enumerate(groups):
+            colour = f"C{index % 10}"
+            rows = []
+            for value, rs in points:
+                ys = np.array([r[metric] for r in rs], float)
+                half = 1.96 * ys.std(ddof=1) / math.sqrt(len(ys)) if len(ys) > 1 else 0.0
+                rows.append((value, ys.mean(), half, len(ys)))
+            n = max(row[3] for row in rows)
+            if len(rows) == 1 and rows[0][0] is None:
+                _, mean, half, _ = rows[0]
+                ax.axhline(mean, ls="--", lw=1.2, color=colour, label=f"{name} (no {key}; n={n})")
+                ax.axhspan(mean - half, mean + half, color=colour, alpha=0.08, linewidth=0)
+                continue
+            rows = [row for row in rows if row[0] is not None]
+            if numeric:
+                rows.sort(key=lambda row: row[0])
+                x = [row[0] for row in rows]
+            else:
+                x = [categories.index(value_text(row[0])) for row in rows]
+            ax.errorbar(x, [row[1] for row in rows], yerr=[row[2] for row in rows], marker="o", capsize=3,
+                        color=colour, label=f"{name} (n={n})")
+        if log_x:
+            ax.set_xscale("log")
+        if not numeric:
+            ax.set_xticks(range(len(categories)), categories)
+        ax.set_title(title)
+        ax.set_xlabel(key)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"mean over trials per {key}; bars = 95% normal interval (mean ± 1.96 SE)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def plot_metric(config, records, metric, ylabel, path, window):
     baselines, per_alpha = entry_groups(config, records)
+    aags_keys = swept_keys(config, planners=("aags",))
+    per = ", ".join(aags_keys) if aags_keys else "entry"
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
-    panels = [(axes[0], baselines, "(a) baselines and robust AAGS"), (axes[1], per_alpha, "(b) AAGS per alpha")]
+    panels = [(axes[0], baselines, "(a) baselines and robust AAGS"), (axes[1], per_alpha, f"(b) AAGS per {per}")]
     for ax, group, title in panels:
         colours = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(group)))) if group is per_alpha else [None] * len(group)
         for (label, rs), colour in zip(group, colours):
@@ -208,6 +320,8 @@ def main(argv):
     parser.add_argument("dir")
     parser.add_argument("--out", help="figure directory (default DIR/figures)")
     parser.add_argument("--window", type=int, default=0, help="moving-average window in trials")
+    parser.add_argument("--by", action="append", metavar="KEY",
+                        help="draw by_KEY.png for this params key (repeatable; default: every swept key)")
     parser.add_argument("--episode-label", help="label of the sailing episode to draw")
     parser.add_argument("--episode-trial", type=int, help="trial of the sailing episode to draw")
     args = parser.parse_args(argv)
@@ -219,6 +333,13 @@ def main(argv):
     if not records:
         print("plot_results.py: error: no records in trials.jsonl", file=sys.stderr)
         return 2
+    keys = args.by or swept_keys(config)
+    known = {k for e in config["planners"] for k in e.get("params", {})} | {k for r in records for k in r.get("params", {})}
+    for key in keys:
+        if key not in known or key == "seed":
+            print(f"plot_results.py: error: --by = {key} is invalid: expected a params key of the study: "
+                  + ", ".join(sorted(known - {"seed"})), file=sys.stderr)
+            return 2
     out = args.out or os.path.join(args.dir, "figures")
     os.makedirs(out, exist_ok=True)
     written = []
@@ -226,6 +347,10 @@ def main(argv):
         for metric, ylabel, name in [("total_reward", "total reward", "reward_vs_distance.png"),
                                      ("reef_steps", "reef steps", "reef_vs_distance.png")]:
             plot_metric(config, records, metric, ylabel, os.path.join(out, name), args.window)
+            written.append(name)
+        for key in keys:
+            name = f"by_{key}.png"
+            plot_by_key(config, records, key, os.path.join(out, name))
             written.append(name)
         if plot_sailing_episode(args.dir, os.path.join(out, "sailing_episode.png"), args.episode_label,
                                 args.episode_trial):

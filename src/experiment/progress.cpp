@@ -29,6 +29,13 @@ std::string format_duration(double seconds) {
 Progress::Progress(std::size_t total, bool enabled)
     : total_(total), enabled_(enabled), tty_(::isatty(STDERR_FILENO) == 1) {}
 
+Progress::~Progress() {
+  if (line_open_) {
+    std::fputc('\n', stderr);
+    std::fflush(stderr);
+  }
+}
+
 void Progress::update(std::size_t done, bool final) {
   if (!enabled_) return;
   const auto now = std::chrono::steady_clock::now();
@@ -44,6 +51,7 @@ void Progress::update(std::size_t done, bool final) {
                 format_duration(elapsed).c_str(), done == total_ ? "0s" : format_duration(eta).c_str());
   if (tty_) {
     std::fprintf(stderr, "\r%s\033[K%s", line, final ? "\n" : "");
+    line_open_ = !final;
   } else {
     std::fprintf(stderr, "%s\n", line);
   }

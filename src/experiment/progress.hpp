@@ -1,7 +1,9 @@
 #pragma once
 // The progress display of a study run, on stderr: "done/total (pct) rate/s ETA". On a
 // terminal one line rewritten in place (at most 5 times a second); otherwise a new line at
-// most every 5 seconds.
+// most every 5 seconds. The terminal's line is always ended: by the final update, else
+// (a run ended by an exception) by the destructor, so neither an error message nor the
+// JSON summary on stdout lands on the progress line.
 
 #include <chrono>
 #include <cstddef>
@@ -11,6 +13,9 @@ namespace aags::experiment {
 class Progress {
  public:
   Progress(std::size_t total, bool enabled);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
   // `done` jobs finished; `final` prints regardless of the rate limit and ends the line.
   void update(std::size_t done, bool final = false);
 
@@ -18,6 +23,7 @@ class Progress {
   std::size_t total_;
   bool enabled_;
   bool tty_;
+  bool line_open_ = false;  // a progress line on the terminal not yet ended by a newline
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
   std::chrono::steady_clock::time_point last_print_ = start_;
 };

@@ -33,8 +33,15 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   json params = entry.params;
   params["seed"] = seeds.planner;
   const json resolved = resolved_planner_config(entry.planner, params);
-  EpisodeResult episode = run_episode_by_name(env, entry.planner, resolved, seeds.env_steps,
-                                              {.steps = config.steps, .record_trace = record_trace, .record_decisions = record_decisions});
+  const EpisodeOptions options{.steps = config.steps, .record_trace = record_trace, .record_decisions = record_decisions};
+  // Mode "decisions" (study.hpp): the first decision goes into the record whole.
+  json first_decision;
+  EpisodeResult episode = with_env_and_named_planner(env, entry.planner, resolved, [&](const auto& concrete, auto& planner) {
+    Rng env_rng(seeds.env_steps);
+    return run_episode(concrete, planner, env_rng, options, [&](const Decision& decision, const auto&) {
+      if (config.mode == StudyMode::decisions && first_decision.is_null()) first_decision = json(to_json(decision));
+    });
+  });
 
   json record = {{"label", entry.label},
                  {"planner", entry.planner},
@@ -48,6 +55,7 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   for (const auto& [key, value] : metrics.items()) record[key] = value;
   const json statistics = decision_statistics_json(episode);
   for (const auto& [key, value] : statistics.items()) record[key] = value;
+  if (config.mode == StudyMode::decisions) record["decision"] = std::move(first_decision);
   if (record_trace && trace_out) {
     // Everything `aags plan --from-trace` needs to rebuild the problem and the planner.
     episode.trace["env"] = config.env;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 
 #include "aags/error.hpp"
 #include "aags/experiment/study.hpp"
@@ -44,8 +45,7 @@ Interval bootstrap_mean(std::span<const double> values, std::uint64_t seed, int 
 
 namespace {
 
-StudyReport summarize_checked(const json& config, const std::vector<json>& records,
-                              const std::optional<std::string>& baseline, std::string_view baseline_field);
+StudyReport summarize_checked(const json& config, const std::vector<json>& records, const ReportOptions& options);
 
 // Mean over the records of record["diagnostics"][key] where it is a number (older records
 // have no "diagnostics"; a planner without the quantity has null).
@@ -64,47 +64,101 @@ std::optional<double> diagnostics_mean(const std::map<int, const json*>& trials,
   return sum / static_cast<double>(n);
 }
 
+struct Entry {
+  std::string label;
+  std::string planner;
+  const json* params = nullptr;  // config.json's params (the sweep values as written)
+};
+
+std::string quoted_list(const std::vector<Entry>& entries) {
+  std::string list;
+  for (const Entry& e : entries) list += (list.empty() ? "\"" : ", \"") + e.label + "\"";
+  return list;
+}
+
+// An unknown label: the message lists the labels and suggests a near miss.
+[[noreturn]] void throw_unknown_label(std::string_view field, const std::string& label, const std::vector<Entry>& entries,
+                                      std::string_view what = "expected the label of an entry: ") {
+  std::vector<std::string_view> labels;
+  for (const Entry& e : entries) labels.push_back(e.label);
+  throw_invalid(field, label, std::string(what) + quoted_list(entries) + did_you_mean(label, labels));
+}
+
+// A sweep value in a label: a string as is, anything else as JSON text (study.hpp).
+std::string value_text(const json& value) { return value.is_string() ? value.get<std::string>() : value.dump(); }
+
+// Is `label` (an entry's, whose value of the key is `text`) in the group `group`?
+bool in_group(const std::string& label, const std::string& group, const std::string& key, const std::string& text) {
+  if (label == group) return true;
+  std::string replaced = group;
+  const std::string placeholder = "{" + key + "}";
+  for (std::size_t at = replaced.find(placeholder); at != std::string::npos; at = replaced.find(placeholder, at + text.size())) {
+    replaced.replace(at, placeholder.size(), text);
+  }
+  if (replaced == label) return true;
+  const std::string token = " " + key + "=" + text;
+  const std::size_t at = label.find(token);
+  return at != std::string::npos && label.substr(0, at) + label.substr(at + token.size()) == group;
+}
+
 }  // namespace
 
-StudyReport summarize(const json& config, const std::vector<json>& records, const std::optional<std::string>& baseline,
-                      std::string_view baseline_field) {
+Interval wilson_interval(std::size_t successes, std::size_t n, double z) {
+  assert(n >= 1 && successes <= n);
+  const double nn = static_cast<double>(n);
+  const double p = static_cast<double>(successes) / nn;
+  const double z2 = z * z;
+  const double denominator = 1.0 + z2 / nn;
+  const double centre = (p + z2 / (2.0 * nn)) / denominator;
+  const double half = z / denominator * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
+  return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+double chance_agreement(std::span<const std::int64_t> a, std::span<const std::int64_t> b) {
+  assert(a.size() == b.size() && !a.empty());
+  std::map<std::int64_t, std::pair<double, double>> counts;  // action -> (count in a, count in b)
+  for (std::int64_t x : a) counts[x].first += 1.0;
+  for (std::int64_t x : b) counts[x].second += 1.0;
+  const double n = static_cast<double>(a.size());
+  double chance = 0.0;
+  for (const auto& [action, c] : counts) chance += (c.first / n) * (c.second / n);
+  return chance;
+}
+
+StudyReport summarize(const json& config, const std::vector<json>& records, const ReportOptions& options) {
   // config.json and trials.jsonl are written by `aags experiment`; a hand-edited file with a
   // missing field or a wrong type is reported, not an internal error.
   try {
-    return summarize_checked(config, records, baseline, baseline_field);
+    return summarize_checked(config, records, options);
   } catch (const json::exception& error) {
     throw_invalid("study", "config.json / trials.jsonl",
                   std::string("expected the files written by aags experiment: ") + error.what());
   }
 }
 
+StudyReport summarize(const json& config, const std::vector<json>& records, const std::optional<std::string>& baseline,
+                      std::string_view baseline_field) {
+  ReportOptions options;
+  options.baseline = baseline;
+  options.baseline_field = baseline_field;
+  return summarize(config, records, options);
+}
+
 namespace {
 
-StudyReport summarize_checked(const json& config, const std::vector<json>& records,
-                              const std::optional<std::string>& baseline, std::string_view baseline_field) {
+StudyReport summarize_checked(const json& config, const std::vector<json>& records, const ReportOptions& options) {
   StudyReport report;
   report.expected_trials = config.at("trials").get<std::size_t>();
-  std::vector<std::pair<std::string, std::string>> entries;  // label, planner
+  std::vector<Entry> entries;
+  static const json kNoParams = json::object();
   for (const json& entry : config.at("planners")) {
-    entries.emplace_back(entry.at("label").get<std::string>(), entry.at("planner").get<std::string>());
+    const auto params = entry.find("params");
+    entries.push_back({entry.at("label").get<std::string>(), entry.at("planner").get<std::string>(),
+                       params != entry.end() && params->is_object() ? &*params : &kNoParams});
   }
-  if (baseline) {
-    const bool known = std::any_of(entries.begin(), entries.end(), [&](const auto& e) { return e.first == *baseline; });
-    if (!known) {
-      std::string list;
-      std::vector<std::string_view> labels;
-      for (const auto& e : entries) list += (list.empty() ? "\"" : ", \"") + e.first + "\"", labels.push_back(e.first);
-      throw_invalid(baseline_field, *baseline, "expected the label of an entry: " + list + did_you_mean(*baseline, labels));
-    }
-    report.baseline = baseline;
-  } else {
-    for (const auto& e : entries) {
-      if (e.second == "uct") {
-        report.baseline = e.first;
-        break;
-      }
-    }
-  }
+  const auto known = [&](const std::string& label) {
+    return std::any_of(entries.begin(), entries.end(), [&](const Entry& e) { return e.label == label; });
+  };
 
   // label -> trial -> record
   std::map<std::string, std::map<int, const json*>> by_label;
@@ -117,11 +171,117 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
     }
   }
 
+  // The baseline of each entry (index into entries), by label or, with pair_by, by group.
+  std::vector<std::optional<std::size_t>> baseline_of(entries.size());
+  if (!options.pair_by) {
+    if (options.baseline) {
+      if (!known(*options.baseline)) throw_unknown_label(options.baseline_field, *options.baseline, entries);
+      report.baseline = options.baseline;
+    } else {
+      for (const Entry& e : entries) {
+        if (e.planner == "uct") {
+          report.baseline = e.label;
+          break;
+        }
+      }
+    }
+    if (report.baseline) {
+      std::size_t b = 0;
+      while (entries[b].label != *report.baseline) ++b;
+      baseline_of.assign(entries.size(), b);
+    }
+  } else {
+    const std::string& key = *options.pair_by;
+    report.pair_by = key;
+    // Each entry's value of the key: as the config gives it, else as its records resolved it.
+    std::vector<std::optional<json>> value(entries.size());
+    std::set<std::string> keys;
+    for (std::size_t j = 0; j < entries.size(); ++j) {
+      for (const auto& [k, v] : entries[j].params->items()) keys.insert(k);
+      if (const auto it = entries[j].params->find(key); it != entries[j].params->end()) value[j] = *it;
+      const auto& trials = by_label[entries[j].label];
+      if (trials.empty()) continue;
+      const json& resolved = trials.begin()->second->at("params");
+      for (const auto& [k, v] : resolved.items()) {
+        if (k != "seed") keys.insert(k);
+      }
+      if (!value[j]) {
+        if (const auto it = resolved.find(key); it != resolved.end()) value[j] = *it;
+      }
+    }
+    if (std::none_of(value.begin(), value.end(), [](const auto& v) { return v.has_value(); })) {
+      std::string list;
+      std::vector<std::string_view> names;
+      for (const std::string& k : keys) list += (list.empty() ? "" : ", ") + k, names.push_back(k);
+      throw_invalid(options.pair_by_field, key,
+                    "no entry has this key in its params; the entries' keys: " + list + did_you_mean(key, names));
+    }
+    std::string group;
+    if (options.baseline) {
+      group = *options.baseline;
+    } else {
+      // The group of the first uct entry: its label without its own " KEY=value".
+      for (std::size_t j = 0; j < entries.size() && group.empty(); ++j) {
+        if (entries[j].planner != "uct") continue;
+        group = entries[j].label;
+        if (!value[j]) break;
+        const std::string token = " " + key + "=" + value_text(*value[j]);
+        if (const std::size_t at = group.find(token); at != std::string::npos) group.erase(at, token.size());
+      }
+    }
+    if (!group.empty()) {
+      std::vector<std::size_t> members;
+      for (std::size_t j = 0; j < entries.size(); ++j) {
+        if (value[j] && in_group(entries[j].label, group, key, value_text(*value[j]))) members.push_back(j);
+      }
+      if (members.empty()) {
+        throw_unknown_label(options.baseline_field, group, entries,
+                            "expected the label of an entry with " + key + " in its params, or the label of a sweep over " + key +
+                                " (e.g. \"UCT\" for \"UCT " + key + "=500\"): ");
+      }
+      for (std::size_t a = 0; a < members.size(); ++a) {
+        for (std::size_t b = a + 1; b < members.size(); ++b) {
+          if (*value[members[a]] == *value[members[b]]) {
+            throw_invalid(options.baseline_field, group,
+                          "with " + options.pair_by_field + " " + key + " it names entries \"" + entries[members[a]].label +
+                              "\" and \"" + entries[members[b]].label + "\", both with " + key + " = " +
+                              value[members[a]]->dump() + ": name one of them or a group with one entry per value");
+          }
+        }
+      }
+      report.baseline = group;
+      for (std::size_t j = 0; j < entries.size(); ++j) {
+        if (!value[j]) continue;
+        for (std::size_t m : members) {
+          if (*value[m] == *value[j]) baseline_of[j] = m;
+        }
+      }
+    }
+  }
+
+  // The reference of the agreement and every entry's first actions.
+  std::map<std::string, std::map<int, std::int64_t>> first_action;  // label -> trial -> action
+  if (options.reference) {
+    if (!known(*options.reference)) throw_unknown_label(options.reference_field, *options.reference, entries);
+    if (config.value("mode", std::string("episodes")) != "decisions") {
+      throw_invalid(options.reference_field, *options.reference,
+                    "the agreement of first decisions needs a study run with \"mode\": \"decisions\" (its records "
+                    "carry the first decision); this study's mode is \"episodes\"");
+    }
+    report.reference = options.reference;
+    for (const auto& [label, trials] : by_label) {
+      for (const auto& [trial, record] : trials) {
+        first_action[label][trial] = record->at("decision").at("action").get<std::int64_t>();
+      }
+    }
+  }
+
   auto metric = [](const json& record, const char* key) { return record.at(key).get<double>(); };
   for (std::size_t j = 0; j < entries.size(); ++j) {
     EntrySummary summary;
-    summary.label = entries[j].first;
-    summary.planner = entries[j].second;
+    summary.label = entries[j].label;
+    summary.planner = entries[j].planner;
+    if (baseline_of[j]) summary.baseline = entries[*baseline_of[j]].label;
     const auto& trials = by_label[summary.label];
     summary.trials = trials.size();
     if (trials.empty()) {
@@ -144,9 +304,9 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
     summary.samples_per_decision = samples / static_cast<double>(trials.size());
     summary.h_margin = diagnostics_mean(trials, "h_margin");
     summary.vacuous_fraction = diagnostics_mean(trials, "vacuous_fraction");
-    if (report.baseline) {
+    if (summary.baseline) {
       std::vector<double> reward_diff, reef_diff;
-      const auto& base = by_label[*report.baseline];
+      const auto& base = by_label[*summary.baseline];
       for (const auto& [trial, record] : trials) {
         const auto other = base.find(trial);
         if (other == base.end()) continue;
@@ -157,6 +317,25 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
       if (!reward_diff.empty()) {
         summary.reward_difference = bootstrap_mean(reward_diff, derive_seed(kBootstrapSeed, {id, 2}));
         summary.reef_difference = bootstrap_mean(reef_diff, derive_seed(kBootstrapSeed, {id, 3}));
+      }
+    }
+    if (report.reference) {
+      std::vector<std::int64_t> mine, theirs;
+      const auto& reference = first_action[*report.reference];
+      for (const auto& [trial, action] : first_action[summary.label]) {
+        const auto other = reference.find(trial);
+        if (other == reference.end()) continue;
+        mine.push_back(action);
+        theirs.push_back(other->second);
+      }
+      if (!mine.empty()) {
+        Agreement agreement;
+        agreement.compared = mine.size();
+        for (std::size_t i = 0; i < mine.size(); ++i) agreement.agreed += mine[i] == theirs[i] ? 1 : 0;
+        agreement.rate = wilson_interval(agreement.agreed, agreement.compared);
+        agreement.chance = chance_agreement(mine, theirs);
+        agreement.kappa = agreement.chance < 1.0 ? (agreement.rate.mean - agreement.chance) / (1.0 - agreement.chance) : NAN;
+        summary.agreement = agreement;
       }
     }
     report.entries.push_back(summary);
@@ -182,6 +361,22 @@ std::string interval_text(const Interval& i, const char* format) {
   return buffer;
 }
 
+
+// The agreement columns of the table (with a reference): "agreement [CI] (k/n)", chance, kappa.
+std::string agreement_text(const std::optional<Agreement>& a, std::size_t width) {
+  std::string rate = "-";
+  char numbers[64] = "      -       -";
+  if (a) {
+    char buffer[96];
+    std::snprintf(buffer, sizeof buffer, "%.3f [%.3f, %.3f] (%zu/%zu)", a->rate.mean, a->rate.low, a->rate.high, a->agreed,
+                  a->compared);
+    rate = buffer;
+    std::snprintf(numbers, sizeof numbers, "%7.3f %7.3f", a->chance, a->kappa);
+  }
+  rate.resize(std::max(rate.size(), width), ' ');
+  return "  " + rate + " " + numbers;
+}
+
 }  // namespace
 
 std::string format_table(const StudyReport& report) {
@@ -189,12 +384,21 @@ std::string format_table(const StudyReport& report) {
   for (const auto& e : report.entries) width = std::max(width, e.label.size());
   std::string out;
   char line[512];
-  const std::string base = report.baseline ? *report.baseline : "(none)";
-  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s %8s %8s\n", static_cast<int>(width),
+  std::string base = report.baseline ? *report.baseline : "(none)";
+  if (report.pair_by && report.baseline) base += " (same " + *report.pair_by + ")";
+  const std::string agreement_header = report.reference ? "agreement with " + *report.reference + " [95% CI]" : "";
+  const std::size_t agreement_width = std::max<std::size_t>(agreement_header.size(), 34);
+  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s %8s %8s", static_cast<int>(width),
                 "entry", "trials", "total reward [95% CI]", "reef steps [95% CI]",
                 ("reward - " + base).substr(0, 30).c_str(), ("reef - " + base).substr(0, 24).c_str(), "ms/dec", "samples",
                 "h_margin", "vacuous");
   out += line;
+  if (report.reference) {
+    std::string header = agreement_header;
+    header.resize(agreement_width, ' ');
+    out += "  " + header + "  chance   kappa";
+  }
+  out += '\n';
   for (const auto& e : report.entries) {
     if (e.trials == 0) {
       std::snprintf(line, sizeof line, "%-*s %6zu  (no records)\n", static_cast<int>(width), e.label.c_str(), e.trials);
@@ -203,12 +407,14 @@ std::string format_table(const StudyReport& report) {
     }
     const std::string rd = e.reward_difference ? interval_text(*e.reward_difference, "%.1f [%.1f, %.1f]") : "-";
     const std::string fd = e.reef_difference ? interval_text(*e.reef_difference, "%.2f [%.2f, %.2f]") : "-";
-    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f %8s %8s\n", static_cast<int>(width),
+    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f %8s %8s", static_cast<int>(width),
                   e.label.c_str(), e.trials, interval_text(e.reward, "%.1f [%.1f, %.1f]").c_str(),
                   interval_text(e.reef_steps, "%.2f [%.2f, %.2f]").c_str(), rd.c_str(), fd.c_str(),
                   1000.0 * e.median_decision_seconds, e.samples_per_decision, optional_text(e.h_margin).c_str(),
                   optional_text(e.vacuous_fraction).c_str());
     out += line;
+    if (report.reference) out += agreement_text(e.agreement, agreement_width);
+    out += '\n';
   }
   return out;
 }
@@ -217,7 +423,9 @@ std::string format_csv(const StudyReport& report) {
   std::string out =
       "label,planner,trials,reward_mean,reward_low,reward_high,reef_mean,reef_low,reef_high,baseline,paired,"
       "reward_diff_mean,reward_diff_low,reward_diff_high,reef_diff_mean,reef_diff_low,reef_diff_high,"
-      "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction\n";
+      "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction";
+  if (report.reference) out += ",reference,compared,agreed,agreement,agreement_low,agreement_high,chance,kappa";
+  out += '\n';
   auto number = [](double x) {
     char buffer[64];
     std::snprintf(buffer, sizeof buffer, "%.17g", x);
@@ -236,11 +444,17 @@ std::string format_csv(const StudyReport& report) {
     out += quoted(e.label) + "," + e.planner + "," + std::to_string(e.trials) + "," +
            interval(any ? std::optional(e.reward) : std::nullopt) + "," +
            interval(any ? std::optional(e.reef_steps) : std::nullopt) + "," +
-           (report.baseline ? quoted(*report.baseline) : std::string()) + "," + std::to_string(e.paired) + "," +
+           (e.baseline ? quoted(*e.baseline) : std::string()) + "," + std::to_string(e.paired) + "," +
            interval(e.reward_difference) + "," + interval(e.reef_difference) + "," +
            (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
-           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "") +
-           "\n";
+           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "");
+    if (report.reference) {
+      const auto& a = e.agreement;
+      out += "," + quoted(*report.reference) + "," + (a ? std::to_string(a->compared) : "0") + "," +
+             (a ? std::to_string(a->agreed) : "0") + "," + interval(a ? std::optional(a->rate) : std::nullopt) + "," +
+             (a ? number(a->chance) : "") + "," + (a && std::isfinite(a->kappa) ? number(a->kappa) : "");
+    }
+    out += "\n";
   }
   return out;
 }

@@ -127,7 +127,7 @@ TrialSeeds trial_seeds(std::uint64_t master_seed, int trial, const std::string& 
 
 StudyConfig StudyConfig::from_json(const json& input) {
   if (!input.is_object()) throw_invalid("config", input.dump().substr(0, 80), "expected a JSON object");
-  params::check_keys(input, {"env", "env_config", "trials", "steps", "master_seed", "planners", "description"});
+  params::check_keys(input, {"env", "env_config", "trials", "steps", "mode", "master_seed", "planners", "description"});
   StudyConfig config;
   config.env = read_string(require(input, "", "env"), "env");
   config.env_config = input.value("env_config", json::object());
@@ -148,7 +148,22 @@ StudyConfig StudyConfig::from_json(const json& input) {
   env_config["seed"] = 0;
   const AnyEnvironment env = make_env(config.env, env_config);
   const int time_limit = std::visit([](const auto& e) { return e.time_limit(); }, env);
-  config.steps = input.contains("steps") ? read_positive_int(input["steps"], "steps") : time_limit;
+  if (const auto mode = input.find("mode"); mode != input.end()) {
+    if (*mode == "decisions") {
+      config.mode = StudyMode::decisions;
+    } else if (*mode != "episodes") {
+      throw_invalid("mode", mode->dump(), "expected \"episodes\" (whole episodes, the default) or \"decisions\" (the first decision of each trial only)");
+    }
+  }
+  if (config.mode == StudyMode::decisions) {
+    if (input.contains("steps") && input["steps"] != 1) {
+      throw_invalid("steps", input["steps"].dump(),
+                    "mode \"decisions\" makes one decision and one step per trial: omit \"steps\" or give 1");
+    }
+    config.steps = 1;
+  } else {
+    config.steps = input.contains("steps") ? read_positive_int(input["steps"], "steps") : time_limit;
+  }
   if (config.steps > 100'000'000) {
     throw_invalid("steps", "(missing: the environment's time_limit " + std::to_string(time_limit) + ")",
                   "expected an integer in 1..100000000: give \"steps\"");
@@ -188,8 +203,12 @@ json StudyConfig::to_json() const {
   for (const PlannerEntry& entry : entries) {
     planners.push_back({{"label", entry.label}, {"planner", entry.planner}, {"params", entry.params}});
   }
-  return {{"env", env},       {"env_config", env_config}, {"trials", trials},
-          {"steps", steps},   {"master_seed", master_seed}, {"planners", planners}};
+  json out = {{"env", env},       {"env_config", env_config}, {"trials", trials},
+              {"steps", steps},   {"master_seed", master_seed}, {"planners", planners}};
+  // Only when not the default: an episodes study's config.json is what it always was, so
+  // --resume and aags merge accept directories written before the key existed.
+  if (mode == StudyMode::decisions) out["mode"] = "decisions";
+  return out;
 }
 
 }  // namespace aags::experiment

@@ -9,6 +9,23 @@
 // d_i = x_i(entry) - x_i(baseline) (the same problem, docs/ALGORITHMS.md §9 common random numbers), its
 // mean and bootstrap CI. The resampling RNG is seeded from a fixed constant and the labels,
 // so a report is a function of trials.jsonl alone.
+//
+// Paired by a key (ReportOptions::pair_by = KEY): each entry is compared with the baseline
+// entry that has its value of KEY (AAGS at budget b with UCT at budget b). The baseline then
+// names a group of entries: those whose label is the baseline label, or is it with "{KEY}"
+// replaced by the entry's value, or becomes it once " KEY=value" is taken out (the label a
+// sweep over KEY gives: "UCT budget=500" is in the group "UCT"). An entry's value of KEY is
+// its config params' (the sweep value as written), else its records' resolved params'.
+//
+// Agreement of first decisions (ReportOptions::reference, studies of mode "decisions",
+// study.hpp): over the n trials both an entry and the reference entry ran, the share
+// k/n of trials where the entry's first action equals the reference's; the agreement
+// expected by chance, Σ_a p_e(a)·p_r(a) with p_e, p_r the two entries' action frequencies
+// over those trials (the agreement of two independent choosers with these marginals: the
+// p_e of Cohen's kappa); kappa = (k/n - chance) / (1 - chance); and the 95% Wilson score
+// interval of k/n (Wilson 1927): with p = k/n and z = Φ⁻¹(0.975),
+//   centre = (p + z²/2n) / (1 + z²/n),  half = z/(1 + z²/n) · sqrt(p(1-p)/n + z²/4n²),
+// which, unlike p ± z·sqrt(p(1-p)/n), stays inside [0, 1] and does not collapse at p = 0 or 1.
 
 #include <cstdint>
 #include <optional>
@@ -37,12 +54,29 @@ double quantile_sorted(std::span<const double> sorted, double q);
 Interval bootstrap_mean(std::span<const double> values, std::uint64_t seed, int resamples = kBootstrapResamples,
                         double level = 0.95);
 
+// The 95% (z = 1.959963984540054) Wilson score interval of `successes` out of `n` (n >= 1):
+// mean = successes / n, [low, high] as in the header comment.
+Interval wilson_interval(std::size_t successes, std::size_t n, double z = 1.959963984540054);
+
+// Σ_a p_a(x)·p_b(x) for the paired lists a, b of actions (same length >= 1): the agreement
+// of two independent choosers with the lists' action frequencies.
+double chance_agreement(std::span<const std::int64_t> a, std::span<const std::int64_t> b);
+
+struct Agreement {
+  std::size_t compared = 0;  // trials both the entry and the reference ran
+  std::size_t agreed = 0;    // ... where their first actions are equal
+  Interval rate;             // agreed / compared and its Wilson 95% interval
+  double chance = 0.0;       // Σ_a p_entry(a)·p_reference(a)
+  double kappa = 0.0;        // (rate - chance) / (1 - chance); NaN when chance = 1
+};
+
 struct EntrySummary {
   std::string label;
   std::string planner;
   std::size_t trials = 0;
   Interval reward;
   Interval reef_steps;
+  std::optional<std::string> baseline;  // the baseline entry it is compared with (none: none)
   std::size_t paired = 0;  // trials shared with the baseline
   std::optional<Interval> reward_difference;  // entry - baseline
   std::optional<Interval> reef_difference;
@@ -54,22 +88,43 @@ struct EntrySummary {
   // vacuous_fraction).
   std::optional<double> h_margin;
   std::optional<double> vacuous_fraction;
+  std::optional<Agreement> agreement;  // with ReportOptions::reference
 };
 
 struct StudyReport {
-  std::optional<std::string> baseline;
+  std::optional<std::string> baseline;  // a label, or with pair_by the group's label
+  std::optional<std::string> pair_by;
+  std::optional<std::string> reference;
   std::size_t expected_trials = 0;  // trials of config.json
   std::vector<EntrySummary> entries;  // in config order
 };
 
-// `config` is DIR/config.json; `baseline` a label, or none for the first "uct" entry (no
-// differences if there is none). Throws InvalidArgument for an unknown baseline label, a
-// (trial, label) recorded twice, or files that lack a field aags experiment writes; an
-// unknown baseline's message names `baseline_field` (the command line passes its flag).
+struct ReportOptions {
+  // A label (with pair_by: a group, header comment), or none for the first "uct" entry (with
+  // pair_by: its group); no differences if there is none.
+  std::optional<std::string> baseline;
+  std::optional<std::string> pair_by;    // a params key
+  std::optional<std::string> reference;  // a label; needs a study of mode "decisions"
+  // The names of the three in messages (the command line passes its flags).
+  std::string baseline_field = "baseline";
+  std::string pair_by_field = "pair_by";
+  std::string reference_field = "reference";
+};
+
+// `config` is DIR/config.json. Throws InvalidArgument for an unknown baseline or reference
+// label (the message lists the labels), a pair_by key no entry has (it lists the keys), two
+// baseline entries with the same value of pair_by, a reference on a study without first
+// decisions, a (trial, label) recorded twice, or files that lack a field aags experiment
+// writes.
+StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::json>& records,
+                      const ReportOptions& options);
 StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::json>& records,
                       const std::optional<std::string>& baseline, std::string_view baseline_field = "baseline");
 
+// The table of `aags report`; with a reference, the columns agreement [95% CI], chance, kappa.
 std::string format_table(const StudyReport& report);
+// One row per entry; with a reference, the columns reference, compared, agreed, agreement,
+// agreement_low, agreement_high, chance, kappa after the others.
 std::string format_csv(const StudyReport& report);
 
 }  // namespace aags::experiment

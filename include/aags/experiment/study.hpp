@@ -7,6 +7,7 @@
 //     "env_config": {...},                 // make_env keys, except "seed" (set per trial)
 //     "trials": 500,                       // >= 1
 //     "steps": 100,                        // steps per episode, >= 1 (default: the env's time_limit)
+//     "mode": "episodes",                  // or "decisions": only the first decision per trial
 //     "master_seed": 2023,                 // non-negative integer
 //     "planners": [                        // >= 1 entries
 //       {"label": "UCT", "planner": "uct", "params": {"c": 8, "rollout": 25}},
@@ -20,6 +21,16 @@
 // the label does not mention. Labels of the expanded list must be distinct, also in their
 // file-name form (label_slug, runner.hpp: the episode trace files), and at most kMaxEntries. Planner params
 // are checked by the planner's own from_json at load time, "seed" excluded (set per trial).
+//
+// Mode: "episodes" (the default) runs each job's whole episode. "decisions" runs only its
+// first decision, d_0 = plan(s_0), and one environment step (so the record keeps every
+// episode field, of that one step); steps resolves to 1 (a "steps" other than 1 is
+// refused) and each record carries "decision": to_json(d_0) (aags/planners/decision_json.hpp:
+// the action, the root actions' bounds and counts, the diagnostics). That is the shape the
+// agreement report needs (report.hpp): the start state is the problem, the first action the
+// answer. A key rather than "steps": 1 because the two differ in what the record holds and a
+// resumed or merged study must not mix them (config.json carries "mode"; it is written only
+// when not "episodes", so the config.json of an episodes study is unchanged).
 //
 // Seeds (the paired design of §9: every planner meets the same problem):
 //   trial seed    t_i    = derive_seed(master, {i})            -> env_config "seed": start,
@@ -39,6 +50,8 @@ namespace aags::experiment {
 
 inline constexpr std::size_t kMaxEntries = 10000;  // planner entries after sweep expansion
 
+enum class StudyMode { episodes, decisions };
+
 struct PlannerEntry {
   std::string label;
   std::string planner;     // "uct", "gbop" or "aags"
@@ -50,6 +63,7 @@ struct StudyConfig {
   nlohmann::json env_config = nlohmann::json::object();
   int trials = 1;
   int steps = 0;  // 0 in a config means "the environment's time_limit"; resolved by from_json
+  StudyMode mode = StudyMode::episodes;
   std::uint64_t master_seed = 0;
   std::vector<PlannerEntry> entries;  // expanded: no sweeps left
 
