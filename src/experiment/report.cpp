@@ -111,7 +111,8 @@ Interval wilson_interval(std::size_t successes, std::size_t n, double z) {
   const double denominator = 1.0 + z2 / nn;
   const double centre = (p + z2 / (2.0 * nn)) / denominator;
   const double half = z / denominator * std::sqrt(p * (1.0 - p) / nn + z2 / (4.0 * nn * nn));
-  return {p, std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // At k = 0 (k = n) the lower (upper) end is exactly 0 (1); rounding would put it a hair off.
+  return {p, successes == 0 ? 0.0 : std::max(0.0, centre - half), successes == n ? 1.0 : std::min(1.0, centre + half)};
 }
 
 double chance_agreement(std::span<const std::int64_t> a, std::span<const std::int64_t> b) {
@@ -201,7 +202,9 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
       if (const auto it = entries[j].params->find(key); it != entries[j].params->end()) value[j] = *it;
       const auto& trials = by_label[entries[j].label];
       if (trials.empty()) continue;
-      const json& resolved = trials.begin()->second->at("params");
+      const auto found = trials.begin()->second->find("params");
+      if (found == trials.begin()->second->end() || !found->is_object()) continue;
+      const json& resolved = *found;
       for (const auto& [k, v] : resolved.items()) {
         if (k != "seed") keys.insert(k);
       }
