@@ -188,12 +188,16 @@ def plot_by_key(config, records, key, path):
     plt.close(fig)
 
 
+def aags_panel_title(config):
+    """Panel (b) of the distance figures: the AAGS entries per the keys they sweep."""
+    keys = swept_keys(config, planners=("aags",))
+    return f"(b) AAGS per {', '.join(keys) if keys else 'entry'}"
+
+
 def plot_metric(config, records, metric, ylabel, path, window):
     baselines, per_alpha = entry_groups(config, records)
-    aags_keys = swept_keys(config, planners=("aags",))
-    per = ", ".join(aags_keys) if aags_keys else "entry"
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
-    panels = [(axes[0], baselines, "(a) baselines and robust AAGS"), (axes[1], per_alpha, f"(b) AAGS per {per}")]
+    panels = [(axes[0], baselines, "(a) baselines and robust AAGS"), (axes[1], per_alpha, aags_panel_title(config))]
     for ax, group, title in panels:
         colours = plt.cm.viridis(np.linspace(0, 0.9, max(1, len(group)))) if group is per_alpha else [None] * len(group)
         for (label, rs), colour in zip(group, colours):

@@ -53,13 +53,63 @@ def write_study(directory):
 
 def test_figures_of_a_hand_made_study(tmp_path):
     write_study(tmp_path)
+    config = json.loads((tmp_path / "config.json").read_text())
+    assert load_script().aags_panel_title(config) == "(b) AAGS per alpha"
     result = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path)], capture_output=True, text=True, check=False)
     assert result.returncode == 0, result.stderr
     names = sorted(pathlib.Path(line).name for line in result.stdout.split())
-    assert names == ["reef_vs_distance.png", "reward_vs_distance.png", "sailing_episode.png"]
+    # by_alpha.png: the AAGS entries sweep alpha
+    assert names == ["by_alpha.png", "reef_vs_distance.png", "reward_vs_distance.png", "sailing_episode.png"]
     for name in names:
         data = (tmp_path / "figures" / name).read_bytes()
         assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10_000
+
+
+def budget_study():
+    """UCT and AAGS alpha=0 swept over budget {100, 1000}, GBOP without a budget in its params."""
+    planners = [{"label": "UCT budget=100", "planner": "uct", "params": {"budget": 100}},
+                {"label": "UCT budget=1000", "planner": "uct", "params": {"budget": 1000}},
+                {"label": "GBOP", "planner": "gbop", "params": {}},
+                {"label": "AAGS alpha=0 budget=100", "planner": "aags", "params": {"alpha": 0, "budget": 100}},
+                {"label": "AAGS alpha=0 budget=1000", "planner": "aags", "params": {"alpha": 0, "budget": 1000}}]
+    config = {"env": "sailing", "env_config": {"size": 6}, "trials": 4, "steps": 3, "master_seed": 1,
+              "planners": planners}
+    records = []
+    for trial in range(4):
+        for j, p in enumerate(planners):
+            records.append({"label": p["label"], "planner": p["planner"], "params": p["params"], "trial": trial,
+                            "initial_distance": float(trial), "total_reward": 10.0 * j + trial,
+                            "reef_steps": j % 2})
+    return config, records
+
+
+def test_swept_keys_and_series_of_a_budget_sweep():
+    plot = load_script()
+    config, records = budget_study()
+    assert plot.swept_keys(config) == ["budget"]  # alpha is 0 everywhere: not swept
+    assert plot.swept_keys(config, planners=("aags",)) == ["budget"]
+    assert plot.aags_panel_title(config) == "(b) AAGS per budget"  # not "per alpha"
+    series = plot.series_by_key(config, records, "budget")
+    assert [name for name, _ in series] == ["UCT", "GBOP", "AAGS alpha=0"]
+    assert [value for value, _ in series[0][1]] == [100, 1000]
+    assert [value for value, _ in series[1][1]] == [None]  # a level line: no budget given
+    # UCT at budget 1000 (entry 1): rewards 10 + trial, mean 11.5.
+    assert sum(r["total_reward"] for r in series[0][1][1][1]) / 4 == 11.5
+
+
+def test_figures_of_a_budget_sweep(tmp_path):
+    config, records = budget_study()
+    (tmp_path / "config.json").write_text(json.dumps(config))
+    (tmp_path / "trials.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records))
+    result = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path)], capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr
+    names = sorted(pathlib.Path(line).name for line in result.stdout.split())
+    assert names == ["by_budget.png", "reef_vs_distance.png", "reward_vs_distance.png"]
+    assert (tmp_path / "figures" / "by_budget.png").read_bytes().startswith(b"\x89PNG")
+    bad = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path), "--by", "budgte"], capture_output=True,
+                         text=True, check=False)
+    assert bad.returncode == 2
+    assert "--by = budgte is invalid: expected a params key of the study: alpha, budget" in bad.stderr
 
 
 def test_missing_directory_is_an_error(tmp_path):

@@ -17,7 +17,9 @@
 // seeds {trial, env_steps, planner}, start, goal, every EpisodeMetrics field (to_json),
 // and the decision statistics of decision_statistics_json (episode_runner.hpp): decisions,
 // decision_seconds {median, mean, max}, samples {total, per_decision_mean,
-// per_decision_max}. Everything but decision_seconds is a function of the config alone.
+// per_decision_max}; in a study of mode "decisions" (study.hpp) also "decision": the first
+// decision, to_json(Decision). Everything but decision_seconds (and decision.seconds) is a
+// function of the config alone.
 //
 // Resume: the jobs whose key (trial, label) is already in trials.jsonl are skipped; a
 // config.json that differs from the given config is refused. A run holds an exclusive
