@@ -227,7 +227,7 @@ TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
                       {"planners", {{{"planner", "uct"}}}}};
   EXPECT_THAT([&] { experiment::StudyConfig::from_json(study); },
               ::testing::ThrowsMessage<InvalidArgument>(
-                  "trails = 3 is invalid: unknown key; allowed keys: env, env_config, trials, steps, master_seed, "
+                  "trails = 3 is invalid: unknown key; allowed keys: env, env_config, trials, steps, mode, master_seed, "
                   "planners, description (did you mean \"trials\"?)"));
 }
 
