@@ -231,6 +231,23 @@ def load_trace(path):
         return json.load(f)
 
 
+def path_families(params):
+    """Groups entries into families, the entries that differ only in alpha and horizon (e.g.
+    the paper's rules and a variant in one study): (family index per label, family names).
+    A family is named by its first label up to " alpha="; a study of one family has the
+    name "" (the panel titles then need none)."""
+    index, family_of, names = {}, {}, []
+    for label, p in params.items():
+        key = json.dumps({k: v for k, v in p.items() if k not in ("alpha", "horizon", "seed")}, sort_keys=True)
+        if key not in index:
+            index[key] = len(names)
+            names.append(label.split(" alpha=")[0])
+        family_of[label] = index[key]
+    if len(names) == 1:
+        names = [""]
+    return family_of, names
+
+
 def plot_tunnel_paths(directory, records, path):
     files = episode_files(directory)
     if not files:
@@ -244,12 +261,15 @@ def plot_tunnel_paths(directory, records, path):
     horizons = sorted({p.get("horizon") for p in params.values() if "horizon" in p})
     if not alphas or not horizons:
         return False
-    fig, axes = plt.subplots(len(horizons), len(alphas), figsize=(3.2 * len(alphas), 1.6 * len(horizons) + 0.8),
+    family_of, family_names = path_families(params)
+    rows = [(f, h) for f in range(len(family_names)) for h in horizons]
+    fig, axes = plt.subplots(len(rows), len(alphas), figsize=(3.2 * len(alphas), 1.6 * len(rows) + 0.8),
                              squeeze=False)
-    for row, horizon in enumerate(horizons):
+    for row, (family, horizon) in enumerate(rows):
         for col, alpha in enumerate(alphas):
             ax = axes[row][col]
-            labels = [l for l, p in params.items() if p.get("alpha") == alpha and p.get("horizon") == horizon]
+            labels = [l for l, p in params.items()
+                      if p.get("alpha") == alpha and p.get("horizon") == horizon and family_of[l] == family]
             for label in labels:
                 for t in traces.get(label, []):
                     xs = [s["x"] for s in t["states"]]
@@ -263,7 +283,8 @@ def plot_tunnel_paths(directory, records, path):
                     if "trap" in t:
                         ax.plot(*t["trap"], "rx", ms=10, mew=2)
                     ax.plot(xs[0], ys[0], "ko", ms=5)
-            ax.set_title(f"alpha={alpha}, horizon={horizon}", fontsize=9)
+            name = family_names[family]
+            ax.set_title((name + ": " if name else "") + f"alpha={alpha}, horizon={horizon}", fontsize=8 if name else 9)
             ax.set_aspect("equal")
             ax.tick_params(labelsize=6)
     fig.suptitle("Tunnel paths (black dot start, green star goal, red x trap); one line per trial")

@@ -112,6 +112,21 @@ def test_figures_of_a_budget_sweep(tmp_path):
     assert "--by = budgte is invalid: expected a params key of the study: alpha, budget" in bad.stderr
 
 
+def test_tunnel_path_families_split_by_everything_but_alpha_and_horizon():
+    params = {
+        "AAGS paper alpha=1 D=10": {"alpha": 1, "horizon": 10, "budget": 500, "seed": 4},
+        "AAGS paper alpha=0 D=100": {"alpha": 0, "horizon": 100, "budget": 500, "seed": 9},
+        "AAGS sampled alpha=1 D=10": {"alpha": 1, "horizon": 10, "budget": 500, "node_bound": "sampled"},
+        "AAGS sampled alpha=0 D=10": {"alpha": 0, "horizon": 10, "budget": 500, "node_bound": "sampled"},
+    }
+    plot_results = load_script()
+    family_of, names = plot_results.path_families(params)
+    assert names == ["AAGS paper", "AAGS sampled"]
+    assert [family_of[label] for label in params] == [0, 0, 1, 1]
+    one = {k: v for k, v in params.items() if "paper" in k}
+    assert plot_results.path_families(one) == ({k: 0 for k in one}, [""])
+
+
 def test_missing_directory_is_an_error(tmp_path):
     result = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "none")], capture_output=True, text=True,
                             check=False)
