@@ -13,6 +13,12 @@
 // The RNG is the caller's, passed to every step: a model holds no generator, so one model
 // object can serve many threads and a seed fixes a result.
 //
+// Optional: `static constexpr bool kReplayableStep = true;` promises that step() is a pure
+// function of (state, action, the generator's state), e.g. it reads no global or mutable
+// member. The planners then store a sampled node as the sample that created it (parent,
+// action, generator state) and rebuild its state by replaying the step, instead of keeping
+// a copy (aags/planners/state_storage.hpp): worth it for large states such as sailing's.
+//
 // Episodes (start state, time limit, goal, reef) and their metrics are one level up:
 // aags::Environment and aags::EpisodeTracker in aags/env/episode.hpp. The paper's
 // environments are in aags/env/; choosing one by name is aags::make_env in

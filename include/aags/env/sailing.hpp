@@ -209,6 +209,10 @@ class Sailing {
  public:
   using State = SailingState;
   static constexpr std::string_view kName = "sailing";
+  // step() is a pure function of (state, action, generator state): the planners' search
+  // graph keeps a sampled node as that sample (41 bytes) rather than its 1.6 kB state and
+  // rebuilds the state by replaying the step (planners/state_storage.hpp).
+  static constexpr bool kReplayableStep = true;
 
   // Throws InvalidArgument (naming the JSON key of the field) for an out-of-range value.
   explicit Sailing(const SailingConfig& config);

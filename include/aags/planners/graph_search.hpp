@@ -60,6 +60,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -86,6 +87,8 @@ template <class Derived, GenerativeModel M, class Config, class Statistics>
 class GraphSearch {
  public:
   using State = typename M::State;
+  // One node per distinct state, kept as the model's storage trait says (state_storage.hpp).
+  using Graph = SearchGraph<State, NodePerState, StateStorageFor<M>>;
 
   const Config& config() const noexcept { return config_; }
 
@@ -131,7 +134,7 @@ class GraphSearch {
   void set_next_decision(std::uint64_t d) noexcept { rngs_.set_next_decision(d); }
 
   // ---- Read-only views of the last search (tests, diagnostics) --------------------------
-  const SearchGraph<State>& graph() const noexcept { return graph_; }
+  const Graph& graph() const noexcept { return graph_; }
   NodeId root() const noexcept { return root_; }
   Interval node_bounds(NodeId node) const { return bounds_.node(node); }
   Interval edge_bounds(EdgeId edge) const { return bounds_.edge(edge); }
@@ -147,7 +150,7 @@ class GraphSearch {
       : model_(&model),
         config_((config.validate(), std::move(config))),
         rngs_(config_.seed),
-        graph_(static_cast<std::size_t>(config_.max_nodes)) {
+        graph_(static_cast<std::size_t>(config_.max_nodes), make_state_storage(model)) {
     const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
     v_min_ = values.lower;
     v_max_ = values.upper;
@@ -196,7 +199,7 @@ class GraphSearch {
   const M* model_;
   Config config_;
   DecisionRngs rngs_;
-  SearchGraph<State> graph_;
+  Graph graph_;
   GraphBounds bounds_;  // L, U per node, Q⁻, Q⁺ per edge
   double v_min_ = 0.0;
   double v_max_ = 0.0;
@@ -218,19 +221,22 @@ class GraphSearch {
     }
     graph_.reserve(graph_.size() + static_cast<std::size_t>(std::min<std::uint64_t>(config_.budget, kReserveCap)) + 1);
     self().begin_decision();
-    root_ = add_node(s0, kNoEdge);
+    root_ = add_node(s0, kNoEdge, nullptr);
     assert(root_ != kNoNode);
+    if constexpr (Graph::StateStorage::kReplays) root_state_ = s0;
     recompute(root_);
   }
 
-  // The node of `state`, created if new (model.actions() is called for a new state only);
-  // kNoNode if the state is new and the graph is full.
+  // The node of `state`, sampled by `origin` (nullptr: a root), created if new
+  // (model.actions() is called for a new state only); kNoNode if the state is new and the
+  // graph is full.
   template <class S>
-  NodeId add_node(S&& state, EdgeId via) {
+  NodeId add_node(S&& state, EdgeId via, const StateOrigin* origin) {
     bool inserted = false;
     const State& s = state;  // read by the callable before insert() moves the state in
-    const NodeId node =
-        graph_.insert(std::forward<S>(state), [&]() -> decltype(auto) { return model_->actions(s); }, &inserted);
+    auto actions = [&]() -> decltype(auto) { return model_->actions(s); };
+    const NodeId node = origin != nullptr ? graph_.insert(std::forward<S>(state), *origin, Arrival{}, actions, &inserted)
+                                          : graph_.insert(std::forward<S>(state), Arrival{}, actions, &inserted);
     if (inserted) {
       const Interval initial = self().new_node_bounds(via);
       bounds_.add_node(initial.lower, initial.upper, graph_.num_edges(), v_min_, v_max_);
@@ -239,9 +245,16 @@ class GraphSearch {
     return node;
   }
 
-  // One trajectory from the root (step 2 of the header); returns its model calls.
+  // One trajectory from the root (step 2 of the header); returns its model calls. It holds
+  // the state of one node of its path (held_, of held_node_: the root's, then each model
+  // call's successor), so that with ReplayedStates the source of a model call reached by
+  // empirical draws is rebuilt from it, one replayed step per draw.
   std::uint64_t run_trajectory(Decision& decision) {
     path_.assign(1, root_);
+    if constexpr (Graph::StateStorage::kReplays) {
+      held_ = *root_state_;
+      held_node_ = root_;
+    }
     std::uint64_t calls = 0;
     NodeId node = root_;
     bool created_last = false;  // whether the last step created its successor
@@ -257,19 +270,34 @@ class GraphSearch {
       bool terminal = false;
       if (!self().known(e)) {
         if (decision.samples == config_.budget) break;
-        Transition<State> t = model_->step(graph_.state(node), graph_.actions(node)[a], rngs_.model);
+        const Action action = graph_.actions(node)[a];
+        const std::size_t nodes_before = graph_.size();
+        if constexpr (Graph::StateStorage::kReplays) {
+          if (held_node_ != node) {
+            held_ = graph_.state(node, held_node_, *held_);
+            held_node_ = node;
+          }
+          const StateOrigin origin{node, action, rngs_.model};  // the generator before the step
+          Transition<State> t = model_->step(*held_, action, rngs_.model);
+          terminal = t.terminal;
+          last_reward = t.reward;
+          next = add_node(t.next, e, &origin);
+          held_ = std::move(t.next);
+          held_node_ = next;
+        } else {
+          Transition<State> t = model_->step(graph_.state(node), action, rngs_.model);
+          terminal = t.terminal;
+          last_reward = t.reward;
+          next = add_node(std::move(t.next), e, nullptr);
+        }
         ++decision.samples;
         ++calls;
-        terminal = t.terminal;
-        last_reward = t.reward;
-        const std::size_t nodes_before = graph_.size();
-        next = add_node(std::move(t.next), e);
         created_last = graph_.size() > nodes_before;
         if (next == kNoNode) {  // the graph is full: this transition cannot be stored
           decision.node_limit_reached = true;
           break;
         }
-        graph_.record(node, a, next, t.reward, terminal);
+        graph_.record(node, a, next, last_reward, terminal);
       } else {
         const Successor& o = sample_empirical(graph_.edge(e));
         ++stats_.empirical_steps;
@@ -356,6 +384,10 @@ class GraphSearch {
   }
 
   PropagationQueue queue_;
+  // ReplayedStates only: the decision's s_0, and the state of held_node_, a node of the
+  // current trajectory.
+  std::optional<State> root_state_, held_;
+  NodeId held_node_ = kNoNode;
   std::vector<NodeId> path_;                   // the current trajectory's nodes, root first
   std::vector<NodeId> start_nodes_;            // scratch of backpropagate()
   std::vector<double> recommendation_values_;  // scratch of recommend()

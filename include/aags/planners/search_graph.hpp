@@ -17,7 +17,12 @@
 //   graph, and an insertion no allocation) and exact equality (operator== on the stored
 //   state, == on the edge and flag) decides among them: never a hash alone, never a string
 //   of a state, so colliding states stay distinct nodes. Each state is stored once (large
-//   states, e.g. sailing's wind field, are not duplicated as map keys). A lookup is O(1)
+//   states, e.g. sailing's wind field, are not duplicated as map keys), in the Storage
+//   parameter's way (state_storage.hpp): a copy per node by default; a model that declares
+//   kReplayableStep (sailing) keeps a node as the sample that created it (parent, action,
+//   generator state: 41 bytes instead of sailing's 1.6 kB) and rebuilds its state by
+//   replaying that step, for the exact comparison of a hash hit (equal()) or when a
+//   trajectory needs it (state(node, held_node, held)). A lookup is O(1)
 //   expected: a sampled successor is found without scanning the node's other children, and
 //   its outcome in the edge's list without scanning the edge's other outcomes (record()).
 // * Actions of a node are asked of the model only when the node is created (insert() takes
@@ -45,13 +50,12 @@
 
 #include "aags/mass_function.hpp"  // Interval
 #include "aags/model.hpp"
+#include "aags/planners/state_storage.hpp"
 #include "aags/rng.hpp"
 
 namespace aags {
 
-using NodeId = std::uint32_t;
 using EdgeId = std::uint32_t;  // index of a (node, action) pair
-inline constexpr NodeId kNoNode = std::numeric_limits<NodeId>::max();
 inline constexpr EdgeId kNoEdge = std::numeric_limits<EdgeId>::max();
 
 struct Successor {
@@ -164,12 +168,14 @@ class HashIndex {
   int shift_ = 64;
 };
 
-template <HashableState State, class Identity = NodePerState>
+template <HashableState State, class Identity = NodePerState, class Storage = StoredStates<State>>
 class SearchGraph {
  public:
   using IdentityRule = Identity;
+  using StateStorage = Storage;
 
-  explicit SearchGraph(std::size_t max_nodes = std::numeric_limits<NodeId>::max() - 1) : max_nodes_(max_nodes) {}
+  explicit SearchGraph(std::size_t max_nodes = std::numeric_limits<NodeId>::max() - 1, Storage storage = Storage())
+      : max_nodes_(max_nodes), states_(std::move(storage)) {}
 
   std::size_t size() const noexcept { return states_.size(); }
   std::size_t max_nodes() const noexcept { return max_nodes_; }
@@ -191,8 +197,8 @@ class SearchGraph {
     samples_ = 0;
   }
 
-  // Room for `nodes` nodes without reallocation (growth would copy every stored state; for
-  // sailing that is 1.6 kB each). Untouched capacity costs address space only.
+  // Room for `nodes` nodes without reallocation (growth would copy every stored state).
+  // Untouched capacity costs address space only.
   void reserve(std::size_t nodes) {
     nodes = std::min(nodes, max_nodes_);
     // Not index_: its slots are written when allocated (an array of 2^21 for a budget of 10⁶
@@ -219,25 +225,14 @@ class SearchGraph {
   template <class S, class Actions>
     requires std::same_as<std::remove_cvref_t<S>, State>
   NodeId insert(S&& state, Arrival arrival, Actions&& actions, bool* inserted = nullptr) {
-    if (inserted != nullptr) *inserted = false;
-    const std::size_t hash = Identity::hash(std::hash<State>{}(state), arrival);
-    if (const NodeId existing = find(state, arrival, hash); existing != kNoNode) return existing;
-    if (full()) return kNoNode;
-    const auto id = static_cast<NodeId>(states_.size());
-    if constexpr (std::invocable<Actions&>) {
-      append_actions(std::invoke(actions));
-    } else {
-      append_actions(actions);
-    }
-    index_.insert(hash, id);
-    states_.push_back(std::forward<S>(state));
-    if constexpr (Identity::kTree) {
-      arrivals_.push_back(arrival);
-      outcome_slot_.push_back(kNoSlot);
-    }
-    parents_.emplace_back();
-    if (inserted != nullptr) *inserted = true;
-    return id;
+    return insert_from(std::forward<S>(state), nullptr, arrival, std::forward<Actions>(actions), inserted);
+  }
+  // The same, for a state sampled by `origin` (its parent node, the action and the model's
+  // generator before the step): what ReplayedStates keeps instead of the state.
+  template <class S, class Actions>
+    requires std::same_as<std::remove_cvref_t<S>, State>
+  NodeId insert(S&& state, const StateOrigin& origin, Arrival arrival, Actions&& actions, bool* inserted = nullptr) {
+    return insert_from(std::forward<S>(state), &origin, arrival, std::forward<Actions>(actions), inserted);
   }
   template <class S, class Actions>
     requires std::same_as<std::remove_cvref_t<S>, State>
@@ -245,7 +240,15 @@ class SearchGraph {
     return insert(std::forward<S>(state), Arrival{}, std::forward<Actions>(actions), inserted);
   }
 
-  const State& state(NodeId node) const { return states_[node]; }
+  // The state of a node: a reference to the stored copy, or (ReplayedStates) a rebuilt value.
+  decltype(auto) state(NodeId node) const { return states_.get(node); }
+  // The same, given that the caller holds `held`, the state of node `held_node` (kNoNode:
+  // none): ReplayedStates rebuilds from it when it lies on the node's chain (one replayed
+  // step for a successor of held_node).
+  decltype(auto) state(NodeId node, NodeId held_node, const State& held) {
+    return states_.rebuild(node, held_node, held);
+  }
+  const Storage& state_storage() const noexcept { return states_; }
   // How a tree node was reached (NodePerHistory only).
   Arrival arrival(NodeId node) const
     requires(Identity::kTree)
@@ -297,7 +300,7 @@ class SearchGraph {
   // Bytes of bookkeeping held by the storage (excluding heap memory owned by the states
   // themselves): an estimate for the memory-per-node report.
   std::size_t bookkeeping_bytes() const {
-    std::size_t bytes = states_.capacity() * sizeof(State) + first_edge_.capacity() * sizeof(EdgeId) +
+    std::size_t bytes = states_.bytes() + first_edge_.capacity() * sizeof(EdgeId) +
                         actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
                         parents_.capacity() * sizeof(std::vector<NodeId>) + arrivals_.capacity() * sizeof(Arrival) +
                         outcome_slot_.capacity() * sizeof(std::uint32_t);
@@ -311,12 +314,42 @@ class SearchGraph {
  private:
   static constexpr std::size_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
 
+  template <class S, class Actions>
+    requires std::same_as<std::remove_cvref_t<S>, State>
+  NodeId insert_from(S&& state, const StateOrigin* origin, Arrival arrival, Actions&& actions, bool* inserted) {
+    if (inserted != nullptr) *inserted = false;
+    const std::size_t hash = Identity::hash(std::hash<State>{}(state), arrival);
+    const NodeId existing = index_.find(hash, [&](NodeId id) {
+      if constexpr (Identity::kTree) {
+        if (!Identity::same_arrival(arrivals_[id], arrival)) return false;
+      }
+      return states_.matches(id, state);
+    });
+    if (existing != kNoNode) return existing;
+    if (full()) return kNoNode;
+    const auto id = static_cast<NodeId>(states_.size());
+    if constexpr (std::invocable<Actions&>) {
+      append_actions(std::invoke(actions));
+    } else {
+      append_actions(actions);
+    }
+    index_.insert(hash, id);
+    states_.push(std::forward<S>(state), origin);
+    if constexpr (Identity::kTree) {
+      arrivals_.push_back(arrival);
+      outcome_slot_.push_back(kNoSlot);
+    }
+    parents_.emplace_back();
+    if (inserted != nullptr) *inserted = true;
+    return id;
+  }
+
   NodeId find(const State& state, Arrival arrival, std::size_t hash) const {
     return index_.find(hash, [&](NodeId id) {
       if constexpr (Identity::kTree) {
         if (!Identity::same_arrival(arrivals_[id], arrival)) return false;
       }
-      return states_[id] == state;
+      return states_.equal(id, state);
     });
   }
 
@@ -374,7 +407,7 @@ class SearchGraph {
   std::size_t max_nodes_;
   HashIndex index_;          // hash of the key -> candidate nodes
   HashIndex outcome_index_;  // NodePerState: (edge, node, flag) -> slot, edges above kScannedOutcomes
-  std::vector<State> states_;
+  Storage states_;
   std::vector<Arrival> arrivals_;            // per node, NodePerHistory only
   std::vector<std::uint32_t> outcome_slot_;  // per node, NodePerHistory only: index in its edge's successors
   std::vector<EdgeId> first_edge_ = {0};     // node n owns edges [first_edge_[n], first_edge_[n+1])
@@ -385,8 +418,8 @@ class SearchGraph {
 };
 
 // The closed-loop tree of UCT.
-template <HashableState State>
-using SearchTree = SearchGraph<State, NodePerHistory>;
+template <HashableState State, class Storage = StoredStates<State>>
+using SearchTree = SearchGraph<State, NodePerHistory, Storage>;
 
 // The bounds AAGS and GBOP keep for a SearchGraph, in flat arrays indexed like it: per node
 // L(s), U(s) and the values at which the node last queued its parents (the drift of the

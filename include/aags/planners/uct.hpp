@@ -56,6 +56,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -74,13 +75,15 @@ template <GenerativeModel M>
 class UctPlanner {
  public:
   using State = typename M::State;
+  // The closed-loop tree, its states kept as the model's storage trait says (state_storage.hpp).
+  using Tree = SearchTree<State, StateStorageFor<M>>;
 
   // The model must outlive the planner.
   UctPlanner(const M& model, UctConfig config)
       : model_(&model),
         config_((config.validate(), std::move(config))),
         rngs_(config_.seed),
-        tree_(static_cast<std::size_t>(config_.max_nodes)) {
+        tree_(static_cast<std::size_t>(config_.max_nodes), make_state_storage(model)) {
     const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
     v_min_ = values.lower;
     v_max_ = values.upper;
@@ -98,7 +101,8 @@ class UctPlanner {
     means_.clear();
     samples_ = 0;
     node_limit_reached_ = false;
-    root_ = add_node(s0, Arrival{});
+    root_ = add_node(s0, Arrival{}, nullptr);
+    if constexpr (Tree::StateStorage::kReplays) root_state_ = s0;
 
     Decision decision;
     decision.stop_reason = tree_.num_actions(root_) > 0 ? StopReason::budget : StopReason::terminal_root;
@@ -122,7 +126,7 @@ class UctPlanner {
 
   // ---- Read-only views of the last search (tests, diagnostics) --------------------------
   // The tree (node ids, states, actions, edges, children as Edge::successors).
-  const SearchTree<State>& graph() const noexcept { return tree_; }
+  const Tree& graph() const noexcept { return tree_; }
   NodeId root() const noexcept { return root_; }
   // N(s, a): the simulations backed up through the edge; Q(s, a): the mean of their returns.
   std::uint64_t edge_visits(EdgeId edge) const { return visits_[edge]; }
@@ -134,18 +138,21 @@ class UctPlanner {
     double reward;
   };
 
-  // The node of `state` reached by `arrival`, created if new (model.actions() is called for
-  // a new non-terminal node only; a terminal arrival is a leaf without actions); kNoNode if
-  // it is new and the tree is full.
+  // The node of `state` reached by `arrival` and sampled by `origin` (nullptr: the root),
+  // created if new (model.actions() is called for a new non-terminal node only; a terminal
+  // arrival is a leaf without actions); kNoNode if it is new and the tree is full.
   template <class S>
-  NodeId add_node(S&& state, Arrival arrival, bool* inserted = nullptr) {
+  NodeId add_node(S&& state, Arrival arrival, const StateOrigin* origin, bool* inserted = nullptr) {
     NodeId node = kNoNode;
+    auto insert = [&](auto&& actions) {
+      return origin != nullptr ? tree_.insert(std::forward<S>(state), *origin, arrival, actions, inserted)
+                               : tree_.insert(std::forward<S>(state), arrival, actions, inserted);
+    };
     if (arrival.terminal) {
-      node = tree_.insert(std::forward<S>(state), arrival, std::span<const Action>{}, inserted);
+      node = insert(std::span<const Action>{});
     } else {
       const State& s = state;  // read by the callable before insert() moves the state in
-      node = tree_.insert(std::forward<S>(state), arrival, [&]() -> decltype(auto) { return model_->actions(s); },
-                          inserted);
+      node = insert([&]() -> decltype(auto) { return model_->actions(s); });
     }
     visits_.resize(tree_.num_edges(), 0);
     means_.resize(tree_.num_edges(), 0.0);
@@ -226,35 +233,60 @@ class UctPlanner {
   }
 
   // One simulation from the root: selection and expansion in the tree, a rollout from the
-  // new leaf (or from a node at the depth limit), backup along the path.
+  // new leaf (or from a node at the depth limit), backup along the path. Every tree step
+  // calls the model, so with ReplayedStates the simulation holds its current node's state
+  // (held_: the root's, then each step's successor) and never rebuilds one.
   void simulate() {
+    constexpr bool kReplays = Tree::StateStorage::kReplays;
     path_.clear();
     NodeId node = root_;
+    if constexpr (kReplays) held_ = *root_state_;
     double tail = 0.0;  // discounted return after the last tree step
     for (int depth = 0; samples_ < config_.budget; ++depth) {
       if (tree_.num_actions(node) == 0) break;  // a terminal leaf (value 0) or no actions
       if (depth == config_.horizon) {           // the depth limit: a leaf evaluated by a rollout
-        tail = rollout(tree_.state(node));
+        if constexpr (kReplays) {
+          tail = rollout(*held_);
+        } else {
+          tail = rollout(tree_.state(node));
+        }
         break;
       }
       const std::size_t a = select(node);
       const EdgeId e = tree_.edge_id(node, a);
-      Transition<State> t = model_->step(tree_.state(node), tree_.actions(node)[a], rngs_.model);
+      const Action action = tree_.actions(node)[a];
+      bool inserted = false;
+      NodeId child = kNoNode;
+      std::optional<Transition<State>> step;
+      if constexpr (kReplays) {
+        const StateOrigin origin{node, action, rngs_.model};  // the generator before the step
+        step = model_->step(*held_, action, rngs_.model);
+        child = add_node(step->next, Arrival{e, step->terminal}, &origin, &inserted);
+      } else {
+        step = model_->step(tree_.state(node), action, rngs_.model);
+        child = add_node(std::move(step->next), Arrival{e, step->terminal}, nullptr, &inserted);
+      }
+      Transition<State>& t = *step;
       ++samples_;
       path_.push_back({e, t.reward});
-      bool inserted = false;
-      const NodeId child = add_node(std::move(t.next), Arrival{e, t.terminal}, &inserted);
       if (child == kNoNode) {  // the tree is full: the rollout runs from the unstored successor
         node_limit_reached_ = true;
         if (!t.terminal) tail = rollout(std::move(t.next));
         break;
       }
       tree_.record(node, a, child, t.reward, t.terminal);
+      if constexpr (kReplays) held_ = std::move(t.next);
       if (!inserted) {
         node = child;
         continue;
       }
-      if (!t.terminal) tail = rollout(tree_.state(child));  // expansion, then a rollout
+      if (!t.terminal) {  // expansion, then a rollout
+        if constexpr (kReplays) {
+          tail = rollout(*held_);
+        } else {
+          tail = rollout(tree_.state(child));
+        }
+      }
       break;
     }
     double g = tail;
@@ -268,7 +300,7 @@ class UctPlanner {
   const M* model_;
   UctConfig config_;
   DecisionRngs rngs_;
-  SearchTree<State> tree_;
+  Tree tree_;
   double v_min_ = 0.0;
   double v_max_ = 0.0;
   std::uint64_t samples_ = 0;
@@ -277,6 +309,8 @@ class UctPlanner {
   // Per edge (node, action), indexed by EdgeId.
   std::vector<std::uint64_t> visits_;  // N(s, a)
   std::vector<double> means_;          // Q(s, a)
+  // ReplayedStates only: the decision's s_0, and the state of the simulation's current node.
+  std::optional<State> root_state_, held_;
   // Scratch.
   std::vector<Step> path_;
   std::vector<Action> scratch_actions_;
