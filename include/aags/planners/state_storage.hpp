@@ -6,7 +6,7 @@
 // ReplayedStates<M> (compact states, a model that declares kReplayableStep): a node created by
 // a sample keeps, instead of its state, the sample itself: its creating parent node, the
 // action and the state of the model's generator before the step (a 32-byte xoshiro256**
-// state), 40 bytes in all. Its state is rebuilt by replaying that step,
+// state), 41 bytes with a chain counter. Its state is rebuilt by replaying that step,
 //     state(n) = model.step(state(parent(n)), action(n), rng(n)).next,
 // which is exact because the model's step is a pure function of (state, action, generator
 // state): GenerativeModel's contract, which such a model promises by kReplayableStep. A
@@ -18,10 +18,10 @@
 // changes ~10% of the 1 600 wind cells (p_wind = 0.1), so a diff costs ~115 bytes entropy-
 // coded (which cells turned, and which way) and an encoder and a decoder beside; the
 // generator state that drew those changes is 32 bytes and the model itself is the decoder.
-// Rebuilding a node costs one model step per level, which is what the search pays anyway:
-//   * a trajectory holds the full state of its current node (the root's is the planner's
-//     argument, a model call returns the successor's), so a successor drawn from a known
-//     edge's empirical distribution is rebuilt from the held state in one step
+// A state is needed, and rebuilt at the cost of one model step per replayed level, when:
+//   * a trajectory calls the model from a node it reached by empirical draws: it holds the
+//     full state of one node of its path (the root's, then each model call's successor),
+//     so the node is rebuilt from that held state, one step per draw since
 //     (rebuild(n, held_node, held): the walk up n's chain stops at the held node);
 //   * a hash hit is confirmed by comparing the candidate's rebuilt state exactly (the hash
 //     is only a filter, as with stored states); the candidate is then kept whole (a state
@@ -29,7 +29,7 @@
 //     ancestor rather than from the held state (its trajectory reached it through a merged
 //     node, not through its creating parent). On sailing neither happens in practice (two
 //     samples give the same 1 600-cell wind field with probability ~0), so sailing's nodes
-//     stay 40 bytes; a model whose states merge often keeps its merged nodes whole.
+//     stay 41 bytes; a model whose states merge often keeps its merged nodes whole.
 //   * whole states: the nodes inserted without a sample (roots), those kept whole as above,
 //     and checkpoints: a node kMaxChain = 64 replays from its nearest whole ancestor is
 //     stored whole, which bounds any rebuild to 63 steps (chains grow across decisions when
