@@ -125,6 +125,7 @@ class Sailing(_Environment):
         wind_change_prob: float = 0.1,  # probability p_wind that a cell's wind turns per step
         initial_wind: Union[str, int, Sequence[Sequence[int]]] = "random",  # the wind field at the start
         rudder: str = "broken",  # actions 0, 1, 2 (broken) or -1, 0, 1 (symmetric)
+        heading_wrap: str = "mod8",  # new heading h + a: mod8 = (h + a) mod 8; released = 0 above 7, 7 below 0 (the released code's)
         goal_terminal: bool = False,  # [R] the goal ends the episode
         time_limit: int = 100,  # steps of an episode
         start: Optional[Sequence[int]] = None,  # start pose (null: drawn from the seed)
@@ -132,6 +133,7 @@ class Sailing(_Environment):
         reef_reward: float = -400.0,  # reward on a reef cell (R_min)
         goal_reward: float = 1100.0,  # reward at the goal (R_max)
         step_cost: float = 0.01,  # cost of every other step
+        wind_penalty: float = 1.0,  # weight of the wind term (0 = the released code as it runs, which skips it)
         shoal_penalty: float = 0.1,  # penalty within shoal_width of the edge
         shoal_width: int = 10,  # width of the shoals
         goal_radius: float = 5.0,  # radius of the near-goal bonus

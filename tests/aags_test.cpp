@@ -901,5 +901,45 @@ TEST(AagsVariants, ReleasedPropagationVisitsEachTrajectoryNodeOnceInARandomOrder
   EXPECT_GT(off_fixed_point, 0);
 }
 
+// The released code keeps no Q per edge: the recommendation recomputes each root action's
+// expectations from the children's bounds as they are after the last pass. In a single
+// random-order pass the root is often recomputed before its child, so its stored edge values
+// (and its own L, U) are stale; the decision's Q⁻, Q⁺ must be the fresh ones, computed here
+// from the final node bounds with the oracle's focal-set expectation.
+TEST(AagsVariants, ReleasedPropagationRecommendsFromTheChildrensCurrentBounds) {
+  const testing::FreshTree model;
+  int stale_root = 0;
+  for (std::uint64_t seed = 0; seed < 20; ++seed) {
+    AagsConfig c = small_config(0.5, 40, 4);
+    c.seed = seed;
+    c.released_propagation = true;
+    c.released_node_init = true;
+    AagsPlanner planner(model, c);
+    const Decision d = planner.plan(0);
+    Dist2Belief d2b(c.dist2belief_options(), ConfidenceModel::from_name(c.confidence_model), std::nullopt,
+                    c.belief_rules());
+    const auto& graph = planner.graph();
+    bool root_matches_a_fresh_edge = false;
+    for (std::size_t a = 0; a < graph.num_actions(planner.root()); ++a) {
+      const Edge& e = graph.edge(planner.root(), a);
+      ASSERT_GT(e.count, 0u);
+      std::vector<std::uint64_t> counts;
+      std::vector<double> lower, upper;
+      for (const Successor& o : e.successors) {
+        counts.push_back(o.count);
+        lower.push_back(o.mean_reward + c.gamma * planner.node_bounds(o.node).lower);
+        upper.push_back(o.mean_reward + c.gamma * planner.node_bounds(o.node).upper);
+      }
+      const Interval q = testing::focal_expectation(d2b(counts), lower, upper, planner.v_min(), planner.v_max());
+      EXPECT_NEAR(d.actions[a].lower, q.lower, 1e-12) << "seed " << seed << " action " << a;
+      EXPECT_NEAR(d.actions[a].upper, q.upper, 1e-12) << "seed " << seed << " action " << a;
+      root_matches_a_fresh_edge = root_matches_a_fresh_edge || (std::abs(planner.node_bounds(0).lower - q.lower) < 1e-12 &&
+                                                                std::abs(planner.node_bounds(0).upper - q.upper) < 1e-12);
+    }
+    stale_root += root_matches_a_fresh_edge ? 0 : 1;
+  }
+  EXPECT_GT(stale_root, 0);  // the case the rule is for: the root's last backup saw a stale child
+}
+
 }  // namespace
 }  // namespace aags

@@ -63,8 +63,8 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
     {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
              {"max_nodes", 1000000}}},
     {"sailing", {{"size", {40, 40}}, {"wind_change_prob", 0.1}, {"initial_wind", "random"}, {"rudder", "broken"},
-                 {"goal_terminal", false}, {"time_limit", 100}, {"start", nullptr}, {"goal", nullptr},
-                 {"reef_reward", -400.0}, {"goal_reward", 1100.0}, {"step_cost", 0.01}, {"shoal_penalty", 0.1},
+                 {"heading_wrap", "mod8"}, {"goal_terminal", false}, {"time_limit", 100}, {"start", nullptr}, {"goal", nullptr},
+                 {"reef_reward", -400.0}, {"goal_reward", 1100.0}, {"step_cost", 0.01}, {"wind_penalty", 1.0}, {"shoal_penalty", 0.1},
                  {"shoal_width", 10}, {"goal_radius", 5.0}, {"near_goal_bonus", 1000.0}, {"seed", 0}}},
     {"grid_world", {{"size", {50, 50}}, {"slip_prob", 0.1}, {"start", nullptr}, {"goal", nullptr}, {"trap", nullptr},
                     {"trap_radius", 5.0}, {"goal_radius", 5.0}, {"step_cost", 0.01}, {"time_limit", 100}, {"seed", 0}}},
@@ -272,8 +272,8 @@ TEST(ParameterTables, RoundTrip) {
                 {"tolerance", 0.125}}},
       {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
       {"sailing", {{"size", {12, 10}}, {"wind_change_prob", 0.5}, {"initial_wind", 3}, {"rudder", "symmetric"},
-                   {"goal_terminal", true}, {"time_limit", 7}, {"start", {1, 2, 3}}, {"goal", {4, 5}},
-                   {"reef_reward", -1.0}, {"goal_reward", 2.0}, {"step_cost", 0.5}, {"shoal_penalty", 0.25},
+                   {"heading_wrap", "released"}, {"goal_terminal", true}, {"time_limit", 7}, {"start", {1, 2, 3}}, {"goal", {4, 5}},
+                   {"reef_reward", -1.0}, {"goal_reward", 2.0}, {"step_cost", 0.5}, {"wind_penalty", 0.0}, {"shoal_penalty", 0.25},
                    {"shoal_width", 2}, {"goal_radius", 3.0}, {"near_goal_bonus", 4.0}, {"seed", 99}}},
       {"grid_world", {{"size", {7, 3}}, {"slip_prob", 0.5}, {"start", {1, 1}}, {"goal", {6, 2}}, {"trap", {3, 1}},
                       {"trap_radius", 2.0}, {"goal_radius", 1.5}, {"step_cost", 0.0}, {"time_limit", 9}, {"seed", 1}}},
@@ -341,7 +341,8 @@ TEST(ParameterTables, EnvironmentToJsonKeepsTheRecordFormat) {
   EXPECT_FALSE(grid.contains("trap_radius"));
   EXPECT_TRUE(grid["start"].is_array());
   const json sailing = std::visit([](const auto& e) { return e.to_json(); }, make_env("sailing", {{"seed", 3}}));
-  EXPECT_EQ(sailing.size(), 16U);
+  // 18 keys: the 16 of the paper's env and heading_wrap, wind_penalty (the released code as it runs).
+  EXPECT_EQ(sailing.size(), 18U);
   EXPECT_TRUE(sailing["start"].is_array());
   EXPECT_EQ(sailing["initial_wind"], "random");
   // ... and read back as the same problem.

@@ -126,6 +126,43 @@ TEST(Sailing, GoalRewardAndTerminalOption) {
   EXPECT_DOUBLE_EQ(step_from(reef_goal, {1, 20, 2}, 0).reward, -400.0);
 }
 
+// The released SailingEnv._update_heading: h + a > 7 gives 0, h + a < 0 gives 7.
+TEST(Sailing, ReleasedHeadingWrapSendsEveryOverflowToZero) {
+  SailingConfig config = calm_config();
+  config.heading_wrap = HeadingWrap::released;
+  const Sailing env(config);
+  EXPECT_EQ(step_from(env, {20, 10, 3}, 2).next.heading(), 5);
+  EXPECT_EQ(step_from(env, {20, 10, 6}, 2).next.heading(), 0);
+  EXPECT_EQ(step_from(env, {20, 10, 7}, 1).next.heading(), 0);
+  EXPECT_EQ(step_from(env, {20, 10, 7}, 2).next.heading(), 0);  // mod 8 gives 1
+  // ... and the boat moves along heading 0 = (0,-1).
+  EXPECT_EQ(step_from(env, {20, 10, 7}, 2).next.x(), 20);
+  EXPECT_EQ(step_from(env, {20, 10, 7}, 2).next.y(), 9);
+  config.rudder = Rudder::symmetric;
+  const Sailing symmetric(config);
+  EXPECT_EQ(step_from(symmetric, {20, 10, 0}, -1).next.heading(), 7);
+  EXPECT_EQ(step_from(symmetric, {20, 10, 7}, 1).next.heading(), 0);
+}
+
+// wind_penalty weighs the wind term only: the example of ShapingTermsWorkedExamples
+// (wind mismatch √2) at weights 0 and 2.5, and the bound R_min of the shaping case.
+TEST(Sailing, WindPenaltyWeighsTheWindTermOnly) {
+  SailingConfig config = calm_config();
+  config.rewards.wind_penalty = 0.0;
+  const Sailing no_wind(config);
+  EXPECT_NEAR(step_from(no_wind, {15, 15, 0}, 2).reward, -0.01 - 2.2743917659498427, 1e-12);
+  EXPECT_NEAR(step_from(no_wind, {15, 20, 6}, 0).reward, -0.01 - (kSqrt2 - 1) + 360.0, 1e-12);
+  config.rewards.wind_penalty = 2.5;
+  const Sailing heavy(config);
+  EXPECT_NEAR(step_from(heavy, {15, 15, 0}, 2).reward, -0.01 - 2.5 * kSqrt2 - 2.2743917659498427, 1e-12);
+  // Bounds: the shaping case can reach -step_cost - (1 + w)·2√2 - shoal_penalty.
+  config.rewards.reef_reward = -1.0;
+  config.rewards.wind_penalty = 3.0;
+  EXPECT_DOUBLE_EQ(Sailing(config).reward_bounds().min, -0.01 - 4.0 * 2.0 * kSqrt2 - 0.1);
+  config.rewards.wind_penalty = 0.0;
+  EXPECT_DOUBLE_EQ(Sailing(config).reward_bounds().min, -0.01 - 2.0 * kSqrt2 - 0.1);
+}
+
 TEST(Sailing, ShapingTermsWorkedExamples) {
   const Sailing env(calm_config());
   // (15,15) heading 0, action 2 -> h' = 2 = (-1,0), p' = (14,15), goal - p' = (6,5), d = √61.

@@ -255,9 +255,9 @@ Sailing::Sailing(const SailingConfig& config) : config_(config) {
     }
   }
 
-  // Sound bounds: the shaping case lies in [-step_cost - 4√2 - shoal_penalty,
+  // Sound bounds: the shaping case lies in [-step_cost - (1 + wind_penalty)·2√2 - shoal_penalty,
   // -step_cost + near_goal_bonus] (each of the two vector differences is at most 2√2).
-  bounds_.min = std::min({r.reef_reward, r.goal_reward, -r.step_cost - 4.0 * kSqrt2 - r.shoal_penalty});
+  bounds_.min = std::min({r.reef_reward, r.goal_reward, -r.step_cost - (1.0 + r.wind_penalty) * 2.0 * kSqrt2 - r.shoal_penalty});
   bounds_.max = std::max({r.reef_reward, r.goal_reward, -r.step_cost + r.near_goal_bonus});
   changes_ = BinomialSampler(static_cast<std::uint32_t>(cells()), p);
 }
@@ -287,7 +287,7 @@ double Sailing::reward(int departure_wind, int new_heading, Cell next) const noe
   const double hy = kDirectionDy[new_heading];
   const double wind_mismatch = std::hypot(kDirectionDx[departure_wind] - hx, kDirectionDy[departure_wind] - hy);
   const double goal_mismatch = std::hypot(gx * kSqrt2 / d - hx, gy * kSqrt2 / d - hy);
-  double value = -r.step_cost - wind_mismatch - goal_mismatch;
+  double value = -r.step_cost - r.wind_penalty * wind_mismatch - goal_mismatch;
   if (in_shoals(next)) value -= r.shoal_penalty;
   if (d <= r.goal_radius) value += r.near_goal_bonus * (1.0 - (d / r.goal_radius) * (d / r.goal_radius));
   return value;
@@ -321,7 +321,8 @@ void Sailing::update_wind(State& state, Rng& rng) const {
 
 Transition<SailingState> Sailing::step(const State& state, Action action, Rng& rng) const {
   assert(config_.rudder == Rudder::broken ? (action >= 0 && action <= 2) : (action >= -1 && action <= 1));
-  const int heading = (state.heading() + action + 8) & 7;
+  const int turned = state.heading() + action;
+  const int heading = config_.heading_wrap == HeadingWrap::mod8 ? (turned + 8) & 7 : turned > 7 ? 0 : turned < 0 ? 7 : turned;
   Cell next{state.x() + kDirectionDx[heading], state.y() + kDirectionDy[heading]};
   if (next.x < 0 || next.x >= config_.width || next.y < 0 || next.y >= config_.height) next = position(state);
   Transition<State> result{state, reward(state.wind(cell_index(position(state))), heading, next), false};

@@ -6,6 +6,8 @@
 // Direction vectors: 0:(0,-1) 1:(-1,-1) 2:(-1,0) 3:(-1,1) 4:(0,1) 5:(1,1) 6:(1,0) 7:(1,-1).
 // One step from (x, y, h) with action a:
 //   h' = (h + a) mod 8                 broken rudder a in {0, 1, 2}, symmetric a in {-1, 0, 1}
+//                                      (heading_wrap "released": h + a > 7 gives 0, h + a < 0
+//                                       gives 7, as the released SailingEnv._update_heading)
 //   p' = p + vec(h'), or p' = p when p + vec(h') leaves the grid (the heading still turns)
 //   r  = reward(w_old(p), h', p')      (below; w_old(p) = wind at the departure cell before
 //                                       the wind update)
@@ -14,12 +16,16 @@
 // Reward, d = ||goal - p'||, first matching case:
 //   1. reef (x' = 0, x' = W-1, y' = 0 or y' = H-1):   reef_reward (R_min = -400), not terminal
 //   2. d = 0:                                          goal_reward (R_max = 1100)
-//   3. -step_cost - ||vec(w_old(p)) - vec(h')|| - ||(goal - p')·√2/d - vec(h')||
+//   3. -step_cost - wind_penalty·||vec(w_old(p)) - vec(h')|| - ||(goal - p')·√2/d - vec(h')||
 //      - shoal_penalty  if x' < shoal_width or x' > W - shoal_width
 //                          or y' < shoal_width or y' > H - shoal_width
 //      + near_goal_bonus·(1 - (d/goal_radius)²)   if 0 < d <= goal_radius
-//   (defaults: step_cost 0.01, shoal_penalty 0.1, shoal_width 10, near_goal_bonus
-//   R_max - 100 = 1000, goal_radius 5.)
+//   (defaults: step_cost 0.01, wind_penalty 1, shoal_penalty 0.1, shoal_width 10,
+//   near_goal_bonus R_max - 100 = 1000, goal_radius 5.)
+// The released code as it runs has wind_penalty 0: SailingEnv.reward guards the wind term
+// with `a != []`, which for a NumPy integer action (every action its AOGS takes or returns
+// comes from Generator.choice) is an empty array, hence false; heading_wrap "released" and
+// wind_penalty 0 replay its dynamics and rewards exactly (docs/REPRODUCTION.md).
 // [R] The goal is not terminal unless goal_terminal is set; the heading wraps mod 8 (the
 // released code wrapped 7+2 to 0); episodes last time_limit = 100 steps (the episode
 // runner's business: the step itself never ends an episode by time).
@@ -122,11 +128,13 @@ class SailingState {
 };
 
 enum class Rudder { broken, symmetric };
+enum class HeadingWrap { mod8, released };
 
 struct SailingRewards {
   double reef_reward = -400.0;
   double goal_reward = 1100.0;
   double step_cost = 0.01;
+  double wind_penalty = 1.0;  // weight of ||vec(w_old(p)) - vec(h')||
   double shoal_penalty = 0.1;
   int shoal_width = 10;
   double goal_radius = 5.0;
@@ -149,6 +157,7 @@ struct SailingConfig {
   std::vector<std::uint8_t> initial_wind_field;
   int initial_wind_row_length = 0;
   Rudder rudder = Rudder::broken;
+  HeadingWrap heading_wrap = HeadingWrap::mod8;
   bool goal_terminal = false;
   int time_limit = 100;
   std::optional<Pose> start;  // none: x, y, heading uniform
@@ -189,6 +198,8 @@ inline const params::Table<SailingConfig>& SailingConfig::parameters() {
        detail::initial_wind_entry(),
        named("rudder", &C::rudder, {{"broken", Rudder::broken}, {"symmetric", Rudder::symmetric}},
              "actions 0, 1, 2 (broken) or -1, 0, 1 (symmetric)"),
+       named("heading_wrap", &C::heading_wrap, {{"mod8", HeadingWrap::mod8}, {"released", HeadingWrap::released}},
+             "new heading h + a: mod8 = (h + a) mod 8; released = 0 above 7, 7 below 0 (the released code's)"),
        flag("goal_terminal", &C::goal_terminal, "[R] the goal ends the episode"),
        number("time_limit", &C::time_limit, at_least(1), "steps of an episode"),
        detail::sailing_start_entry(),
@@ -196,6 +207,8 @@ inline const params::Table<SailingConfig>& SailingConfig::parameters() {
        number("reef_reward", member(&C::rewards, &R::reef_reward), any(), "reward on a reef cell (R_min)"),
        number("goal_reward", member(&C::rewards, &R::goal_reward), any(), "reward at the goal (R_max)"),
        number("step_cost", member(&C::rewards, &R::step_cost), at_least(0), "cost of every other step"),
+       number("wind_penalty", member(&C::rewards, &R::wind_penalty), at_least(0),
+              "weight of the wind term (0 = the released code as it runs, which skips it)"),
        number("shoal_penalty", member(&C::rewards, &R::shoal_penalty), at_least(0), "penalty within shoal_width of the edge"),
        number("shoal_width", member(&C::rewards, &R::shoal_width), at_least(0), "width of the shoals"),
        number("goal_radius", member(&C::rewards, &R::goal_radius), at_least(0), "radius of the near-goal bonus"),

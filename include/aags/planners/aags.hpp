@@ -90,7 +90,13 @@
 //                          list holds only parents recorded on later visits: a node never
 //                          queues the parent that created it. (The released queue compares
 //                          each recomputation with the previous value, here the drift since
-//                          the last queueing is kept.)
+//                          the last queueing is kept.) The released code keeps no Q per edge:
+//                          the trajectory's choice, a new node's bounds and the recommendation
+//                          recompute every action's expectations from the children's current
+//                          L, U; so here a node's sampled edges are backed up again before
+//                          select() and before the recommendation (refresh_edges): a node
+//                          recomputed before its child in the pass would otherwise act on stale
+//                          edge values.
 //   released_known         AOGS.simulate calls the model while N(s,a) <= t_, t_ =
 //                          AOGS.num_samples(ε, δ) = 17.64 at the defaults
 //                          (AagsConfig::released_known_threshold), whatever k.
@@ -213,8 +219,23 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     return hurwicz(lower / weight, upper / weight, this->config_.alpha);
   }
 
+  // released_propagation: the released code keeps no Q per edge; the trajectory's choice (and
+  // with it a new node's bounds, released_node_init) and the recommendation recompute each
+  // action's expectations from the children's current L, U (action_selection.ambiguity_aware
+  // at every use). After a single unordered pass a node recomputed before its child holds
+  // stale edge values, so under this rule its edges are refreshed before they are used.
+  void refresh_edges(NodeId node) {
+    if (!this->config_.released_propagation) return;
+    for (std::size_t a = 0; a < this->graph_.num_actions(node); ++a) {
+      const EdgeId edge = this->graph_.edge_id(node, a);
+      if (this->graph_.edge(edge).count > 0) backup_edge(edge);
+    }
+  }
+  void end_search() { refresh_edges(this->root_); }
+
   // expand = all_first: an unsampled action (seeded random among them) while there is one.
   std::size_t select(NodeId node) {
+    refresh_edges(node);
     if (expand_all_first_) {
       const auto& graph = this->graph_;
       std::size_t pick = 0;
