@@ -28,6 +28,7 @@ import argparse
 import json
 import math
 import os
+import re
 import sys
 
 import matplotlib
@@ -347,6 +348,8 @@ def main(argv):
     parser.add_argument("--window", type=int, default=0, help="moving-average window in trials")
     parser.add_argument("--by", action="append", metavar="KEY",
                         help="draw by_KEY.png for this params key (repeatable; default: every swept key)")
+    parser.add_argument("--labels", metavar="REGEX",
+                        help="draw only the entries whose label matches this regular expression (re.search)")
     parser.add_argument("--episode-label", help="label of the sailing episode to draw")
     parser.add_argument("--episode-trial", type=int, help="trial of the sailing episode to draw")
     args = parser.parse_args(argv)
@@ -358,6 +361,19 @@ def main(argv):
     if not records:
         print("plot_results.py: error: no records in trials.jsonl", file=sys.stderr)
         return 2
+    if args.labels is not None:
+        try:
+            pattern = re.compile(args.labels)
+        except re.error as error:
+            print(f"plot_results.py: error: --labels = {args.labels} is invalid: {error}", file=sys.stderr)
+            return 2
+        config = dict(config, planners=[e for e in config["planners"] if pattern.search(e.get("label", e["planner"]))])
+        records = [r for r in records if pattern.search(r["label"])]
+        if not records:
+            labels = sorted({e.get("label", e["planner"]) for e in load_study(args.dir)[0]["planners"]})
+            print(f"plot_results.py: error: --labels = {args.labels} is invalid: it matches no entry; the entries: "
+                  + ", ".join(labels), file=sys.stderr)
+            return 2
     keys = args.by or swept_keys(config)
     known = {k for e in config["planners"] for k in e.get("params", {})} | {k for r in records for k in r.get("params", {})}
     for key in keys:

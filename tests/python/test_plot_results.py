@@ -65,6 +65,20 @@ def test_figures_of_a_hand_made_study(tmp_path):
         assert data.startswith(b"\x89PNG\r\n\x1a\n") and len(data) > 10_000
 
 
+def test_labels_keep_only_the_matching_entries(tmp_path):
+    write_study(tmp_path)
+    result = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path), "--labels", "^(UCT|AAGS alpha=1)$",
+                             "--out", str(tmp_path / "some")], capture_output=True, text=True, check=False)
+    assert result.returncode == 0, result.stderr
+    # one AAGS entry left: alpha is no longer swept, so no by_alpha.png
+    names = sorted(pathlib.Path(line).name for line in result.stdout.split())
+    assert names == ["reef_vs_distance.png", "reward_vs_distance.png", "sailing_episode.png"]
+    bad = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path), "--labels", "^PPO$"], capture_output=True,
+                         text=True, check=False)
+    assert bad.returncode == 2
+    assert "--labels = ^PPO$ is invalid: it matches no entry; the entries: AAGS alpha=0, AAGS alpha=1, GBOP, UCT" in bad.stderr
+
+
 def budget_study():
     """UCT and AAGS alpha=0 swept over budget {100, 1000}, GBOP without a budget in its params."""
     planners = [{"label": "UCT budget=100", "planner": "uct", "params": {"budget": 100}},
