@@ -136,6 +136,8 @@ TEST(Corridor, DISABLED_Report) {
       {&loose, R"({"recommend": "conditioned"})"},
       {&loose, R"({"node_bound": "sampled", "recommend": "conditioned"})"},
       {&loose, R"({"node_bound": "max", "recommend": "conditioned"})"},
+      {&model, R"({"belief": "fixed_confidence"})"},
+      {&loose, R"({"belief": "fixed_confidence"})"},
   };
   const char* skip = std::getenv("AAGS_CORRIDOR_SKIP");  // rows to skip (already printed)
   int row = 0;
