@@ -32,12 +32,7 @@ using testing::HasSubstr;
 
 namespace {
 
-std::string read_file(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using aags::testing_cli::read_file;
 
 class DecisionsStudy : public testing::Test {
  protected:

@@ -46,12 +46,7 @@ struct Result {
   std::string err;
 };
 
-std::string read_file(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using aags::testing_cli::read_file;
 
 // Runs the aags binary with `args` (no shell), capturing stdout and stderr.
 Result run_cli(const std::vector<std::string>& args, const fs::path& scratch) {

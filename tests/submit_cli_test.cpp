@@ -65,12 +65,7 @@ ProgramResult run_program(const std::vector<std::string>& argv, const std::vecto
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
 
-std::string read_file(const fs::path& path) {
-  std::ifstream file(path, std::ios::binary);
-  std::ostringstream text;
-  text << file.rdbuf();
-  return text.str();
-}
+using aags::testing_cli::read_file;
 
 std::multiset<std::string> record_set(const fs::path& dir) {
   std::multiset<std::string> set;
