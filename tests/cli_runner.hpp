@@ -11,6 +11,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -103,6 +104,31 @@ CliRun run_cli_argv(const std::vector<std::string>& args, InChild in_child) {
 }
 
 // One JSON value per line of `text`.
+// A fixture with a fresh scratch directory per test (named by `prefix`, the process and the
+// test), removed after it, and a writer of JSON configs into it.
+class ScratchTest : public testing::Test {
+ protected:
+  explicit ScratchTest(std::string prefix) : prefix_(std::move(prefix)) {}
+  void SetUp() override {
+    scratch_ = std::filesystem::temp_directory_path() /
+               (prefix_ + std::to_string(::getpid()) + "_" + testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(scratch_);
+    std::filesystem::create_directories(scratch_);
+  }
+  void TearDown() override { std::filesystem::remove_all(scratch_); }
+
+  std::filesystem::path write_config(const std::string& name, const nlohmann::json& config) {
+    const std::filesystem::path path = scratch_ / name;
+    std::ofstream(path) << config.dump(2);
+    return path;
+  }
+
+  std::filesystem::path scratch_;
+
+ private:
+  std::string prefix_;
+};
+
 // The whole content of a file (empty if it cannot be read).
 inline std::string read_file(const std::filesystem::path& path) {
   std::ifstream file(path, std::ios::binary);

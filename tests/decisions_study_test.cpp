@@ -34,21 +34,9 @@ namespace {
 
 using aags::testing_cli::read_file;
 
-class DecisionsStudy : public testing::Test {
+class DecisionsStudy : public aags::testing_cli::ScratchTest {
  protected:
-  void SetUp() override {
-    scratch_ = fs::temp_directory_path() / ("aags_decisions_test_" + std::to_string(::getpid()) + "_" +
-                                            testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
-  void TearDown() override { fs::remove_all(scratch_); }
-
-  fs::path write_config(const std::string& name, const json& config) {
-    const fs::path path = scratch_ / name;
-    std::ofstream(path) << config.dump(2);
-    return path;
-  }
+  DecisionsStudy() : ScratchTest("aags_decisions_test_") {}
   aags::testing_cli::CliRun aags(const std::vector<std::string>& args) {
     return aags::testing_cli::run_cli_argv(args, [] {});
   }
@@ -61,7 +49,6 @@ class DecisionsStudy : public testing::Test {
     return config;
   }
 
-  fs::path scratch_;
 };
 
 // The records without the wall times (the only fields that depend on the machine).

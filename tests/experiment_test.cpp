@@ -74,25 +74,11 @@ std::multiset<std::string> record_set(const fs::path& dir) {
   return set;
 }
 
-class ExperimentTest : public testing::Test {
+class ExperimentTest : public aags::testing_cli::ScratchTest {
  protected:
-  void SetUp() override {
-    scratch_ = fs::temp_directory_path() /
-               ("aags_experiment_test_" + std::to_string(::getpid()) + "_" +
-                testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(scratch_);
-    fs::create_directories(scratch_);
-  }
-  void TearDown() override { fs::remove_all(scratch_); }
-
-  fs::path write_config(const std::string& name, const json& config) {
-    const fs::path path = scratch_ / name;
-    std::ofstream(path) << config.dump(2);
-    return path;
-  }
+  ExperimentTest() : ScratchTest("aags_experiment_test_") {}
   Result aags(const std::vector<std::string>& args) { return run_cli(args, scratch_); }
 
-  fs::path scratch_;
   const std::string smoke_ = std::string(AAGS_SOURCE_DIR) + "/configs/smoke.json";
 };
 
