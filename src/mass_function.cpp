@@ -129,27 +129,6 @@ Interval MassFunction::expectation(std::span<const double> values, double v_min,
   return expectation(values, values, v_min, v_max);
 }
 
-Interval MassFunction::expectation(std::span<const double> lower_values, std::span<const double> upper_values,
-                                   double v_min, double v_max) const noexcept {
-  assert(lower_values.size() >= static_cast<std::size_t>(num_outcomes_));
-  assert(upper_values.size() >= static_cast<std::size_t>(num_outcomes_));
-  double lower = 0.0;
-  double upper = 0.0;
-  for (std::size_t i = 0; i < sets_.size(); ++i) {
-    const std::uint8_t phantoms = sets_[i].phantoms;
-    double low = (phantoms & kPhantomLower) ? v_min : ((phantoms & kPhantomUpper) ? v_max : kInfinity);
-    double high = (phantoms & kPhantomUpper) ? v_max : ((phantoms & kPhantomLower) ? v_min : -kInfinity);
-    for (OutcomeMask bits = sets_[i].outcomes; bits != 0; bits &= bits - 1) {
-      const auto outcome = static_cast<std::size_t>(std::countr_zero(bits));
-      low = std::min(low, lower_values[outcome]);
-      high = std::max(high, upper_values[outcome]);
-    }
-    lower += masses_[i] * low;
-    upper += masses_[i] * high;
-  }
-  return {lower, upper};
-}
-
 void MassFunction::discount(double confidence) {
   if (!(confidence >= 0.0 && confidence <= 1.0)) throw_invalid("confidence", confidence, "must be in [0, 1]");
   if (confidence == 1.0) return;

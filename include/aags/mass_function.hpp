@@ -15,9 +15,14 @@
 //
 // Masses are normally non-negative; the literal pseudo-inverse option of dist2belief
 // (docs/ALGORITHMS.md §3 step 4) produces negative ones on purpose, so they are stored as given.
-// Expectations are one pass over the focal sets, with no allocation.
+// Expectations are one pass over the focal sets, with no allocation (the two-value form,
+// AAGS's innermost loop, is inline below).
 
+#include <algorithm>
+#include <bit>
+#include <cassert>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -108,5 +113,35 @@ class MassFunction {
   std::vector<FocalSet> sets_;   // structure of arrays: sets_[i] has mass masses_[i]
   std::vector<double> masses_;
 };
+
+// Inline: the innermost loop of AAGS's backup (every recomputed edge), called across a
+// translation unit it paid a call and the loop set-up per edge.
+inline Interval MassFunction::expectation(std::span<const double> lower_values, std::span<const double> upper_values,
+                                          double v_min, double v_max) const noexcept {
+  assert(lower_values.size() >= static_cast<std::size_t>(num_outcomes_));
+  assert(upper_values.size() >= static_cast<std::size_t>(num_outcomes_));
+  // The value of a focal set's phantoms, indexed by its phantom bits (none, L, U, both): where
+  // its min (lower) and its max (upper) start. A table rather than branches: the phantom bits
+  // vary from set to set unpredictably.
+  static_assert(kPhantomLower == 1 && kPhantomUpper == 2);
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double low_start[4] = {kInf, v_min, v_max, v_min};
+  const double high_start[4] = {-kInf, v_min, v_max, v_max};
+  double lower = 0.0;
+  double upper = 0.0;
+  for (std::size_t i = 0; i < sets_.size(); ++i) {
+    const unsigned phantoms = sets_[i].phantoms & kPhantomBoth;
+    double low = low_start[phantoms];
+    double high = high_start[phantoms];
+    for (OutcomeMask bits = sets_[i].outcomes; bits != 0; bits &= bits - 1) {
+      const auto outcome = static_cast<std::size_t>(std::countr_zero(bits));
+      low = std::min(low, lower_values[outcome]);
+      high = std::max(high, upper_values[outcome]);
+    }
+    lower += masses_[i] * low;
+    upper += masses_[i] * high;
+  }
+  return {lower, upper};
+}
 
 }  // namespace aags

@@ -11,6 +11,7 @@
 // Python. The planner runs with the GIL held (the simulator is Python). An exception raised
 // by the simulator propagates through the planner to the caller unchanged (type, message,
 // traceback), and the planner is rebuilt, so it is as newly constructed afterwards.
+#include <array>
 #include <atomic>
 #include <climits>
 #include <cmath>
@@ -63,26 +64,34 @@ namespace {
 
 class PyModel;
 
-// The actions of a state, fetched from Python only when iterated: the search graph asks
-// for a state's actions on every visit but reads them only when the state is new.
+// The actions of a state, fetched from Python only when iterated (the search graph reads
+// them only for a new state). Up to kInline actions are kept in the object itself: UCT's
+// rollouts ask for the actions of every state they pass, and a heap block per call was
+// most of the cost the binding added to it.
 class PyActions {
  public:
+  static constexpr std::size_t kInline = 16;
+
   PyActions(const PyModel& model, const PyState& state) noexcept : model_(&model), state_(&state) {}
   const Action* begin() const {
     fetch();
-    return actions_.data();
+    return data();
   }
   const Action* end() const {
     fetch();
-    return actions_.data() + actions_.size();
+    return data() + size_;
   }
 
  private:
+  friend class PyModel;
+  const Action* data() const noexcept { return size_ <= kInline ? inline_.data() : heap_.data(); }
   void fetch() const;
   const PyModel* model_;
   const PyState* state_;
   mutable bool fetched_ = false;
-  mutable std::vector<Action> actions_;
+  mutable std::size_t size_ = 0;
+  mutable std::array<Action, kInline> inline_;
+  mutable std::vector<Action> heap_;  // more than kInline actions
 };
 
 std::string text_of(py::handle value) { return py::repr(value).cast<std::string>(); }
@@ -118,7 +127,8 @@ class PyModel {
 
   PyActions actions(const State& state) const noexcept { return PyActions(*this, state); }
 
-  std::vector<Action> fetch_actions(const State& state) const {
+  // actions(state) from Python into `out` (its inline array, or its heap vector beyond kInline).
+  void fetch_actions(const State& state, const PyActions& out) const {
     py::object result = py::reinterpret_steal<py::object>(PyObject_CallOneArg(actions_.ptr(), state.value.ptr()));
     if (!result) throw py::error_already_set();
     py::object sequence = py::reinterpret_steal<py::object>(
@@ -126,7 +136,9 @@ class PyModel {
     if (!sequence) throw py::error_already_set();
     const Py_ssize_t n = PySequence_Fast_GET_SIZE(sequence.ptr());
     PyObject** items = PySequence_Fast_ITEMS(sequence.ptr());
-    std::vector<Action> actions(static_cast<std::size_t>(n));
+    const auto count = static_cast<std::size_t>(n);
+    if (count > PyActions::kInline) out.heap_.resize(count);
+    Action* actions = count > PyActions::kInline ? out.heap_.data() : out.inline_.data();
     for (Py_ssize_t i = 0; i < n; ++i) {
       const long a = PyLong_AsLong(items[i]);
       if (a == -1 && PyErr_Occurred()) {
@@ -136,7 +148,7 @@ class PyModel {
       if (a < INT_MIN || a > INT_MAX) throw_invalid("action", a, "actions must fit in a C int");
       actions[static_cast<std::size_t>(i)] = static_cast<Action>(a);
     }
-    return actions;
+    out.size_ = count;
   }
 
   Transition<State> step(const State& state, Action action, Rng& rng) const {
@@ -194,7 +206,7 @@ class PyModel {
 
 void PyActions::fetch() const {
   if (fetched_) return;
-  actions_ = model_->fetch_actions(*state_);
+  model_->fetch_actions(*state_, *this);
   fetched_ = true;
 }
 
