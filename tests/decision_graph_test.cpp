@@ -198,8 +198,11 @@ TEST(DecisionGraph, UctTreeMatchesViews) {
       const EdgeId id = tree.edge_id(n, a);
       EXPECT_EQ(e["node"], n);
       EXPECT_EQ(e["count"], planner.edge_visits(id));
-      if (planner.edge_visits(id) > 0) EXPECT_DOUBLE_EQ(e["value"].get<double>(), planner.edge_mean(id));
-      else EXPECT_TRUE(e["value"].is_null());
+      if (planner.edge_visits(id) > 0) {
+        EXPECT_DOUBLE_EQ(e["value"].get<double>(), planner.edge_mean(id));
+      } else {
+        EXPECT_TRUE(e["value"].is_null());
+      }
       EXPECT_EQ(e["successors"].size(), tree.edge(id).successors.size());
     }
   }

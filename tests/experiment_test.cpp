@@ -219,7 +219,9 @@ TEST_F(ExperimentTest, RunKilledAtRandomMomentsAndResumedEqualsAnUninterruptedRu
 
   const Result resumed = aags({"experiment", path.string(), "--out", killed.string(), "--threads", "2", "--resume"});
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
-  if (finished) EXPECT_EQ(json::parse(resumed.out)["run"], 0);  // the last cycle had finished the study
+  if (finished) {  // the last cycle had finished the study
+    EXPECT_EQ(json::parse(resumed.out)["run"], 0);
+  }
   const std::string text = read_file(killed / "trials.jsonl");
   ASSERT_FALSE(text.empty());
   EXPECT_EQ(text.back(), '\n');
