@@ -7,7 +7,8 @@
 //   cold  every timed iteration constructs a new planner and makes its first decision (the
 //         first decision of an episode, paying the page faults of fresh memory).
 // Counters: seconds_per_sample (a rate counter, inverted: elapsed / samples spent), samples,
-// nodes, page_faults (minor faults per decision, getrusage), max_rss_mb (the process's peak
+// nodes, graph_bytes_per_node (SearchGraph::bookkeeping_bytes / nodes), page_faults (minor
+// faults per decision, getrusage), max_rss_mb (the process's peak
 // resident set so far: run one configuration per process to read it per configuration, as
 // scripts/budget_sweep.py does).
 //
@@ -95,6 +96,10 @@ void sweep(benchmark::State& state, Config config) {
     // AAGS: steps drawn from the empirical model of known pairs, free of budget but not of time.
     state.counters["empirical_steps"] = static_cast<double>(planner_statistics_empirical(*planner));
   }
+  // The graph's own storage per node (states and bookkeeping, SearchGraph::bookkeeping_bytes,
+  // by capacity); the planners' bounds and per-edge extras come on top.
+  state.counters["graph_bytes_per_node"] =
+      static_cast<double>(planner->graph().bookkeeping_bytes()) / static_cast<double>(planner->graph().size());
   state.counters["page_faults"] = static_cast<double>(faults) / static_cast<double>(state.iterations());
   state.counters["max_rss_mb"] = max_rss_mb();
 }

@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <span>
+#include <stdexcept>
 #include <vector>
 
 #include "test_models.hpp"
@@ -111,6 +114,91 @@ TEST(SearchGraph, AnEdgeWithManyOutcomesFindsEachOutcomeAgain) {
     EXPECT_DOUBLE_EQ(e.successors[k].mean_reward, 2.0);
   }
   EXPECT_EQ(e.count, 2 * order.size() + 1);
+}
+
+TEST(SearchGraph, InterleavedRecordsMatchANaiveModel) {
+  // Outcome lists and parent lists live in shared pools whose blocks move as the lists grow;
+  // a fixed pseudo-random stream of samples over 60 nodes (3 actions each, successors drawn
+  // from 12 "hub" nodes and the node itself, terminal flags mixed in) must leave every edge,
+  // outcome and parent list as a naive per-edge / per-node vector model has them, with and
+  // without reserve().
+  for (const bool reserve : {false, true}) {
+    SearchGraph<int> g;
+    if (reserve) g.reserve(10);  // fewer than will be inserted: the arrays grow past it
+    constexpr int kNodes = 60;
+    for (int i = 0; i < kNodes; ++i) ASSERT_EQ(g.insert(i, std::vector<int>{0, 1, 2}), static_cast<NodeId>(i));
+    struct Outcome {
+      NodeId node;
+      bool terminal;
+      std::uint64_t count;
+      double reward_sum;
+    };
+    std::vector<std::vector<Outcome>> edges(3 * kNodes);
+    std::vector<std::vector<NodeId>> parents(kNodes);
+    std::uint64_t x = 12345;
+    for (int k = 0; k < 20'000; ++k) {
+      x = x * 6364136223846793005ULL + 1442695040888963407ULL;  // a fixed LCG stream
+      const auto from = static_cast<NodeId>((x >> 33) % kNodes);
+      const auto action = static_cast<std::size_t>((x >> 20) % 3);
+      const auto pick = static_cast<NodeId>((x >> 40) % 13);
+      const NodeId to = pick == 12 ? from : pick;
+      const bool terminal = ((x >> 50) % 5) == 0;
+      const double reward = static_cast<double>((x >> 55) % 4);
+      auto& outcomes = edges[3 * from + action];
+      std::size_t slot = 0;
+      while (slot < outcomes.size() && !(outcomes[slot].node == to && outcomes[slot].terminal == terminal)) ++slot;
+      if (slot == outcomes.size()) {
+        outcomes.push_back({to, terminal, 0, 0.0});
+        if (std::find(parents[to].begin(), parents[to].end(), from) == parents[to].end()) parents[to].push_back(from);
+      }
+      ++outcomes[slot].count;
+      outcomes[slot].reward_sum += reward;
+      ASSERT_EQ(g.record(from, action, to, reward, terminal), slot) << "sample " << k;
+    }
+    for (NodeId n = 0; n < kNodes; ++n) {
+      const std::span<const NodeId> p = g.parents(n);
+      EXPECT_EQ(std::vector<NodeId>(p.begin(), p.end()), parents[n]) << "node " << n;
+      for (std::size_t a = 0; a < 3; ++a) {
+        const auto& expected = edges[3 * n + a];
+        const Edge e = g.edge(n, a);
+        std::uint64_t total = 0;
+        ASSERT_EQ(e.successors.size(), expected.size());
+        for (std::size_t i = 0; i < expected.size(); ++i) {
+          EXPECT_EQ(e.successors[i].node, expected[i].node);
+          EXPECT_EQ(e.successors[i].terminal, expected[i].terminal);
+          EXPECT_EQ(e.successors.at(i).count, expected[i].count);
+          EXPECT_NEAR(e.successors[i].mean_reward, expected[i].reward_sum / static_cast<double>(expected[i].count), 1e-12);
+          total += expected[i].count;
+        }
+        EXPECT_EQ(e.count, total);
+        EXPECT_THROW((void)e.successors.at(expected.size()), std::out_of_range);
+      }
+    }
+    EXPECT_EQ(g.samples(), 20'000u);
+  }
+}
+
+TEST(ListPool, AppendsMoveFullListsAndReuseTheBlocksTheyLeft) {
+  ListPool<int> pool;
+  const int one[] = {7};
+  const std::uint32_t a = pool.create(one);  // a block of 1 at slot 0
+  EXPECT_EQ(a, 0u);
+  const std::uint32_t b = pool.create(one);  // slot 1
+  EXPECT_EQ(b, 1u);
+  const std::uint32_t a2 = pool.push_back(a, 1, 8);  // full: moved to a block of 2 (slots 2, 3)
+  EXPECT_EQ(a2, 2u);
+  const std::span<const int> list = pool.list(a2, 2);
+  EXPECT_EQ(std::vector<int>(list.begin(), list.end()), (std::vector<int>{7, 8}));
+  EXPECT_EQ(pool.create(one), 0u);  // the block a left
+  const std::uint32_t a3 = pool.push_back(a2, 2, 9);  // full again: a block of 4 (slots 4-7)
+  EXPECT_EQ(a3, 4u);
+  EXPECT_EQ(pool.push_back(a3, 3, 10), a3);  // room in the block: stays
+  const std::span<const int> four = pool.list(a3, 4);
+  EXPECT_EQ(std::vector<int>(four.begin(), four.end()), (std::vector<int>{7, 8, 9, 10}));
+  const int two[] = {1, 2};
+  EXPECT_EQ(pool.create(two), 2u);  // the block of 2 a left
+  pool.clear();
+  EXPECT_EQ(pool.create(two), 0u);
 }
 
 TEST(SearchGraph, MaxNodesCapsInsertion) {

@@ -292,6 +292,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   }
   void on_new_node(NodeId) {
     const std::size_t edges = this->graph_.num_edges();
+    reserve(this->graph_.node_capacity(), this->graph_.edge_capacity());
     node_threshold_.push_back(this->tolerance_);
     chosen_.push_back(0);
     created_by_step_.push_back(creating_edge_ != kNoEdge ? 1 : 0);
@@ -299,6 +300,15 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     creating_edge_ = kNoEdge;
     edge_belief_.resize(edges, nullptr);
     edge_belief_count_.resize(edges, 0);
+  }
+  // The per-node and per-edge arrays grow with the graph's capacity (O(1) when they have it).
+  void reserve(std::size_t nodes, std::size_t edges) {
+    node_threshold_.reserve(nodes);
+    chosen_.reserve(nodes);
+    keep_initial_.reserve(nodes);
+    created_by_step_.reserve(nodes);
+    edge_belief_.reserve(edges);
+    edge_belief_count_.reserve(edges);
   }
   // DecisionDiagnostics::frame_mass_root: m(Θ ∪ {L, U}) of each root action's belief
   // function; 1 for an unsampled action (the vacuous belief function).
@@ -476,14 +486,14 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   bool recommend_conditioned_ = false;
   bool backup_variants_ = false;  // a variant that backup_impl<true> handles is on
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
-  // Per node.
-  std::vector<double> node_threshold_;
-  std::vector<std::size_t> chosen_;
-  std::vector<std::uint8_t> keep_initial_;     // keeps its initial bounds until an action is sampled
-  std::vector<std::uint8_t> created_by_step_;  // created by a sample (not as a root)
+  // Per node (in huge pages once large, as the graph's arrays).
+  HugePageVector<double> node_threshold_;
+  HugePageVector<std::size_t> chosen_;
+  HugePageVector<std::uint8_t> keep_initial_;     // keeps its initial bounds until an action is sampled
+  HugePageVector<std::uint8_t> created_by_step_;  // created by a sample (not as a root)
   // Per edge.
-  std::vector<const BeliefFunction*> edge_belief_;  // into dist2belief_'s memo
-  std::vector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none
+  HugePageVector<const BeliefFunction*> edge_belief_;  // into dist2belief_'s memo
+  HugePageVector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none
   // Scratch.
   std::vector<std::uint64_t> scratch_counts_;
   std::vector<double> scratch_lower_, scratch_upper_, scratch_node_h_;

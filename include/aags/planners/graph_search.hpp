@@ -238,6 +238,7 @@ class GraphSearch {
     const NodeId node = origin != nullptr ? graph_.insert(std::forward<S>(state), *origin, Arrival{}, actions, &inserted)
                                           : graph_.insert(std::forward<S>(state), Arrival{}, actions, &inserted);
     if (inserted) {
+      bounds_.reserve(graph_.node_capacity(), graph_.edge_capacity());  // grow with the graph, not by doubling each
       const Interval initial = self().new_node_bounds(via);
       bounds_.add_node(initial.lower, initial.upper, graph_.num_edges(), v_min_, v_max_);
       self().on_new_node(node);

@@ -29,11 +29,20 @@
 //   a callable and calls it for a new node only): model.actions(s) once per state.
 // * Parents of each node (distinct nodes with an edge into it) for backpropagation. Cycles
 //   and self-loops are allowed (NodePerState); a tree node has at most one parent.
+// * Layout (docs/PLANNERS.md "Cost per sample"): no heap block per node or edge. An edge is
+//   16 bytes (N(s, a) and where its outcome list lies); every edge's outcomes share one
+//   pool, and the parent lists of the nodes that have more than one share another
+//   (ListPool: a list in a power-of-two block, moved to one twice the size when full); a
+//   node's only parent (every tree node's, and on sailing nearly every graph node's) is kept
+//   inline. reserve() sizes the per-node and per-edge arrays for a decision's budget, and the
+//   large arrays live in huge pages (huge_page_allocator.hpp): a first decision at a budget
+//   of 10⁶ writes ~0.3 GB of fresh memory, and its page faults cost as much as its search.
 // * The storage keeps no values: the planners keep bounds (GraphBounds, below) or means
 //   indexed by NodeId / EdgeId, next to their own per-node / per-edge extras.
 // * max_nodes caps the number of nodes: insert() returns kNoNode when the storage is full.
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cassert>
 #include <cmath>
@@ -44,12 +53,15 @@
 #include <limits>
 #include <ranges>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "aags/mass_function.hpp"  // Interval
 #include "aags/model.hpp"
+#include "aags/planners/huge_page_allocator.hpp"
 #include "aags/planners/state_storage.hpp"
 #include "aags/rng.hpp"
 
@@ -65,9 +77,88 @@ struct Successor {
   bool terminal = false;     // the transition ended the episode: the successor's value is 0
 };
 
+// The observed outcomes of an edge, in order of first observation: a contiguous read-only
+// range into the graph's outcome pool (std::span, plus at()), valid until the graph changes.
+class SuccessorList : public std::span<const Successor> {
+ public:
+  using std::span<const Successor>::span;
+  SuccessorList(std::span<const Successor> list) noexcept : std::span<const Successor>(list) {}  // NOLINT
+  const Successor& at(std::size_t i) const {
+    if (i >= size()) throw std::out_of_range("SuccessorList::at: index " + std::to_string(i) + " of " + std::to_string(size()));
+    return (*this)[i];
+  }
+};
+
+// An edge as SearchGraph::edge() shows it (a view by value: the graph keeps 16 bytes per edge
+// and the outcomes in one pool).
 struct Edge {
-  std::uint64_t count = 0;            // N(s, a) = Σ_i n_i
-  std::vector<Successor> successors;  // observed outcomes, in order of first observation
+  std::uint64_t count = 0;    // N(s, a) = Σ_i n_i
+  SuccessorList successors;  // observed outcomes, in order of first observation
+};
+
+// Lists of varying length (an edge's outcomes, the parents of a node that has several) in
+// one flat array instead of a heap block each: a list of s elements occupies a block of
+// bit_ceil(s) consecutive slots at index `begin`; appending to a full block moves the list
+// to a block twice the size, and the block it left is reused by the next list that needs
+// one of that size. The caller keeps (begin, size) per list. Appending is amortised O(1),
+// and one array holds every list (reserved up front, in huge pages once large).
+template <class T>
+class ListPool {
+ public:
+  void clear() {
+    slots_.clear();
+    for (auto& blocks : free_) blocks.clear();
+  }
+  void reserve(std::size_t slots) { slots_.reserve(slots); }
+  std::size_t bytes() const noexcept {
+    std::size_t bytes = slots_.capacity() * sizeof(T);
+    for (const auto& blocks : free_) bytes += blocks.capacity() * sizeof(std::uint32_t);
+    return bytes;
+  }
+
+  std::span<const T> list(std::uint32_t begin, std::uint32_t size) const { return {slots_.data() + begin, size}; }
+  T& operator[](std::size_t slot) { return slots_[slot]; }
+
+  // A new list of `items`; returns its begin.
+  std::uint32_t create(std::span<const T> items) {
+    assert(!items.empty());
+    const std::uint32_t begin = allocate(std::bit_width(items.size() - 1));
+    std::copy(items.begin(), items.end(), slots_.begin() + begin);
+    return begin;
+  }
+  // Appends `value` to the list (begin, size), size > 0; returns the list's begin (moved if
+  // its block was full).
+  std::uint32_t push_back(std::uint32_t begin, std::uint32_t size, const T& value) {
+    assert(size > 0);
+    if (std::has_single_bit(size)) {  // the block of `size` slots is full
+      const int size_class = std::countr_zero(size);
+      const std::uint32_t moved = allocate(size_class + 1);  // before the copy: slots_ may grow
+      std::copy_n(slots_.begin() + begin, size, slots_.begin() + moved);
+      free_[static_cast<std::size_t>(size_class)].push_back(begin);
+      begin = moved;
+    }
+    slots_[begin + size] = value;
+    return begin;
+  }
+
+ private:
+  // A block of 2^size_class slots.
+  std::uint32_t allocate(int size_class) {
+    auto& blocks = free_[static_cast<std::size_t>(size_class)];
+    if (!blocks.empty()) {
+      const std::uint32_t begin = blocks.back();
+      blocks.pop_back();
+      return begin;
+    }
+    const std::size_t begin = slots_.size();
+    const std::size_t end = begin + (std::size_t{1} << size_class);
+    if (end > std::numeric_limits<std::uint32_t>::max()) throw std::length_error("ListPool: more than 2^32 slots");
+    slots_.resize(end);
+    return static_cast<std::uint32_t>(begin);
+  }
+
+  HugePageVector<T> slots_;
+  std::array<std::vector<std::uint32_t>, 33> free_;  // per size class: blocks left by moved lists
 };
 
 // How a node was reached: the edge it was sampled from (kNoEdge for a root) and whether that
@@ -98,12 +189,15 @@ struct NodePerHistory {
   static bool same_arrival(Arrival stored, Arrival arrival) noexcept { return stored == arrival; }
 };
 
-// A hash index: full hashes to 32-bit values, several values per hash allowed (the caller's
+// A hash index: hashes to 32-bit values, several values per hash allowed (the caller's
 // `match` decides among the candidates, e.g. by exact state equality). Linear probing in a
-// power-of-two array of (hash, value) slots kept at most half full; the probe starts at a
-// Fibonacci-mixed hash (identity hashes such as std::hash<int> of consecutive keys would
-// otherwise form one long cluster). O(1) expected per lookup and insertion; clear() is
-// O(capacity) and keeps the capacity (a planner reuses it decision after decision).
+// power-of-two array of 8-byte slots (32 bits of the hash, the value) kept at most half
+// full; the probe starts at a Fibonacci-mixed hash (identity hashes such as std::hash<int>
+// of consecutive keys would otherwise form one long cluster), and the slot keeps the top 32
+// bits of that mixed hash: they filter the candidates and give the home slot again when the
+// array grows. Which candidates pass the filter never changes a result, `match` decides.
+// O(1) expected per lookup and insertion; clear() is O(capacity) and keeps the capacity (a
+// planner reuses it decision after decision).
 class HashIndex {
  public:
   static constexpr std::uint32_t kEmpty = std::numeric_limits<std::uint32_t>::max();
@@ -125,47 +219,51 @@ class HashIndex {
   template <class Match>
   std::uint32_t find(std::size_t hash, Match&& match) const {
     if (size_ == 0) return kEmpty;
-    for (std::size_t i = home(hash);; i = (i + 1) & mask_) {
+    const std::uint32_t key = mixed(hash);
+    for (std::size_t i = home(key);; i = (i + 1) & mask_) {
       const Slot& slot = slots_[i];
       if (slot.value == kEmpty) return kEmpty;
-      if (slot.hash == hash && match(slot.value)) return slot.value;
+      if (slot.key == key && match(slot.value)) return slot.value;
     }
   }
   void insert(std::size_t hash, std::uint32_t value) {
     assert(value != kEmpty);
     if (2 * (size_ + 1) > slots_.size()) rehash(std::max<std::size_t>(16, 2 * slots_.size()));
-    place(hash, value);
+    place(mixed(hash), value);
     ++size_;
   }
 
  private:
   struct Slot {
-    std::size_t hash = 0;
+    std::uint32_t key = 0;  // mixed(hash)
     std::uint32_t value = kEmpty;
   };
+  static constexpr std::size_t kMaxCapacity = std::size_t{1} << 32;  // home() takes the top bits of 32
 
-  std::size_t home(std::size_t hash) const noexcept {
-    return static_cast<std::size_t>((static_cast<std::uint64_t>(hash) * 0x9e3779b97f4a7c15ULL) >> shift_);
+  static std::uint32_t mixed(std::size_t hash) noexcept {
+    return static_cast<std::uint32_t>((static_cast<std::uint64_t>(hash) * 0x9e3779b97f4a7c15ULL) >> 32);
   }
-  void place(std::size_t hash, std::uint32_t value) {
-    std::size_t i = home(hash);
+  std::size_t home(std::uint32_t key) const noexcept { return static_cast<std::size_t>(key >> shift_); }
+  void place(std::uint32_t key, std::uint32_t value) {
+    std::size_t i = home(key);
     while (slots_[i].value != kEmpty) i = (i + 1) & mask_;
-    slots_[i] = {hash, value};
+    slots_[i] = {key, value};
   }
   void rehash(std::size_t capacity) {
-    std::vector<Slot> old(capacity);
+    if (capacity > kMaxCapacity) throw std::length_error("HashIndex: more than 2^31 entries");
+    HugePageVector<Slot> old(capacity);
     old.swap(slots_);
     mask_ = capacity - 1;
-    shift_ = 64 - std::countr_zero(capacity);
+    shift_ = 32 - std::countr_zero(capacity);
     for (const Slot& slot : old) {
-      if (slot.value != kEmpty) place(slot.hash, slot.value);
+      if (slot.value != kEmpty) place(slot.key, slot.value);
     }
   }
 
-  std::vector<Slot> slots_;
+  HugePageVector<Slot> slots_;
   std::size_t size_ = 0;
   std::size_t mask_ = 0;
-  int shift_ = 64;
+  int shift_ = 32;
 };
 
 template <HashableState State, class Identity = NodePerState, class Storage = StoredStates<State>>
@@ -181,6 +279,10 @@ class SearchGraph {
   std::size_t max_nodes() const noexcept { return max_nodes_; }
   bool full() const noexcept { return states_.size() >= max_nodes_; }
   std::size_t num_edges() const noexcept { return edges_.size(); }
+  // Nodes and edges the graph holds without reallocating (reserve()): what the planners'
+  // own per-node and per-edge arrays reserve too (GraphBounds::reserve).
+  std::size_t node_capacity() const noexcept { return parents_.capacity(); }
+  std::size_t edge_capacity() const noexcept { return edges_.capacity(); }
   // Σ N(s, a) over all edges: the generative samples recorded since the last clear().
   std::uint64_t samples() const noexcept { return samples_; }
 
@@ -193,24 +295,32 @@ class SearchGraph {
     first_edge_.assign(1, 0);
     actions_.clear();
     edges_.clear();
+    outcomes_.clear();
     parents_.clear();
+    more_parents_.clear();
     samples_ = 0;
   }
 
-  // Room for `nodes` nodes without reallocation (growth would copy every stored state).
-  // Untouched capacity costs address space only.
+  // Room for `nodes` nodes in all, their edges and outcomes, without
+  // reallocation (growth would copy every array, and write fresh memory twice). The edges
+  // are reserved for `nodes` times the actions of the graph's nodes on average (of the first
+  // node inserted after this call if the graph is empty); the outcomes for one per node (on
+  // sailing every sample is a new node). Untouched capacity costs address space only.
   void reserve(std::size_t nodes) {
     nodes = std::min(nodes, max_nodes_);
     // Not index_: its slots are written when allocated (an array of 2^21 for a budget of 10⁶
-    // would fault in 32 MB before the first trajectory, against max_seconds); it doubles as
+    // would fault in 16 MB before the first trajectory, against max_seconds); it doubles as
     // it fills, and keeps its capacity across decisions.
     states_.reserve(nodes);
     parents_.reserve(nodes);
     first_edge_.reserve(nodes + 1);
+    outcomes_.reserve(nodes);
     if constexpr (Identity::kTree) {
       arrivals_.reserve(nodes);
       outcome_slot_.reserve(nodes);
     }
+    reserved_nodes_ = nodes;
+    if (size() > 0) reserve_edges((num_edges() + size() - 1) / size());
   }
 
   // The node of `state` reached by `arrival` (ignored by NodePerState), or kNoNode.
@@ -266,53 +376,98 @@ class SearchGraph {
     return first_edge_[node] + static_cast<EdgeId>(action_index);
   }
   EdgeId first_edge(NodeId node) const { return first_edge_[node]; }
-  const Edge& edge(EdgeId edge) const { return edges_[edge]; }
-  const Edge& edge(NodeId node, std::size_t action_index) const { return edges_[edge_id(node, action_index)]; }
+  // The edge's count and outcomes (a view: valid until the graph changes).
+  Edge edge(EdgeId edge) const {
+    const EdgeRecord& e = edges_[edge];
+    return {e.count, outcomes_.list(e.begin, e.size)};
+  }
+  Edge edge(NodeId node, std::size_t action_index) const { return edge(edge_id(node, action_index)); }
 
-  std::span<const NodeId> parents(NodeId node) const { return parents_[node]; }
+  // The distinct nodes with an edge into `node`, in order of first record() (valid until the
+  // graph changes).
+  std::span<const NodeId> parents(NodeId node) const {
+    const ParentList& p = parents_[node];
+    if (p.size <= 1) return {&p.head, p.size};
+    return more_parents_.list(p.head, p.size);
+  }
 
   // Records one generative sample (s, a) -> (next, reward, terminal): updates N(s, a), the
   // outcome's count and running mean reward, and the parent list of `next`. Returns the
   // index of the outcome in the edge's successor list.
   std::size_t record(NodeId node, std::size_t action_index, NodeId next, double reward, bool terminal) {
     assert(next < size());
-    Edge& e = edges_[edge_id(node, action_index)];
+    const EdgeId id = edge_id(node, action_index);
+    EdgeRecord& e = edges_[id];
     ++e.count;
     ++samples_;
-    const std::size_t i = find_outcome(edge_id(node, action_index), e, next, terminal);
+    const std::size_t i = find_outcome(id, e, next, terminal);
     if (i != kNoSlot) {
-      Successor& o = e.successors[i];
+      Successor& o = outcomes_[e.begin + i];
       ++o.count;
       o.mean_reward += (reward - o.mean_reward) / static_cast<double>(o.count);
       return i;
     }
-    e.successors.push_back({next, 1, reward, terminal});
+    const Successor outcome{next, 1, reward, terminal};
+    e.begin = e.size == 0 ? outcomes_.create({&outcome, 1}) : outcomes_.push_back(e.begin, e.size, outcome);
+    ++e.size;
     if constexpr (Identity::kTree) {
-      outcome_slot_[next] = static_cast<std::uint32_t>(e.successors.size() - 1);
+      outcome_slot_[next] = e.size - 1;
     } else {
-      index_outcomes(edge_id(node, action_index), e);
+      index_outcomes(id, e);
     }
-    auto& parents = parents_[next];
-    if (std::find(parents.begin(), parents.end(), node) == parents.end()) parents.push_back(node);
-    return e.successors.size() - 1;
+    add_parent(next, node);
+    return e.size - 1;
   }
 
   // Bytes of bookkeeping held by the storage (excluding heap memory owned by the states
   // themselves): an estimate for the memory-per-node report.
   std::size_t bookkeeping_bytes() const {
-    std::size_t bytes = states_.bytes() + first_edge_.capacity() * sizeof(EdgeId) +
-                        actions_.capacity() * sizeof(Action) + edges_.capacity() * sizeof(Edge) +
-                        parents_.capacity() * sizeof(std::vector<NodeId>) + arrivals_.capacity() * sizeof(Arrival) +
-                        outcome_slot_.capacity() * sizeof(std::uint32_t);
-    for (const Edge& e : edges_) bytes += e.successors.capacity() * sizeof(Successor);
-    for (const auto& p : parents_) bytes += p.capacity() * sizeof(NodeId);
-    // unordered_multimap: one heap node (hash, id, next pointer) per entry plus the buckets.
-    bytes += index_.bytes() + outcome_index_.bytes();
-    return bytes;
+    return states_.bytes() + first_edge_.capacity() * sizeof(EdgeId) + actions_.capacity() * sizeof(Action) +
+           edges_.capacity() * sizeof(EdgeRecord) + outcomes_.bytes() + parents_.capacity() * sizeof(ParentList) +
+           more_parents_.bytes() + arrivals_.capacity() * sizeof(Arrival) +
+           outcome_slot_.capacity() * sizeof(std::uint32_t) + index_.bytes() + outcome_index_.bytes();
   }
 
  private:
   static constexpr std::size_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
+
+  // An edge as stored: N(s, a) and its outcomes' list in outcomes_.
+  struct EdgeRecord {
+    std::uint64_t count = 0;
+    std::uint32_t begin = 0;  // of the list in outcomes_ (size > 0)
+    std::uint32_t size = 0;   // outcomes
+  };
+  // A node's parents: one inline (a tree node's, and most graph nodes' only parent), more in
+  // more_parents_.
+  struct ParentList {
+    NodeId head = kNoNode;   // size 1: the parent; size > 1: the list's begin in more_parents_
+    std::uint32_t size = 0;  // parents
+  };
+
+  void add_parent(NodeId node, NodeId parent) {
+    ParentList& p = parents_[node];
+    if (p.size == 0) {
+      p = {parent, 1};
+      return;
+    }
+    const std::span<const NodeId> known = parents(node);
+    if (std::find(known.begin(), known.end(), parent) != known.end()) return;
+    if (p.size == 1) {
+      const NodeId both[2] = {p.head, parent};
+      p = {more_parents_.create(both), 2};
+    } else {
+      p.head = more_parents_.push_back(p.head, p.size, parent);
+      ++p.size;
+    }
+  }
+
+  // The edge arrays for reserved_nodes_ nodes of `per_node` actions each.
+  void reserve_edges(std::size_t per_node) {
+    const std::size_t edges = reserved_nodes_ * std::max<std::size_t>(per_node, 1);
+    edges_.reserve(edges);
+    actions_.reserve(edges);
+    reserved_nodes_ = 0;
+  }
 
   template <class S, class Actions>
     requires std::same_as<std::remove_cvref_t<S>, State>
@@ -355,10 +510,13 @@ class SearchGraph {
 
   template <std::ranges::input_range Range>
   void append_actions(const Range& actions) {
+    const std::size_t before = actions_.size();
     if constexpr (std::ranges::forward_range<const Range&> && std::ranges::common_range<const Range&>) {
+      if (reserved_nodes_ > 0) reserve_edges(static_cast<std::size_t>(std::ranges::distance(actions)));
       actions_.insert(actions_.end(), std::ranges::begin(actions), std::ranges::end(actions));  // one growth
     } else {
       for (const auto& action : actions) actions_.push_back(static_cast<Action>(action));
+      if (reserved_nodes_ > 0) reserve_edges(actions_.size() - before);
     }
     edges_.resize(actions_.size());
     first_edge_.push_back(static_cast<EdgeId>(actions_.size()));
@@ -369,21 +527,22 @@ class SearchGraph {
   // flag), so its slot is stored with it. In a graph a short list is scanned; an edge with
   // more than kScannedOutcomes outcomes (on sailing every sample of a root edge is a new
   // successor: thousands) has its outcomes in outcome_index_, hashed by (edge, node, flag).
-  std::size_t find_outcome(EdgeId edge, const Edge& e, NodeId next, bool terminal) const {
+  std::size_t find_outcome(EdgeId edge, const EdgeRecord& e, NodeId next, bool terminal) const {
+    const std::span<const Successor> outcomes = outcomes_.list(e.begin, e.size);
     if constexpr (Identity::kTree) {
       const std::size_t slot = outcome_slot_[next];
-      return slot < e.successors.size() && e.successors[slot].node == next ? slot : kNoSlot;
+      return slot < outcomes.size() && outcomes[slot].node == next ? slot : kNoSlot;
     } else {
-      if (e.successors.size() > kScannedOutcomes) {
+      if (outcomes.size() > kScannedOutcomes) {
         // A candidate slot names this edge's outcome (next, terminal) exactly when it matches:
         // each outcome appears once in an edge's list, so a hash collision cannot mislead.
         const std::uint32_t slot = outcome_index_.find(outcome_hash(edge, next, terminal), [&](std::uint32_t i) {
-          return i < e.successors.size() && e.successors[i].node == next && e.successors[i].terminal == terminal;
+          return i < outcomes.size() && outcomes[i].node == next && outcomes[i].terminal == terminal;
         });
         return slot == HashIndex::kEmpty ? kNoSlot : slot;
       }
-      for (std::size_t i = 0; i < e.successors.size(); ++i) {
-        if (e.successors[i].node == next && e.successors[i].terminal == terminal) return i;
+      for (std::size_t i = 0; i < outcomes.size(); ++i) {
+        if (outcomes[i].node == next && outcomes[i].terminal == terminal) return i;
       }
       return kNoSlot;
     }
@@ -393,27 +552,32 @@ class SearchGraph {
   }
   // After an outcome was appended to `e`: indexes the edge's outcomes once it has more than
   // kScannedOutcomes (all of them when it first does, then each new one).
-  void index_outcomes(EdgeId edge, const Edge& e) {
-    const std::size_t k = e.successors.size();
+  void index_outcomes(EdgeId edge, const EdgeRecord& e) {
+    const std::size_t k = e.size;
     if (k <= kScannedOutcomes) return;
+    const std::span<const Successor> outcomes = outcomes_.list(e.begin, e.size);
     for (std::size_t i = k == kScannedOutcomes + 1 ? 0 : k - 1; i < k; ++i) {
-      outcome_index_.insert(outcome_hash(edge, e.successors[i].node, e.successors[i].terminal),
-                            static_cast<std::uint32_t>(i));
+      outcome_index_.insert(outcome_hash(edge, outcomes[i].node, outcomes[i].terminal), static_cast<std::uint32_t>(i));
     }
   }
 
   static constexpr std::size_t kScannedOutcomes = 16;  // outcomes of an edge found by a scan
 
+  // Every array below is per node or per edge and grows to the size of the graph: in huge
+  // pages once large (huge_page_allocator.hpp).
   std::size_t max_nodes_;
   HashIndex index_;          // hash of the key -> candidate nodes
   HashIndex outcome_index_;  // NodePerState: (edge, node, flag) -> slot, edges above kScannedOutcomes
   Storage states_;
-  std::vector<Arrival> arrivals_;            // per node, NodePerHistory only
-  std::vector<std::uint32_t> outcome_slot_;  // per node, NodePerHistory only: index in its edge's successors
-  std::vector<EdgeId> first_edge_ = {0};     // node n owns edges [first_edge_[n], first_edge_[n+1])
-  std::vector<Action> actions_;              // per edge: the action
-  std::vector<Edge> edges_;
-  std::vector<std::vector<NodeId>> parents_;
+  HugePageVector<Arrival> arrivals_;            // per node, NodePerHistory only
+  HugePageVector<std::uint32_t> outcome_slot_;  // per node, NodePerHistory only: index in its edge's successors
+  HugePageVector<EdgeId> first_edge_ = {0};     // node n owns edges [first_edge_[n], first_edge_[n+1])
+  HugePageVector<Action> actions_;              // per edge: the action
+  HugePageVector<EdgeRecord> edges_;            // per edge
+  ListPool<Successor> outcomes_;                // the edges' outcome lists
+  HugePageVector<ParentList> parents_;          // per node
+  ListPool<NodeId> more_parents_;               // the parent lists of nodes with several parents
+  std::size_t reserved_nodes_ = 0;              // reserve() is waiting for a node's actions to size the edges
   std::uint64_t samples_ = 0;
 };
 
@@ -426,9 +590,9 @@ using SearchTree = SearchGraph<State, NodePerHistory, Storage>;
 // thresholded backpropagation is measured from them); per edge Q⁻(s,a), Q⁺(s,a). A new node
 // and its edges start at [V_min, V_max] (docs/ALGORITHMS.md §6: never expanded / never sampled).
 struct GraphBounds {
-  std::vector<double> node_lower, node_upper;
-  std::vector<double> propagated_lower, propagated_upper;
-  std::vector<double> edge_lower, edge_upper;
+  HugePageVector<double> node_lower, node_upper;  // in huge pages once large, as the graph's arrays
+  HugePageVector<double> propagated_lower, propagated_upper;
+  HugePageVector<double> edge_lower, edge_upper;
 
   void clear() {
     node_lower.clear();
@@ -437,6 +601,16 @@ struct GraphBounds {
     propagated_upper.clear();
     edge_lower.clear();
     edge_upper.clear();
+  }
+
+  // Room for `nodes` nodes and `edges` edges (O(1) when there is).
+  void reserve(std::size_t nodes, std::size_t edges) {
+    node_lower.reserve(nodes);
+    node_upper.reserve(nodes);
+    propagated_lower.reserve(nodes);
+    propagated_upper.reserve(nodes);
+    edge_lower.reserve(edges);
+    edge_upper.reserve(edges);
   }
 
   // Bounds [lower, upper] for a node just added to the graph, and [edge_lower, edge_upper]

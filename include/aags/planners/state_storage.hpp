@@ -44,6 +44,7 @@
 #include <vector>
 
 #include "aags/model.hpp"
+#include "aags/planners/huge_page_allocator.hpp"
 #include "aags/rng.hpp"
 
 namespace aags {
@@ -87,7 +88,7 @@ class StoredStates {
   bool matches(NodeId node, const State& state) { return states_[node] == state; }
 
  private:
-  std::vector<State> states_;
+  HugePageVector<State> states_;
 };
 
 template <ReplayableModel M>
@@ -185,9 +186,10 @@ class ReplayedStates {
   }
 
   const M* model_;
-  std::vector<Node> nodes_;          // per node
-  std::vector<std::uint8_t> chain_;  // per node: replays from the nearest whole ancestor (0: whole), an upper bound
-  std::vector<State> whole_;
+  // In huge pages once large (huge_page_allocator.hpp).
+  HugePageVector<Node> nodes_;          // per node
+  HugePageVector<std::uint8_t> chain_;  // per node: replays from the nearest whole ancestor (0: whole), an upper bound
+  HugePageVector<State> whole_;
 };
 
 // The storage of model M's states: replayed samples if M declares kReplayableStep, copies otherwise.
