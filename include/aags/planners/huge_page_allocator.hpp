@@ -1,8 +1,10 @@
 #pragma once
 // An allocator for the planners' large flat arrays (search_graph.hpp, state_storage.hpp):
-// a block of at least kHugePageThreshold bytes is mapped on its own, aligned to 2 MB, and
-// advised for transparent huge pages (madvise(MADV_HUGEPAGE)); smaller blocks come from
-// operator new as with std::allocator.
+// a block of at least kHugePageThreshold = 1 MB is mapped on its own, in whole 2 MB pages
+// aligned to 2 MB, and advised for transparent huge pages (madvise(MADV_HUGEPAGE)); smaller
+// blocks come from operator new as with std::allocator. A block of 1 to 2 MB thus takes one
+// huge page, at most twice its size: the arrays of a graph of ~25 000 nodes and more (a
+// budget of 10⁶ makes ~20 arrays of 2 to 50 MB each).
 //
 // Why: a decision at a budget of 10⁶ writes ~0.3 GB of fresh memory. With 4 kB pages that
 // is ~10⁵ page faults, and on a virtual machine a fault can cost 10 µs (measured here: as
@@ -27,7 +29,7 @@
 namespace aags {
 
 inline constexpr std::size_t kHugePageSize = std::size_t{2} << 20;       // x86-64's and arm64's PMD size
-inline constexpr std::size_t kHugePageThreshold = std::size_t{4} << 20;  // smaller blocks: operator new
+inline constexpr std::size_t kHugePageThreshold = std::size_t{1} << 20;  // smaller blocks: operator new
 
 namespace detail {
 

@@ -304,8 +304,9 @@ class SearchGraph {
   // Room for `nodes` nodes in all, their edges and outcomes, without
   // reallocation (growth would copy every array, and write fresh memory twice). The edges
   // are reserved for `nodes` times the actions of the graph's nodes on average (of the first
-  // node inserted after this call if the graph is empty); the outcomes for one per node (on
-  // sailing every sample is a new node). Untouched capacity costs address space only.
+  // node inserted after this call if the graph is empty); the outcome pool for one outcome
+  // per node (on sailing every sample is a new node) in blocks up to twice their lists'
+  // sizes. Untouched capacity costs address space only.
   void reserve(std::size_t nodes) {
     nodes = std::min(nodes, max_nodes_);
     // Not index_: its slots are written when allocated (an array of 2^21 for a budget of 10⁶
@@ -314,7 +315,7 @@ class SearchGraph {
     states_.reserve(nodes);
     parents_.reserve(nodes);
     first_edge_.reserve(nodes + 1);
-    outcomes_.reserve(nodes);
+    outcomes_.reserve(2 * nodes);  // lists take power-of-two blocks: up to twice their outcomes
     if constexpr (Identity::kTree) {
       arrivals_.reserve(nodes);
       outcome_slot_.reserve(nodes);
