@@ -342,7 +342,7 @@ TEST(GraphBounds, NewNodesStartAtTheValueRangeAndDriftIsMeasuredFromTheLastPropa
   GraphBounds b;
   b.add_node(-2.0, 5.0, 3);  // a node with 3 edges
   b.add_node(-2.0, 5.0, 4);  // one more edge
-  ASSERT_EQ(b.node_lower.size(), 2u);
+  ASSERT_EQ(b.num_nodes(), 2u);
   ASSERT_EQ(b.edge_lower.size(), 4u);
   for (EdgeId e = 0; e < 4; ++e) {
     EXPECT_EQ(b.edge(e).lower, -2.0);
@@ -351,17 +351,17 @@ TEST(GraphBounds, NewNodesStartAtTheValueRangeAndDriftIsMeasuredFromTheLastPropa
   EXPECT_EQ(b.node(1).lower, -2.0);
   EXPECT_EQ(b.node(1).upper, 5.0);
   EXPECT_FALSE(b.take_drift(0, 0.1));  // nothing moved
-  b.node_upper[0] = 4.95;
+  b.set_node(0, -2.0, 4.95);
   EXPECT_FALSE(b.take_drift(0, 0.1));  // 0.05 <= τ: not propagated, and not forgotten:
-  b.node_upper[0] = 4.85;
+  b.set_node(0, -2.0, 4.85);
   EXPECT_TRUE(b.take_drift(0, 0.1));   // the drift since the last propagation is 0.15
-  EXPECT_EQ(b.propagated_upper[0], 4.85);
+  EXPECT_EQ(b.nodes[0].propagated_upper, 4.85);
   EXPECT_FALSE(b.take_drift(0, 0.1));
-  b.node_lower[1] = -1.0;
+  b.set_node(1, -1.0, 5.0);
   b.mark_propagated();
   EXPECT_FALSE(b.take_drift(1, 0.0));
   b.clear();
-  EXPECT_TRUE(b.node_lower.empty() && b.edge_upper.empty() && b.propagated_lower.empty());
+  EXPECT_TRUE(b.nodes.empty() && b.edge_lower.empty() && b.edge_upper.empty());
 }
 
 TEST(ArgmaxRandomTie, PicksTheMaximumAndSplitsTiesUniformly) {

@@ -265,7 +265,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   void on_horizon_leaf(NodeId node, double reward) {
     if (!this->config_.released_horizon_leaf) return;
     const double v = reward / (1.0 - this->config_.gamma);
-    this->bounds_.node_lower[node] = this->bounds_.node_upper[node] = v;
+    this->bounds_.set_node(node, v, v);
     keep_initial_[node] = 1;
   }
   // released_propagation: each distinct node once, in a seeded uniformly random order.
@@ -459,7 +459,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       while (scratch_node_h_[best] < best_h - tol) ++best;
     }
     const EdgeId chosen = graph.edge_id(node, best);
-    chosen_[node] = best;
+    chosen_[node] = static_cast<std::uint32_t>(best);  // an action index: < 2^32, as EdgeId
     if (kVariants && node_bound_ == NodeBound::kMax) {
       double lower = -INFINITY, upper = -INFINITY;
       for (std::size_t a = 0; a < n; ++a) {
@@ -467,11 +467,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
         lower = std::max(lower, bounds.edge_lower[edge]);
         upper = std::max(upper, bounds.edge_upper[edge]);
       }
-      bounds.node_lower[node] = lower;
-      bounds.node_upper[node] = upper;
+      bounds.set_node(node, lower, upper);
     } else {
-      bounds.node_lower[node] = bounds.edge_lower[chosen];
-      bounds.node_upper[node] = bounds.edge_upper[chosen];
+      bounds.set_node(node, bounds.edge_lower[chosen], bounds.edge_upper[chosen]);
     }
     const double delta = kVariants && this->config_.released_delta ? 0.1 : n > 1 ? best_h - second_h : 0.0;
     node_threshold_[node] = std::max(this->config_.beta_scale * (1.0 - gamma) / gamma * delta, tol);
@@ -488,7 +486,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
   // Per node (in huge pages once large, as the graph's arrays).
   HugePageVector<double> node_threshold_;
-  HugePageVector<std::size_t> chosen_;
+  HugePageVector<std::uint32_t> chosen_;  // a* as an index into the node's actions
   HugePageVector<std::uint8_t> keep_initial_;     // keeps its initial bounds until an action is sampled
   HugePageVector<std::uint8_t> created_by_step_;  // created by a sample (not as a root)
   // Per edge.

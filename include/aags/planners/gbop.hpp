@@ -115,8 +115,7 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
       lower = std::max(lower, bounds.edge_lower[edge]);
       upper = std::max(upper, bounds.edge_upper[edge]);
     }
-    bounds.node_lower[node] = lower;
-    bounds.node_upper[node] = upper;
+    bounds.set_node(node, lower, upper);
     return this->tolerance_;
   }
 
@@ -129,9 +128,9 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
       if (stats.final_sweeps > 1 && interrupt_requested()) break;
       double change = 0.0;
       for (NodeId node = static_cast<NodeId>(this->graph_.size()); node-- > 0;) {
-        const double lower = bounds.node_lower[node], upper = bounds.node_upper[node];
+        const double lower = bounds.lower(node), upper = bounds.upper(node);
         this->recompute(node);
-        change = std::max({change, std::abs(bounds.node_lower[node] - lower), std::abs(bounds.node_upper[node] - upper)});
+        change = std::max({change, std::abs(bounds.lower(node) - lower), std::abs(bounds.upper(node) - upper)});
       }
       if (change <= this->tolerance_) {
         stats.final_converged = true;

@@ -183,14 +183,15 @@ class GraphSearch {
   // ---- Helpers for the rules ------------------------------------------------------------
   // r̄_i + γ·[L(s'_i), U(s'_i)]; a terminal outcome is worth its reward only.
   Interval outcome_values(const Successor& o) const {
-    return {o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_lower[o.node]),
-            o.mean_reward + (o.terminal ? 0.0 : config_.gamma * bounds_.node_upper[o.node])};
+    const GraphBounds::NodeRecord& next = bounds_.nodes[o.node];  // L and U in one cache line
+    return {o.mean_reward + (o.terminal ? 0.0 : config_.gamma * next.lower),
+            o.mean_reward + (o.terminal ? 0.0 : config_.gamma * next.upper)};
   }
   // Recomputes a node by the rule's backup (L = U = 0 without actions); returns τ(s).
   double recompute(NodeId node) {
     ++stats_.recomputations;
     if (graph_.num_actions(node) == 0) {
-      bounds_.node_lower[node] = bounds_.node_upper[node] = 0.0;
+      bounds_.set_node(node, 0.0, 0.0);
       return tolerance_;
     }
     return self().backup(node);
@@ -375,8 +376,7 @@ class GraphSearch {
       }
       if (!sampled) continue;
       ++expanded;
-      if (std::abs(bounds_.node_lower[node] - v_min_) <= tolerance_ &&
-          std::abs(bounds_.node_upper[node] - v_max_) <= tolerance_) {
+      if (std::abs(bounds_.lower(node) - v_min_) <= tolerance_ && std::abs(bounds_.upper(node) - v_max_) <= tolerance_) {
         ++vacuous;
       }
     }

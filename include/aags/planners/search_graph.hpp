@@ -590,37 +590,42 @@ using SearchTree = SearchGraph<State, NodePerHistory, Storage>;
 // L(s), U(s) and the values at which the node last queued its parents (the drift of the
 // thresholded backpropagation is measured from them); per edge Q⁻(s,a), Q⁺(s,a). A new node
 // and its edges start at [V_min, V_max] (docs/ALGORITHMS.md §6: never expanded / never sampled).
+// A node's four values are one 32-byte record: a recomputation reads and writes them
+// together, and in a graph far larger than the cache four arrays cost four misses where one
+// record costs one (and a successor's L and U, read by its parents' backups, come in one line).
 struct GraphBounds {
-  HugePageVector<double> node_lower, node_upper;  // in huge pages once large, as the graph's arrays
-  HugePageVector<double> propagated_lower, propagated_upper;
+  struct NodeRecord {
+    double lower, upper;                          // L(s), U(s)
+    double propagated_lower, propagated_upper;  // L, U when the node last queued its parents
+  };
+  HugePageVector<NodeRecord> nodes;  // in huge pages once large, as the graph's arrays
   HugePageVector<double> edge_lower, edge_upper;
 
   void clear() {
-    node_lower.clear();
-    node_upper.clear();
-    propagated_lower.clear();
-    propagated_upper.clear();
+    nodes.clear();
     edge_lower.clear();
     edge_upper.clear();
   }
 
   // Room for `nodes` nodes and `edges` edges (O(1) when there is).
-  void reserve(std::size_t nodes, std::size_t edges) {
-    node_lower.reserve(nodes);
-    node_upper.reserve(nodes);
-    propagated_lower.reserve(nodes);
-    propagated_upper.reserve(nodes);
-    edge_lower.reserve(edges);
-    edge_upper.reserve(edges);
+  void reserve(std::size_t num_nodes, std::size_t num_edges) {
+    nodes.reserve(num_nodes);
+    edge_lower.reserve(num_edges);
+    edge_upper.reserve(num_edges);
+  }
+
+  std::size_t num_nodes() const noexcept { return nodes.size(); }
+  double lower(NodeId n) const { return nodes[n].lower; }
+  double upper(NodeId n) const { return nodes[n].upper; }
+  void set_node(NodeId n, double lower, double upper) {
+    nodes[n].lower = lower;
+    nodes[n].upper = upper;
   }
 
   // Bounds [lower, upper] for a node just added to the graph, and [edge_lower, edge_upper]
   // for the graph's new edges up to num_edges.
   void add_node(double lower, double upper, std::size_t num_edges, double new_edge_lower, double new_edge_upper) {
-    node_lower.push_back(lower);
-    node_upper.push_back(upper);
-    propagated_lower.push_back(lower);
-    propagated_upper.push_back(upper);
+    nodes.push_back({lower, upper, lower, upper});
     edge_lower.resize(num_edges, new_edge_lower);
     edge_upper.resize(num_edges, new_edge_upper);
   }
@@ -630,22 +635,22 @@ struct GraphBounds {
   // Whether L or U of `node` moved by more than tau since it last queued its parents; if so,
   // its current values become the propagated ones (the caller queues the parents).
   bool take_drift(NodeId node, double tau) {
-    if (std::abs(node_lower[node] - propagated_lower[node]) <= tau &&
-        std::abs(node_upper[node] - propagated_upper[node]) <= tau) {
-      return false;
-    }
-    propagated_lower[node] = node_lower[node];
-    propagated_upper[node] = node_upper[node];
+    NodeRecord& r = nodes[node];
+    if (std::abs(r.lower - r.propagated_lower) <= tau && std::abs(r.upper - r.propagated_upper) <= tau) return false;
+    r.propagated_lower = r.lower;
+    r.propagated_upper = r.upper;
     return true;
   }
 
   // Every node's current values become its propagated ones (after a full value iteration).
   void mark_propagated() {
-    propagated_lower = node_lower;
-    propagated_upper = node_upper;
+    for (NodeRecord& r : nodes) {
+      r.propagated_lower = r.lower;
+      r.propagated_upper = r.upper;
+    }
   }
 
-  Interval node(NodeId n) const { return {node_lower[n], node_upper[n]}; }
+  Interval node(NodeId n) const { return {nodes[n].lower, nodes[n].upper}; }
   Interval edge(EdgeId e) const { return {edge_lower[e], edge_upper[e]}; }
 };
 
