@@ -63,10 +63,6 @@ TEST(HugePageAllocator, LargeBlocksAreAlignedZeroedAndUnmapped) {
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
   const std::string flags = vm_flags_of(block);
   ASSERT_FALSE(flags.empty());
-  // "hg": the mapping is advised for huge pages (where the kernel has THP at all).
-  if (thp_available()) {
-    EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
-  }
   EXPECT_EQ(vm_flags_of(block + n - 1), flags);  // one mapping from the first element to the last
 #endif
   allocator.deallocate(block, n);
@@ -74,6 +70,20 @@ TEST(HugePageAllocator, LargeBlocksAreAlignedZeroedAndUnmapped) {
   EXPECT_EQ(vm_flags_of(block), "");  // unmapped
 #endif
 }
+
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+// "hg" in smaps: the mapping is advised for huge pages. Only a kernel with THP can say so;
+// without it the test is skipped (and says why), the allocation itself is tested above.
+TEST(HugePageAllocator, LargeBlocksAreAdvisedForHugePages) {
+  if (!thp_available()) GTEST_SKIP() << "transparent huge pages are off or absent (/sys/kernel/mm/transparent_hugepage/enabled)";
+  HugePageAllocator<std::uint32_t> allocator;
+  const std::size_t n = kHugePageThreshold / sizeof(std::uint32_t) + 12'345;
+  std::uint32_t* block = allocator.allocate(n);
+  const std::string flags = vm_flags_of(block);
+  EXPECT_NE(flags.find(" hg"), std::string::npos) << flags;
+  allocator.deallocate(block, n);
+}
+#endif
 
 TEST(HugePageAllocator, VectorKeepsItsElementsAcrossTheThreshold) {
   HugePageVector<std::uint64_t> v;
