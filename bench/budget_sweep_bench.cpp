@@ -13,13 +13,17 @@
 // scripts/budget_sweep.py does).
 //
 //   build/bench/budget_sweep_bench --benchmark_filter='^Aags/1000000/1/'   # 1 = warm, 0 = cold
+//   build/bench/budget_sweep_bench --benchmark_filter='^FlatnessAags'      # warm 10⁶ / warm 500, paired
 //   /usr/bin/python3 scripts/budget_sweep.py build/bench/budget_sweep_bench   # the whole sweep + figure
 #include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <ctime>
 #include <memory>
+#include <vector>
 
 #include "aags/env/sailing.hpp"
 #include "aags/planners/aags.hpp"
@@ -118,9 +122,56 @@ void budgets(benchmark::internal::Benchmark* b, bool ten_million) {
   b->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();  // CPU time: the machine is shared
 }
 
+// The flatness ratio in one process: warm CPU time per sample at budget `large` over warm
+// at 500, measured in alternating rounds (about a second of 500-sample decisions, then one
+// decision at `large`) so that the load of a shared machine moves both alike; the counter
+// `ratio` is the median of the rounds' ratios (range: ratio_min, ratio_max). Cheaper to trust
+// than two separate processes of the sweep above.
+template <class Planner, class Config>
+void flatness(benchmark::State& state, Config config) {
+  const aags::Sailing env = make_sailing();
+  config.horizon = 50;
+  config.gamma = 0.95;
+  Config small = config, large = config;
+  small.budget = 500;
+  large.budget = static_cast<std::uint64_t>(state.range(0));
+  large.max_nodes = std::max<std::uint64_t>(large.max_nodes, large.budget + 1);
+  Planner small_planner(env, small), large_planner(env, large);
+  benchmark::DoNotOptimize(small_planner.plan(env.initial_state()));  // warm: both have made a decision
+  benchmark::DoNotOptimize(large_planner.plan(env.initial_state()));
+  std::vector<double> ratios;
+  for (auto _ : state) {
+    const auto cpu = [] {
+      timespec t{};
+      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+      return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    };
+    double start = cpu();
+    std::uint64_t samples = 0;
+    while (cpu() - start < 1.0) samples += small_planner.plan(env.initial_state()).samples;
+    const double small_per_sample = (cpu() - start) / static_cast<double>(samples);
+    start = cpu();
+    const aags::Decision d = large_planner.plan(env.initial_state());
+    const double large_per_sample = (cpu() - start) / static_cast<double>(d.samples);
+    ratios.push_back(large_per_sample / small_per_sample);
+  }
+  std::sort(ratios.begin(), ratios.end());
+  state.counters["ratio"] = ratios[ratios.size() / 2];
+  state.counters["ratio_min"] = ratios.front();
+  state.counters["ratio_max"] = ratios.back();
+}
+
+void FlatnessAags(benchmark::State& state) { flatness<aags::AagsPlanner<aags::Sailing>>(state, aags_config()); }
+void FlatnessGbop(benchmark::State& state) { flatness<aags::GbopPlanner<aags::Sailing>>(state, gbop_config()); }
+void FlatnessUct(benchmark::State& state) { flatness<aags::UctPlanner<aags::Sailing>>(state, uct_config()); }
+
 }  // namespace
 
 // Names: <Planner>/<budget>/<1 = warm, 0 = cold>.
 BENCHMARK(Aags)->Apply([](benchmark::internal::Benchmark* b) { budgets(b, false); });
 BENCHMARK(Gbop)->Apply([](benchmark::internal::Benchmark* b) { budgets(b, false); });
 BENCHMARK(Uct)->Apply([](benchmark::internal::Benchmark* b) { budgets(b, true); });
+// Flatness<Planner>/<budget>: five rounds (about 5 s plus five decisions at the budget each).
+BENCHMARK(FlatnessAags)->Arg(1'000'000)->Iterations(5)->Unit(benchmark::kSecond);
+BENCHMARK(FlatnessGbop)->Arg(1'000'000)->Iterations(5)->Unit(benchmark::kSecond);
+BENCHMARK(FlatnessUct)->Arg(1'000'000)->Arg(10'000'000)->Iterations(5)->Unit(benchmark::kSecond);

@@ -815,25 +815,32 @@ double BeliefFunction::plausibility_of(std::size_t outcome) const noexcept {
 
 namespace {
 
-// Per-cell min and max of the member values (merged belief functions).
-void cell_extremes(std::span<const std::uint16_t> cell_of, std::span<const double> values, int cells,
-                   std::array<double, kMaxSolveOutcomes>& low, std::array<double, kMaxSolveOutcomes>& high) noexcept {
+// A merged cell's value: the min of its members' lower values (low) and the max of their
+// upper values (high).
+void cell_extremes(std::span<const std::uint16_t> cell_of, std::span<const double> lower_values,
+                   std::span<const double> upper_values, int cells, std::array<double, kMaxSolveOutcomes>& low,
+                   std::array<double, kMaxSolveOutcomes>& high) noexcept {
   std::fill_n(low.begin(), cells, std::numeric_limits<double>::infinity());
   std::fill_n(high.begin(), cells, -std::numeric_limits<double>::infinity());
   for (std::size_t i = 0; i < cell_of.size(); ++i) {
-    low[cell_of[i]] = std::min(low[cell_of[i]], values[i]);
-    high[cell_of[i]] = std::max(high[cell_of[i]], values[i]);
+    low[cell_of[i]] = std::min(low[cell_of[i]], lower_values[i]);
+    high[cell_of[i]] = std::max(high[cell_of[i]], upper_values[i]);
   }
 }
 
 }  // namespace
 
 Interval BeliefFunction::expectation(std::span<const double> values, double v_min, double v_max) const noexcept {
-  assert(values.size() == num_outcomes());
-  if (cell_of_.empty()) return mass_.expectation(values, v_min, v_max);
+  return expectation(values, values, v_min, v_max);
+}
+
+Interval BeliefFunction::expectation(std::span<const double> lower_values, std::span<const double> upper_values,
+                                     double v_min, double v_max) const noexcept {
+  assert(lower_values.size() == num_outcomes() && upper_values.size() == num_outcomes());
+  if (cell_of_.empty()) return mass_.expectation(lower_values, upper_values, v_min, v_max);
   std::array<double, kMaxSolveOutcomes> low;
   std::array<double, kMaxSolveOutcomes> high;
-  cell_extremes(cell_of_, values, num_cells(), low, high);
+  cell_extremes(cell_of_, lower_values, upper_values, num_cells(), low, high);
   const auto cells = static_cast<std::size_t>(num_cells());
   return mass_.expectation(std::span<const double>(low.data(), cells), std::span<const double>(high.data(), cells),
                            v_min, v_max);
@@ -844,7 +851,7 @@ double BeliefFunction::lower_expectation(std::span<const double> values, double 
   if (cell_of_.empty()) return mass_.lower_expectation(values, v_min);
   std::array<double, kMaxSolveOutcomes> low;
   std::array<double, kMaxSolveOutcomes> high;
-  cell_extremes(cell_of_, values, num_cells(), low, high);
+  cell_extremes(cell_of_, values, values, num_cells(), low, high);
   return mass_.lower_expectation(std::span<const double>(low.data(), static_cast<std::size_t>(num_cells())), v_min);
 }
 
@@ -853,7 +860,7 @@ double BeliefFunction::upper_expectation(std::span<const double> values, double 
   if (cell_of_.empty()) return mass_.upper_expectation(values, v_max);
   std::array<double, kMaxSolveOutcomes> low;
   std::array<double, kMaxSolveOutcomes> high;
-  cell_extremes(cell_of_, values, num_cells(), low, high);
+  cell_extremes(cell_of_, values, values, num_cells(), low, high);
   return mass_.upper_expectation(std::span<const double>(high.data(), static_cast<std::size_t>(num_cells())), v_max);
 }
 

@@ -12,7 +12,9 @@
 #include <tuple>
 #include <vector>
 
+#include "aags/env/sailing.hpp"
 #include "aags/error.hpp"
+#include "same_decision.hpp"
 #include "test_models.hpp"
 #include "value_iteration_oracle.hpp"
 
@@ -547,6 +549,62 @@ TEST(Aags, ReusedGraphKeepsItsCounts) {
   EXPECT_LE(again.actions[0].count + again.actions[1].count, 10u);
 }
 
+
+// Keeping the Q⁻, Q⁺ of edges whose inputs have not changed (edge_is_clean) must leave the
+// search exactly as recomputing every edge at every backup: the same decisions and every
+// node's and edge's bounds bit for bit, over consecutive decisions with and without
+// reuse_graph, on models with cycles and self-loops (stochastic), merges (ring), a
+// deterministic grid and sailing (edges of up to 16 outcomes, merged into K_max cells).
+template <class Model, class State>
+void expect_keeping_clean_edges_changes_nothing(const Model& model, AagsConfig c, const std::vector<State>& starts) {
+  for (const bool reuse : {false, true}) {
+    c.reuse_graph = reuse;
+    AagsPlanner keeping(model, c), recomputing(model, c);
+    recomputing.set_keep_clean_edges(false);
+    std::uint64_t kept = 0;
+    for (const State& s : starts) {
+      const Decision a = keeping.plan(s), b = recomputing.plan(s);
+      testing::expect_same_decision(a, b);
+      kept += keeping.statistics().edges_kept;
+      EXPECT_EQ(recomputing.statistics().edges_kept, 0u);
+      EXPECT_EQ(keeping.statistics().recomputations, recomputing.statistics().recomputations);
+      const auto& ga = keeping.graph();
+      ASSERT_EQ(ga.size(), recomputing.graph().size());
+      for (NodeId n = 0; n < ga.size(); ++n) {
+        ASSERT_EQ(keeping.node_bounds(n).lower, recomputing.node_bounds(n).lower) << "node " << n;
+        ASSERT_EQ(keeping.node_bounds(n).upper, recomputing.node_bounds(n).upper) << "node " << n;
+        ASSERT_EQ(keeping.node_threshold(n), recomputing.node_threshold(n)) << "node " << n;
+        for (std::size_t i = 0; i < ga.num_actions(n); ++i) {
+          const EdgeId e = ga.edge_id(n, i);
+          ASSERT_EQ(keeping.edge_bounds(e).lower, recomputing.edge_bounds(e).lower) << "edge " << e;
+          ASSERT_EQ(keeping.edge_bounds(e).upper, recomputing.edge_bounds(e).upper) << "edge " << e;
+        }
+      }
+    }
+    EXPECT_GT(kept, 0u) << "no edge was kept: the comparison would show nothing";
+  }
+}
+
+TEST(Aags, KeepingCleanEdgesChangesNoBound) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    AagsConfig c = small_config(0.4, 400, 8);
+    c.seed = seed;
+    expect_keeping_clean_edges_changes_nothing(testing::make_stochastic(), c, std::vector<int>{0, 1, 2, 0});
+    expect_keeping_clean_edges_changes_nothing(make_ring(12, 0.5), c, std::vector<int>{0, 5, 5});
+    c.budget = 600;
+    c.horizon = 20;
+    expect_keeping_clean_edges_changes_nothing(GridModel(6, 6, {5, 5}), c,
+                                               std::vector<GridState>{{0, 0}, {2, 3}, {2, 3}});
+  }
+  SailingConfig sailing;  // the paper's 40 × 40
+  sailing.seed = 4;
+  const Sailing env(sailing);
+  AagsConfig c = small_config(0.5, 8000, 50);
+  c.gamma = 0.95;
+  Rng rng(9);
+  const SailingState next = env.step(env.initial_state(), 0, rng).next;
+  expect_keeping_clean_edges_changes_nothing(env, c, std::vector<SailingState>{env.initial_state(), next});
+}
 
 // ---- Variants (config keys node_bound, expand, recommend, released_*, profile) --------
 

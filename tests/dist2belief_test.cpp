@@ -714,6 +714,30 @@ TEST(Dist2Belief, MergingMatchesTheBeliefFunctionOfTheMergedCounts) {
   }
 }
 
+TEST(Dist2Belief, BothExpectationsInOnePassEqualEachOnItsOwn) {
+  // AAGS's backup takes Q⁻ over lower values and Q⁺ over upper values in one call; it must
+  // give, to the last bit, what lower_expectation and upper_expectation give on their own,
+  // merged (k > K_max: cells take the min of the lower, the max of the upper member values)
+  // or not.
+  Rng rng(47);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int k = 1 + static_cast<int>(rng.integer(16));  // 1..16
+    const int k_max = 2 + static_cast<int>(rng.integer(11));  // 2..12
+    const Counts counts = random_counts(rng, k, 60);
+    const BeliefFunction b =
+        dist2belief(counts, options_with(random_epsilon(rng), Dist2BeliefMethod::kNonNegative, k_max), rng.uniform());
+    ASSERT_EQ(b.merged(), k > k_max);
+    std::vector<double> lower(static_cast<std::size_t>(k)), upper(static_cast<std::size_t>(k));
+    for (int i = 0; i < k; ++i) {
+      lower[static_cast<std::size_t>(i)] = -5.0 + 10.0 * rng.uniform();
+      upper[static_cast<std::size_t>(i)] = lower[static_cast<std::size_t>(i)] + 5.0 * rng.uniform();
+    }
+    const Interval both = b.expectation(lower, upper, -5.0, 10.0);
+    EXPECT_EQ(both.lower, b.lower_expectation(lower, -5.0)) << "trial " << trial;
+    EXPECT_EQ(both.upper, b.upper_expectation(upper, 10.0)) << "trial " << trial;
+  }
+}
+
 TEST(Dist2Belief, MergedCellValuesBoundEveryChoiceOfMemberValues) {
   // What the [R] merge does guarantee (docs/ALGORITHMS.md §3 step 6): for the belief function over
   // cells, taking the min (lower) / max (upper) of a cell's member values bounds the

@@ -454,6 +454,22 @@ TEST(KlBall, UnseenOutcomeASubnormalAmountAboveTheSupport) {
   }
 }
 
+TEST(KlBall, TrustedInputGivesTheCheckedResult) {
+  // KlBallInput::kTrusted only skips the checks (GBOP's backups): on valid input every value
+  // is the checked call's to the last bit, across the solver's cases (Newton, mass moving to
+  // an unseen outcome, equal values, radius 0 and ∞).
+  Rng rng(58);
+  for (int instance = 0; instance < 400; ++instance) {
+    const std::size_t k = 1 + rng.integer(12);
+    const auto p_hat = random_distribution(rng, k, rng.bernoulli(0.5));
+    auto v = random_values(rng, k);
+    if (rng.bernoulli(0.2)) std::fill(v.begin(), v.end(), v[0]);
+    const double radius = instance % 10 == 0 ? 0.0 : instance % 10 == 1 ? kInf : random_radius(rng);
+    EXPECT_EQ(kl_ball_max(p_hat, v, radius, KlBallInput::kTrusted), kl_ball_max(p_hat, v, radius)) << instance;
+    EXPECT_EQ(kl_ball_min(p_hat, v, radius, KlBallInput::kTrusted), kl_ball_min(p_hat, v, radius)) << instance;
+  }
+}
+
 TEST(KlBall, RejectsBadInput) {
   const std::vector<double> p_hat{0.5, 0.5};
   const std::vector<double> v{1.0, 0.0};

@@ -66,6 +66,10 @@ class BeliefFunction {
   double lower_expectation(std::span<const double> values, double v_min) const noexcept;
   double upper_expectation(std::span<const double> values, double v_max) const noexcept;
   Interval expectation(std::span<const double> values, double v_min, double v_max) const noexcept;
+  // Both in one pass, the lower of `lower_values` and the upper of `upper_values` (AAGS's
+  // backup: Q⁻ over r̄ + γ·L(s'), Q⁺ over r̄ + γ·U(s')).
+  Interval expectation(std::span<const double> lower_values, std::span<const double> upper_values, double v_min,
+                       double v_max) const noexcept;
 
  private:
   MassFunction mass_;

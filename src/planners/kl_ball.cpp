@@ -66,27 +66,11 @@ struct Problem {
     return offset < kTie ? 0.0 : offset;
   }
 
-  // f(t) in the cancellation-free form.
-  double f(double t) const {
-    const double a = t + mean_offset;
-    double first = 0.0;
-    double second = 0.0;
-    for (std::size_t i = 0; i < p_hat.size(); ++i) {
-      if (p_hat[i] == 0.0) continue;
-      const double di = d(i);
-      const double x = (di - mean_offset) / a;  // log((t + d_i)/a), via log1p where that is accurate
-      first += p_hat[i] * (std::abs(x) < 0.5 ? std::log1p(x) : std::log((t + di) / a));
-      second += p_hat[i] * (mean_offset - di) / (t + di);
-    }
-    return first + std::log1p(second);
-  }
+  // f(t) in the cancellation-free form (f_and_weight below).
+  double f(double t) const { return f_and_weight(t).f; }
 
-  // f'(t) = −Σ p̂_i (w_i − A)² / A.
-  double f_derivative(double t) const {
-    double a = 0.0;
-    for (std::size_t i = 0; i < p_hat.size(); ++i) {
-      if (p_hat[i] > 0.0) a += p_hat[i] / (t + d(i));
-    }
+  // f'(t) = −Σ p̂_i (w_i − A)² / A, given A = Σ p̂_i w_i (one pass; A comes with f, below).
+  double f_derivative(double t, double a) const {
     double spread = 0.0;
     for (std::size_t i = 0; i < p_hat.size(); ++i) {
       if (p_hat[i] == 0.0) continue;
@@ -94,6 +78,28 @@ struct Problem {
       spread += p_hat[i] * deviation * deviation;
     }
     return -spread / a;
+  }
+
+  // f(t) in the cancellation-free form of the file comment, and A = Σ p̂_i w_i, in one pass:
+  // Newton needs both at every iterate (A for the slope).
+  struct ValueAndWeight {
+    double f = 0.0;
+    double a = 0.0;
+  };
+  ValueAndWeight f_and_weight(double t) const {
+    const double a = t + mean_offset;
+    double first = 0.0;
+    double second = 0.0;
+    double weight = 0.0;
+    for (std::size_t i = 0; i < p_hat.size(); ++i) {
+      if (p_hat[i] == 0.0) continue;
+      const double di = d(i);
+      const double x = (di - mean_offset) / a;
+      first += p_hat[i] * (std::abs(x) < 0.5 ? std::log1p(x) : std::log((t + di) / a));
+      second += p_hat[i] * (mean_offset - di) / (t + di);
+      weight += p_hat[i] / (t + di);
+    }
+    return {first + std::log1p(second), weight};
   }
 
   // Near ν = v̄ (t below DBL_MIN: subnormal, or 0 after underflow) the weights p̂_i/(t + d_i)
@@ -158,38 +164,42 @@ struct Problem {
   double solve(double radius) const {
     double lo = 1.0;
     double hi = 1.0;
-    double f_lo = f(lo);
-    if (f_lo > radius) {
-      do {
+    ValueAndWeight at_lo = f_and_weight(lo);
+    if (at_lo.f > radius) {
+      for (;;) {  // hi = 4, 16, ... until f(hi) <= radius; lo = the last hi before it (hi / 4, exactly)
         hi *= 4.0;
-      } while (f(hi) > radius);
-      lo = hi / 4.0;
-      f_lo = f(lo);
+        const ValueAndWeight at_hi = f_and_weight(hi);
+        if (at_hi.f <= radius) break;
+        lo = hi;
+        at_lo = at_hi;
+      }
     } else {
       do {
         lo /= 1e4;
         if (lo < 1e-300) return 0.0;
-        f_lo = f(lo);
-      } while (f_lo <= radius);
+        at_lo = f_and_weight(lo);
+      } while (at_lo.f <= radius);
       hi = lo * 1e4;
     }
     // Invariant: f(lo) > radius >= f(hi). f is convex and decreasing, so Newton steps from
     // lo stay left of the root; the bracket guards against rounding.
     double t = lo;
-    double f_t = f_lo;
+    double f_t = at_lo.f;
+    double weight_t = at_lo.a;
     for (int iteration = 0; iteration < 200; ++iteration) {
-      const double slope = f_derivative(t);
+      const double slope = f_derivative(t, weight_t);
       double next = slope < 0.0 ? t - (f_t - radius) / slope : lo;
       if (!(next > lo && next < hi)) next = (hi / lo > 4.0) ? std::sqrt(lo * hi) : 0.5 * (lo + hi);
-      const double f_next = f(next);
-      if (f_next > radius) {
+      const ValueAndWeight at_next = f_and_weight(next);
+      if (at_next.f > radius) {
         lo = next;
       } else {
         hi = next;
       }
-      const bool converged = std::abs(f_next - radius) <= 1e-13 * radius || (hi - lo) <= 1e-15 * hi;
+      const bool converged = std::abs(at_next.f - radius) <= 1e-13 * radius || (hi - lo) <= 1e-15 * hi;
       t = next;
-      f_t = f_next;
+      f_t = at_next.f;
+      weight_t = at_next.a;
       if (converged) break;
     }
     return t;
@@ -197,8 +207,13 @@ struct Problem {
 };
 
 double solve_ball(std::span<const double> p_hat, std::span<const double> values, double radius, double sign,
-                  double* p_out) {
+                  double* p_out, KlBallInput input = KlBallInput::kChecked) {
+#ifdef NDEBUG
+  if (input == KlBallInput::kChecked) validate(p_hat, values, radius);
+#else
+  (void)input;
   validate(p_hat, values, radius);
+#endif
   Problem problem{p_hat, values, sign};
   const std::size_t k = p_hat.size();
   if (p_out != nullptr) {
@@ -281,12 +296,12 @@ double solve_ball(std::span<const double> p_hat, std::span<const double> values,
 
 }  // namespace
 
-double kl_ball_max(std::span<const double> p_hat, std::span<const double> values, double radius) {
-  return solve_ball(p_hat, values, radius, 1.0, nullptr);
+double kl_ball_max(std::span<const double> p_hat, std::span<const double> values, double radius, KlBallInput input) {
+  return solve_ball(p_hat, values, radius, 1.0, nullptr, input);
 }
 
-double kl_ball_min(std::span<const double> p_hat, std::span<const double> values, double radius) {
-  return solve_ball(p_hat, values, radius, -1.0, nullptr);
+double kl_ball_min(std::span<const double> p_hat, std::span<const double> values, double radius, KlBallInput input) {
+  return solve_ball(p_hat, values, radius, -1.0, nullptr, input);
 }
 
 KlBallSolution kl_ball_argmax(std::span<const double> p_hat, std::span<const double> values, double radius) {

@@ -38,6 +38,9 @@
 // recomputations at the latest, so it terminates on any cyclic graph.
 // tol = max(tolerance, 1e-14·max(|V_min|, |V_max|)) (value_bounds.hpp, propagation_tolerance: the
 // relative floor keeps tol above the rounding noise of bounds of huge magnitude).
+// A recomputation keeps the Q⁻, Q⁺ of a sampled edge whose inputs have not changed since its
+// last computation (its count, and every successor's L and U: edge_is_clean), which leaves
+// every bound bit for bit what recomputing it would give; the variants recompute every edge.
 //
 // [R] The search ends when the budget is spent, after max_idle_trajectories consecutive
 // trajectories without a model call (everything on the optimistic paths is known), or when
@@ -106,6 +109,7 @@
 // model's steps), so a seed fixes every decision and statistic.
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -125,7 +129,9 @@
 namespace aags {
 
 // Statistics of the last search beyond those of Decision.
-using AagsSearchStatistics = GraphSearchStatistics;
+struct AagsSearchStatistics : GraphSearchStatistics {
+  std::uint64_t edges_kept = 0;  // sampled edges a backup kept without recomputing (edge_is_clean)
+};
 
 template <GenerativeModel M>
 class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearchStatistics> {
@@ -158,13 +164,19 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     recommend_conditioned_ = c.recommend == "conditioned";
     backup_variants_ = node_bound_ != NodeBound::kHurwicz || c.released_node_init || c.released_horizon_leaf ||
                        c.released_delta || c.released_merge;
+    set_keep_clean_edges(true);
   }
 
   // ---- Read-only views of the last search beyond GraphSearch's --------------------------
   // τ(s) used at the node's last recomputation.
-  double node_threshold(NodeId node) const { return node_threshold_[node]; }
+  double node_threshold(NodeId node) const { return node_choices_[node].threshold; }
   // Index (into graph().actions(node)) of the Hurwicz-chosen action a* at the last recomputation.
-  std::size_t chosen_action(NodeId node) const { return chosen_[node]; }
+  std::size_t chosen_action(NodeId node) const { return node_choices_[node].chosen; }
+  // Whether a backup keeps the Q⁻, Q⁺ of an edge whose inputs have not changed since they
+  // were computed (edge_is_clean; on by default for the paper's rules, which it leaves bit for
+  // bit the same; off recomputes every sampled edge at every backup, as the variants do).
+  // For tests and measurements.
+  void set_keep_clean_edges(bool keep) noexcept { keep_clean_edges_ = keep && !backup_variants_ && !this->config_.released_propagation; }
   // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k), k = the confidence_outcomes rule's k.
   bool known(EdgeId edge) const {
     const Edge& e = this->graph_.edge(edge);
@@ -192,7 +204,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   double conditioned_value(EdgeId edge) {
     const Edge& e = this->graph_.edge(edge);
     if (e.count == 0) return this->v_min_ - (this->v_max_ - this->v_min_);
-    const BeliefFunction& m = belief(edge);
+    const BeliefFunction& m = current_belief(edge);
     const auto cells = static_cast<std::size_t>(m.num_cells());
     scratch_lower_.assign(cells, INFINITY);  // per cell: the least L-value, the greatest U-value
     scratch_upper_.assign(cells, -INFINITY);
@@ -266,7 +278,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     if (!this->config_.released_horizon_leaf) return;
     const double v = reward / (1.0 - this->config_.gamma);
     this->bounds_.set_node(node, v, v);
-    keep_initial_[node] = 1;
+    node_choices_[node].keep_initial = 1;
   }
   // released_propagation: each distinct node once, in a seeded uniformly random order.
   void order_propagation(std::vector<NodeId>& nodes) {
@@ -278,37 +290,26 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // released_propagation: the creating parent (recorded first) is not queued.
   std::span<const NodeId> propagation_parents(NodeId node) const {
     const std::span<const NodeId> parents = this->graph_.parents(node);
-    if (this->config_.released_propagation && created_by_step_[node] != 0 && !parents.empty()) return parents.subspan(1);
+    if (this->config_.released_propagation && node_choices_[node].created_by_step != 0 && !parents.empty()) return parents.subspan(1);
     return parents;
   }
 
   void on_clear() {
-    node_threshold_.clear();
-    chosen_.clear();
-    keep_initial_.clear();
-    created_by_step_.clear();
-    edge_belief_.clear();
-    edge_belief_count_.clear();
+    node_choices_.clear();
+    edge_beliefs_.clear();
   }
   void on_new_node(NodeId) {
     const std::size_t edges = this->graph_.num_edges();
     reserve(this->graph_.node_capacity(), this->graph_.edge_capacity());
-    node_threshold_.push_back(this->tolerance_);
-    chosen_.push_back(0);
-    created_by_step_.push_back(creating_edge_ != kNoEdge ? 1 : 0);
-    keep_initial_.push_back(this->config_.released_node_init && creating_edge_ != kNoEdge ? 1 : 0);
+    const std::uint8_t by_step = creating_edge_ != kNoEdge ? 1 : 0;
+    node_choices_.push_back({this->tolerance_, 0, this->config_.released_node_init ? by_step : std::uint8_t{0}, by_step});
     creating_edge_ = kNoEdge;
-    edge_belief_.resize(edges, nullptr);
-    edge_belief_count_.resize(edges, 0);
+    edge_beliefs_.resize(edges);
   }
   // The per-node and per-edge arrays grow with the graph's capacity (O(1) when they have it).
   void reserve(std::size_t nodes, std::size_t edges) {
-    node_threshold_.reserve(nodes);
-    chosen_.reserve(nodes);
-    keep_initial_.reserve(nodes);
-    created_by_step_.reserve(nodes);
-    edge_belief_.reserve(edges);
-    edge_belief_count_.reserve(edges);
+    node_choices_.reserve(nodes);
+    edge_beliefs_.reserve(edges);
   }
   // DecisionDiagnostics::frame_mass_root: m(Θ ∪ {L, U}) of each root action's belief
   // function; 1 for an unsampled action (the vacuous belief function).
@@ -319,29 +320,56 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     for (std::size_t a = 0; a < graph.num_actions(root); ++a) {
       const EdgeId edge = graph.edge_id(root, a);
       if (graph.edge(edge).count == 0) continue;
-      const MassFunction& mass = belief(edge).mass();
+      const MassFunction& mass = current_belief(edge).mass();
       diagnostics.frame_mass_root[a] = mass.mass_of(mass.frame());
     }
   }
   void begin_decision() {
     if (dist2belief_.cache_size() > kMaxBeliefCache) {  // the memo would grow without bound
       dist2belief_.clear();
-      std::fill(edge_belief_count_.begin(), edge_belief_count_.end(), 0);
+      for (EdgeBelief& b : edge_beliefs_) b.count = 0;
     }
   }
 
-  // The edge's memoised belief function; looked up again only when N(s, a) has changed (the
-  // lookup is kept out of line: the check is on the hottest path, the lookup rare).
+  // The edge's belief function for its current counts, without storing it: for readers
+  // outside backup_edge (the stored count is the one of the edge's last computation, which
+  // the clean-edge test relies on).
+  const BeliefFunction& current_belief(EdgeId edge) {
+    const Edge& e = this->graph_.edge(edge);
+    return edge_beliefs_[edge].count == e.count ? *edge_beliefs_[edge].belief : look_up_belief(e);
+  }
+
+  // The edge's memoised belief function (backup_edge only); looked up again only when N(s, a)
+  // has changed (the lookup is kept out of line: the check is on the hottest path, the lookup rare).
   const BeliefFunction& belief(EdgeId edge) {
-    if (edge_belief_count_[edge] != this->graph_.edge(edge).count) [[unlikely]] refresh_belief(edge);
-    return *edge_belief_[edge];
+    const EdgeBelief& b = edge_beliefs_[edge];
+    if (b.count != this->graph_.edge(edge).count) [[unlikely]] refresh_belief(edge);
+    return *edge_beliefs_[edge].belief;
   }
   [[gnu::noinline]] void refresh_belief(EdgeId edge) {
     const Edge& e = this->graph_.edge(edge);
+    edge_beliefs_[edge] = {&look_up_belief(e), e.count};
+  }
+  const BeliefFunction& look_up_belief(const Edge& e) {
     scratch_counts_.resize(e.successors.size());
     for (std::size_t i = 0; i < e.successors.size(); ++i) scratch_counts_[i] = e.successors[i].count;
-    edge_belief_[edge] = &dist2belief_(scratch_counts_);
-    edge_belief_count_[edge] = e.count;
+    return dist2belief_(scratch_counts_);
+  }
+
+  // Whether recomputing a sampled edge would give the Q⁻, Q⁺ it holds, so that its node's
+  // backup can keep them (the same bits: the computation is a function of these inputs): its
+  // count is that of its last computation (its belief function and every outcome's count and
+  // mean reward are then the same) and no non-terminal successor's L or U has changed since
+  // the node's last backup (`last_backup`, the clock of the backup_clock_ comment). On a path
+  // node only the edge the trajectory took has usually changed; near the root of a large
+  // graph the others are edges of 12-16 outcomes whose expectations are most of a backup.
+  bool edge_is_clean(EdgeId edge, std::uint64_t last_backup) const {
+    const Edge& e = this->graph_.edge(edge);
+    if (edge_beliefs_[edge].count != e.count) return false;
+    for (const Successor& o : e.successors) {
+      if (!o.terminal && node_choices_[o.node].changed_at >= last_backup) return false;
+    }
+    return true;
   }
 
   // Q⁻(s,a), Q⁺(s,a) of a sampled edge: the belief function's lower and upper expectations.
@@ -366,14 +394,11 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       bounds.edge_upper[edge] = released_merge_expectation(e, upper, /*upper=*/true);
       return;
     }
-    if (!m.merged()) {  // cells are outcomes: both expectations in one pass over the focal sets
-      const Interval q = m.mass().expectation(lower, upper, this->v_min_, this->v_max_);
-      bounds.edge_lower[edge] = q.lower;
-      bounds.edge_upper[edge] = q.upper;
-    } else {
-      bounds.edge_lower[edge] = m.lower_expectation(lower, this->v_min_);
-      bounds.edge_upper[edge] = m.upper_expectation(upper, this->v_max_);
-    }
+    // Both expectations in one pass over the focal sets; where cells are outcomes, inline.
+    const Interval q = !m.merged() ? m.mass().expectation(lower, upper, this->v_min_, this->v_max_)
+                                   : m.expectation(lower, upper, this->v_min_, this->v_max_);
+    bounds.edge_lower[edge] = q.lower;
+    bounds.edge_upper[edge] = q.upper;
   }
 
   // released_merge (ambiguity_toolbox.py, bin_dist with _n = MAX_NUMEL - 1, MAX_NUMEL read
@@ -426,10 +451,25 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     double second_h = -INFINITY;
     [[maybe_unused]] double best_sampled_h = -INFINITY;  // node_bound = sampled
     if (scratch_node_h_.size() < n) scratch_node_h_.resize(n);  // scratch only grows
+    [[maybe_unused]] std::uint64_t last_backup = 0;
+    if constexpr (!kVariants) {
+      last_backup = node_choices_[node].backed_up_at;
+      ++backup_clock_;
+    }
     for (std::size_t a = 0; a < n; ++a) {
       const EdgeId edge = graph.edge_id(node, a);
       const bool sampled = graph.edge(edge).count > 0;
-      if (sampled) backup_edge<kVariants>(edge);
+      if constexpr (kVariants) {
+        if (sampled) backup_edge<true>(edge);
+      } else {
+        if (sampled) {
+          if (keep_clean_edges_ && edge_is_clean(edge, last_backup)) {
+            ++this->stats_.edges_kept;
+          } else {
+            backup_edge<false>(edge);
+          }
+        }
+      }
       const double h = hurwicz(bounds.edge_lower[edge], bounds.edge_upper[edge], alpha);
       scratch_node_h_[a] = h;
       if constexpr (kVariants) {
@@ -445,11 +485,11 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     std::size_t best = 0;  // a*: the first action within tol of the greatest H
     if constexpr (kVariants) {
       const bool any_sampled = best_sampled_h > -INFINITY;
-      if (!any_sampled && keep_initial_[node] != 0) {  // released_node_init / _horizon_leaf
-        node_threshold_[node] = tol;
+      if (!any_sampled && node_choices_[node].keep_initial != 0) {  // released_node_init / _horizon_leaf
+        node_choices_[node].threshold = tol;
         return tol;
       }
-      keep_initial_[node] = 0;
+      node_choices_[node].keep_initial = 0;
       if (node_bound_ == NodeBound::kSampled && any_sampled) {  // ... among the sampled actions
         while (graph.edge(node, best).count == 0 || scratch_node_h_[best] < best_sampled_h - tol) ++best;
       } else {
@@ -459,7 +499,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       while (scratch_node_h_[best] < best_h - tol) ++best;
     }
     const EdgeId chosen = graph.edge_id(node, best);
-    chosen_[node] = static_cast<std::uint32_t>(best);  // an action index: < 2^32, as EdgeId
+    NodeChoice& choice = node_choices_[node];
+    choice.chosen = static_cast<std::uint32_t>(best);  // an action index: < 2^32, as EdgeId
     if (kVariants && node_bound_ == NodeBound::kMax) {
       double lower = -INFINITY, upper = -INFINITY;
       for (std::size_t a = 0; a < n; ++a) {
@@ -469,11 +510,18 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       }
       bounds.set_node(node, lower, upper);
     } else {
+      if constexpr (!kVariants) {
+        if (std::bit_cast<std::uint64_t>(bounds.edge_lower[chosen]) != std::bit_cast<std::uint64_t>(bounds.lower(node)) ||
+            std::bit_cast<std::uint64_t>(bounds.edge_upper[chosen]) != std::bit_cast<std::uint64_t>(bounds.upper(node))) {
+          choice.changed_at = backup_clock_;
+        }
+        choice.backed_up_at = backup_clock_;
+      }
       bounds.set_node(node, bounds.edge_lower[chosen], bounds.edge_upper[chosen]);
     }
     const double delta = kVariants && this->config_.released_delta ? 0.1 : n > 1 ? best_h - second_h : 0.0;
-    node_threshold_[node] = std::max(this->config_.beta_scale * (1.0 - gamma) / gamma * delta, tol);
-    return node_threshold_[node];
+    choice.threshold = std::max(this->config_.beta_scale * (1.0 - gamma) / gamma * delta, tol);
+    return choice.threshold;
   }
 
   Dist2Belief dist2belief_;
@@ -484,14 +532,34 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   bool recommend_conditioned_ = false;
   bool backup_variants_ = false;  // a variant that backup_impl<true> handles is on
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
-  // Per node (in huge pages once large, as the graph's arrays).
-  HugePageVector<double> node_threshold_;
-  HugePageVector<std::uint32_t> chosen_;  // a* as an index into the node's actions
-  HugePageVector<std::uint8_t> keep_initial_;     // keeps its initial bounds until an action is sampled
-  HugePageVector<std::uint8_t> created_by_step_;  // created by a sample (not as a root)
-  // Per edge.
-  HugePageVector<const BeliefFunction*> edge_belief_;  // into dist2belief_'s memo
-  HugePageVector<std::uint64_t> edge_belief_count_;    // N(s, a) when edge_belief_ was taken; 0: none
+  // One record per node and one per edge (in huge pages once large, as the graph's arrays):
+  // a backup writes τ and a* of its node and reads each sampled edge's belief and count, so
+  // each comes in one cache line rather than one per array.
+  struct NodeChoice {
+    double threshold = 0.0;            // τ(s) at the last recomputation
+    std::uint32_t chosen = 0;          // a* as an index into the node's actions
+    std::uint8_t keep_initial = 0;     // keeps its initial bounds until an action is sampled
+    std::uint8_t created_by_step = 0;  // created by a sample (not as a root)
+    std::uint64_t backed_up_at = 0;    // backup_clock_ at its last backup (0: none yet)
+    std::uint64_t changed_at = 0;      // backup_clock_ when a backup last changed its L or U
+  };
+  struct EdgeBelief {
+    const BeliefFunction* belief = nullptr;  // into dist2belief_'s memo
+    std::uint64_t count = 0;                 // N(s, a) when `belief` was taken; 0: none
+  };
+  static_assert(sizeof(NodeChoice) == 32 && sizeof(EdgeBelief) == 16);
+  // The clean-edge test (edge_is_clean) of the paper's rules: a clock ticking once per backup.
+  // A successor changed before its parent's last backup (changed_at < backed_up_at) was read
+  // by it; one changed at or after it was not (a self-loop changes in its own backup: equal
+  // clocks). Bounds set outside a backup (a new node's initial ones, a node without actions
+  // set to 0) change along with a count of every edge that leads to the node: the sample
+  // that created it, or that records it again. The variants (backup_variants_, and
+  // released_propagation, whose order and refresh_edges recompute edges elsewhere) always
+  // recompute.
+  std::uint64_t backup_clock_ = 0;  // 64 bits: it does not wrap (one tick per backup)
+  bool keep_clean_edges_ = false;
+  HugePageVector<NodeChoice> node_choices_;
+  HugePageVector<EdgeBelief> edge_beliefs_;
   // Scratch.
   std::vector<std::uint64_t> scratch_counts_;
   std::vector<double> scratch_lower_, scratch_upper_, scratch_node_h_;

@@ -109,8 +109,9 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
         values_upper_[k] = this->v_max_;
         const double r = radius(e.count);
         const std::span<const double> p(p_hat_.data(), k + 1);
-        bounds.edge_lower[edge] = kl_ball_min(p, std::span<const double>(values_lower_.data(), k + 1), r);
-        bounds.edge_upper[edge] = kl_ball_max(p, std::span<const double>(values_upper_.data(), k + 1), r);
+        // Trusted: p̂ comes from the counts, the values from bounds inside [V_min, V_max].
+        bounds.edge_lower[edge] = kl_ball_min(p, std::span<const double>(values_lower_.data(), k + 1), r, KlBallInput::kTrusted);
+        bounds.edge_upper[edge] = kl_ball_max(p, std::span<const double>(values_upper_.data(), k + 1), r, KlBallInput::kTrusted);
       }
       lower = std::max(lower, bounds.edge_lower[edge]);
       upper = std::max(upper, bounds.edge_upper[edge]);

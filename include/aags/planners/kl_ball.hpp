@@ -38,11 +38,19 @@
 
 namespace aags {
 
+// Whether the inputs are checked (InvalidArgument if not as required above). kTrusted skips
+// the checks, a pass over p̂ and the values per call, for a caller whose input is valid by
+// construction (GBOP's backups: p̂ = n_i/N from counts, values inside [V_min, V_max]); builds
+// with assertions (NDEBUG undefined, e.g. the sanitizer build) still check.
+enum class KlBallInput { kChecked, kTrusted };
+
 // max { Σ p_i v_i : p ∈ simplex, KL(p̂ ‖ p) ≤ radius }. Allocation-free.
-double kl_ball_max(std::span<const double> p_hat, std::span<const double> values, double radius);
+double kl_ball_max(std::span<const double> p_hat, std::span<const double> values, double radius,
+                   KlBallInput input = KlBallInput::kChecked);
 
 // min { Σ p_i v_i : p ∈ simplex, KL(p̂ ‖ p) ≤ radius } = −kl_ball_max(p̂, −v, radius).
-double kl_ball_min(std::span<const double> p_hat, std::span<const double> values, double radius);
+double kl_ball_min(std::span<const double> p_hat, std::span<const double> values, double radius,
+                   KlBallInput input = KlBallInput::kChecked);
 
 struct KlBallSolution {
   double value = 0.0;      // Σ p_i v_i at the optimum
