@@ -94,7 +94,7 @@ struct Problem {
     for (std::size_t i = 0; i < p_hat.size(); ++i) {
       if (p_hat[i] == 0.0) continue;
       const double di = d(i);
-      const double x = (di - mean_offset) / a;
+      const double x = (di - mean_offset) / a;  // log((t + d_i)/a), via log1p where that is accurate
       first += p_hat[i] * (std::abs(x) < 0.5 ? std::log1p(x) : std::log((t + di) / a));
       second += p_hat[i] * (mean_offset - di) / (t + di);
       weight += p_hat[i] / (t + di);
