@@ -454,6 +454,27 @@ TEST(KlBall, UnseenOutcomeASubnormalAmountAboveTheSupport) {
   }
 }
 
+TEST(KlBall, MinimiserOfAHugeRadiusOverASubnormalRangeStaysInsideTheBall) {
+  // Found by fuzz/kl_ball_fuzz (fuzz/corpus/kl_ball_fuzz/regression-subnormal-weights): the
+  // support's values are 0 and the least subnormal, an unseen outcome lies 1e-23 below, the
+  // radius is 43.3. The minimiser moves all but e^{-43.3} ≈ 1.6e-19 of the mass to the unseen
+  // outcome (t ≈ 2e300 in the solver's units); its support weights p̂_i/(t + d_i) ≈ 1e-301
+  // times that scale were subnormal, kept 12 bits, and gave KL(p̂ ‖ q) = radius + 4e-6.
+  const std::vector<double> p_hat{0.0, 0.3369480743397994, 0.33597533672676366, 0.32609355780068655,
+                                  0.00098303113275037698};
+  const std::vector<double> v{-1.0341606919438468e-23, 4.9406564584124654e-324, 0.0, 0.0, 0.0};
+  const double radius = 43.304207832195672;
+  for (const KlBallSolution& s : {kl_ball_argmin(p_hat, v, radius), kl_ball_argmax(p_hat, v, radius)}) {
+    EXPECT_LE(kl_divergence(p_hat, s.p), radius * (1.0 + 1e-12));
+    double total = 0.0;
+    for (double q : s.p) total += q;
+    EXPECT_NEAR(total, 1.0, 1e-15);
+  }
+  // The minimiser's support keeps p̂ in proportion, scaled by e^{-radius} (f ≈ 0 that far out).
+  const KlBallSolution low = kl_ball_argmin(p_hat, v, radius);
+  for (std::size_t i = 1; i < p_hat.size(); ++i) EXPECT_NEAR(low.p[i] / p_hat[i], std::exp(-radius), 1e-12 * std::exp(-radius));
+}
+
 TEST(KlBall, TrustedInputGivesTheCheckedResult) {
   // KlBallInput::kTrusted only skips the checks (GBOP's backups): on valid input every value
   // is the checked call's to the last bit, across the solver's cases (Newton, mass moving to

@@ -151,8 +151,21 @@ struct Problem {
       weighted_offset += w * d(i);
     }
     if (p_out != nullptr) {
+      // The distribution itself, q_i = scale · w_i / Σ w. For t > 1 a weight is taken as
+      // p̂_i/(1 + d_i/t), t·w_i (the same distribution): with an unseen outcome far above a
+      // support of subnormal range t reaches 1e300 and more, where p̂_i/(t + d_i) falls among
+      // the subnormals and keeps too few digits for KL(p̂ ‖ q); and scale·(w/Σw), since
+      // scale = e^{f − ε} can be 1e-19 and scale·w would underflow first (found by
+      // fuzz/kl_ball_fuzz: the minimiser's KL 1e-7 above the radius). The value above keeps
+      // its own form: its error is at most `range`, an absolutely negligible amount there.
+      const bool scaled = !near_top(tilt.t) && tilt.t > 1.0;
+      const auto q_weight = [&](std::size_t i) { return scaled ? p_hat[i] / (1.0 + d(i) / tilt.t) : weight(i, tilt); };
+      double q_total = 0.0;
       for (std::size_t i = 0; i < p_hat.size(); ++i) {
-        if (p_hat[i] != 0.0) p_out[i] = scale * weight(i, tilt) / total;
+        if (p_hat[i] != 0.0) q_total += q_weight(i);
+      }
+      for (std::size_t i = 0; i < p_hat.size(); ++i) {
+        if (p_hat[i] != 0.0) p_out[i] = scale * (q_weight(i) / q_total);
       }
     }
     return top - range * weighted_offset / total;
