@@ -139,13 +139,13 @@ void flatness(benchmark::State& state, Config config) {
   Planner small_planner(env, small), large_planner(env, large);
   benchmark::DoNotOptimize(small_planner.plan(env.initial_state()));  // warm: both have made a decision
   benchmark::DoNotOptimize(large_planner.plan(env.initial_state()));
+  const auto cpu = [] {  // the process's CPU seconds
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  };
   std::vector<double> ratios;
   for (auto _ : state) {
-    const auto cpu = [] {
-      timespec t{};
-      clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-      return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-    };
     double start = cpu();
     std::uint64_t samples = 0;
     while (cpu() - start < 1.0) samples += small_planner.plan(env.initial_state()).samples;

@@ -489,6 +489,13 @@ TEST(KlBall, TrustedInputGivesTheCheckedResult) {
     EXPECT_EQ(kl_ball_max(p_hat, v, radius, KlBallInput::kTrusted), kl_ball_max(p_hat, v, radius)) << instance;
     EXPECT_EQ(kl_ball_min(p_hat, v, radius, KlBallInput::kTrusted), kl_ball_min(p_hat, v, radius)) << instance;
   }
+#ifndef NDEBUG
+  // Builds with assertions (the sanitizer pass) still check trusted input, as the header says.
+  EXPECT_THROW(kl_ball_max(std::vector<double>{0.5, 0.6}, std::vector<double>{1.0, 0.0}, 0.1, KlBallInput::kTrusted),
+               InvalidArgument);
+  EXPECT_THROW(kl_ball_min(std::vector<double>{0.5, 0.5}, std::vector<double>{1.0, 0.0}, -1.0, KlBallInput::kTrusted),
+               InvalidArgument);
+#endif
 }
 
 TEST(KlBall, RejectsBadInput) {

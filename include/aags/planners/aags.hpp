@@ -372,6 +372,19 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     return true;
   }
 
+  // L(s), U(s) at the end of a backup, with the clocks edge_is_clean reads: the backup's tick,
+  // and, when either bound changed (bit for bit), the tick of that change.
+  void set_node_bounds(NodeId node, double lower, double upper) {
+    auto& bounds = this->bounds_;
+    auto& choice = node_choices_[node];
+    if (std::bit_cast<std::uint64_t>(lower) != std::bit_cast<std::uint64_t>(bounds.lower(node)) ||
+        std::bit_cast<std::uint64_t>(upper) != std::bit_cast<std::uint64_t>(bounds.upper(node))) {
+      choice.changed_at = backup_clock_;
+    }
+    choice.backed_up_at = backup_clock_;
+    bounds.set_node(node, lower, upper);
+  }
+
   // Q⁻(s,a), Q⁺(s,a) of a sampled edge: the belief function's lower and upper expectations.
   template <bool kVariants>
   void backup_edge(EdgeId edge) {
@@ -451,23 +464,16 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     double second_h = -INFINITY;
     [[maybe_unused]] double best_sampled_h = -INFINITY;  // node_bound = sampled
     if (scratch_node_h_.size() < n) scratch_node_h_.resize(n);  // scratch only grows
-    [[maybe_unused]] std::uint64_t last_backup = 0;
-    if constexpr (!kVariants) {
-      last_backup = node_choices_[node].backed_up_at;
-      ++backup_clock_;
-    }
+    const std::uint64_t last_backup = node_choices_[node].backed_up_at;
+    ++backup_clock_;
     for (std::size_t a = 0; a < n; ++a) {
       const EdgeId edge = graph.edge_id(node, a);
       const bool sampled = graph.edge(edge).count > 0;
-      if constexpr (kVariants) {
-        if (sampled) backup_edge<true>(edge);
-      } else {
-        if (sampled) {
-          if (keep_clean_edges_ && edge_is_clean(edge, last_backup)) {
-            ++this->stats_.edges_kept;
-          } else {
-            backup_edge<false>(edge);
-          }
+      if (sampled) {
+        if (keep_clean_edges_ && edge_is_clean(edge, last_backup)) {  // never under the variants
+          ++this->stats_.edges_kept;
+        } else {
+          backup_edge<kVariants>(edge);
         }
       }
       const double h = hurwicz(bounds.edge_lower[edge], bounds.edge_upper[edge], alpha);
@@ -508,16 +514,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
         lower = std::max(lower, bounds.edge_lower[edge]);
         upper = std::max(upper, bounds.edge_upper[edge]);
       }
-      bounds.set_node(node, lower, upper);
+      set_node_bounds(node, lower, upper);
     } else {
-      if constexpr (!kVariants) {
-        if (std::bit_cast<std::uint64_t>(bounds.edge_lower[chosen]) != std::bit_cast<std::uint64_t>(bounds.lower(node)) ||
-            std::bit_cast<std::uint64_t>(bounds.edge_upper[chosen]) != std::bit_cast<std::uint64_t>(bounds.upper(node))) {
-          choice.changed_at = backup_clock_;
-        }
-        choice.backed_up_at = backup_clock_;
-      }
-      bounds.set_node(node, bounds.edge_lower[chosen], bounds.edge_upper[chosen]);
+      set_node_bounds(node, bounds.edge_lower[chosen], bounds.edge_upper[chosen]);
     }
     const double delta = kVariants && this->config_.released_delta ? 0.1 : n > 1 ? best_h - second_h : 0.0;
     choice.threshold = std::max(this->config_.beta_scale * (1.0 - gamma) / gamma * delta, tol);
@@ -551,11 +550,12 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // The clean-edge test (edge_is_clean) of the paper's rules: a clock ticking once per backup.
   // A successor changed before its parent's last backup (changed_at < backed_up_at) was read
   // by it; one changed at or after it was not (a self-loop changes in its own backup: equal
-  // clocks). Bounds set outside a backup (a new node's initial ones, a node without actions
-  // set to 0) change along with a count of every edge that leads to the node: the sample
-  // that created it, or that records it again. The variants (backup_variants_, and
-  // released_propagation, whose order and refresh_edges recompute edges elsewhere) always
-  // recompute.
+  // clocks). Bounds set outside a backup need no tick: a new node's initial ones come with
+  // the count change of the edge that sampled it, and a node without actions is set to 0 by
+  // the skeleton once, in the propagation pass of its first non-terminal arrival, before its
+  // parent there (deepest first; its terminal arrivals ignore its bounds). The variants
+  // (backup_variants_, and released_propagation, whose order and refresh_edges recompute
+  // edges elsewhere) always recompute: keep_clean_edges_ is false under them.
   std::uint64_t backup_clock_ = 0;  // 64 bits: it does not wrap (one tick per backup)
   bool keep_clean_edges_ = false;
   HugePageVector<NodeChoice> node_choices_;
