@@ -19,7 +19,8 @@
 //   value = Σ q*_i v_i, E_p̂[v] <= value <= max_i v_i, value >= the value of the feasible
 //   q = e^{-r} p̂ + (1 - e^{-r}) e_best (KL(p̂ ‖ q) <= r since q >= e^{-r} p̂), the value is
 //   non-decreasing in the radius, kl_ball_max agrees with kl_ball_argmax; and the mirror
-//   images for the minimiser. No NaN or inf anywhere. Tolerances scale with max |v|
+//   images for the minimiser; KlBallMoments over the same problem, where its series applies,
+//   gives the same optima. No NaN or inf anywhere. Tolerances scale with max |v|
 //   (floor 1e-300 for subnormal values).
 #include <algorithm>
 #include <cmath>
@@ -28,6 +29,7 @@
 #include <cstdlib>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "aags/error.hpp"
@@ -151,6 +153,31 @@ void check_solution(const Case& c, const aags::KlBallSolution& solution, double 
   require(value >= feasible - tol, kHarness, "value >= a feasible mixture's value", value, feasible);
 }
 
+// KlBallMoments (the series GBOP uses for edges of many outcomes) over the support as
+// counts (p̂_i > 0) and the best unseen outcome (the worst support value if there is none,
+// which changes nothing): where it gives an optimum, it is the direct solver's within the
+// value tolerance.
+void check_moments(const Case& c, double max_value, double min_value, double tol) {
+  std::vector<double> counts, support;
+  double best_unseen = -std::numeric_limits<double>::infinity(), worst_unseen = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < c.p_hat.size(); ++i) {
+    if (c.p_hat[i] > 0.0) {
+      counts.push_back(c.p_hat[i]);
+      support.push_back(c.values[i]);
+    } else {
+      best_unseen = std::max(best_unseen, c.values[i]);
+      worst_unseen = std::min(worst_unseen, c.values[i]);
+    }
+  }
+  const auto [lowest, highest] = std::minmax_element(support.begin(), support.end());
+  aags::KlBallMoments moments;
+  moments.rebuild(counts, support);
+  const std::optional<double> max = moments.max(std::isfinite(best_unseen) ? best_unseen : *lowest, c.radius);
+  if (max) require(std::abs(*max - max_value) <= tol, kHarness, "moments max = kl_ball_max", *max, max_value);
+  const std::optional<double> min = moments.min(std::isfinite(worst_unseen) ? worst_unseen : *highest, c.radius);
+  if (min) require(std::abs(*min - min_value) <= tol, kHarness, "moments min = kl_ball_min", *min, min_value);
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -174,6 +201,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     require(min_value <= max_value + tol, kHarness, "min <= max", min_value, max_value);
     const double wider = aags::kl_ball_max(c.p_hat, c.values, 2.0 * c.radius);
     require(wider >= max_value - tol, kHarness, "max non-decreasing in the radius", wider, max_value);
+    check_moments(c, max_value, min_value, tol);
   } catch (const aags::InvalidArgument&) {
     require(!valid, kHarness, "valid input rejected", c.radius, static_cast<double>(c.p_hat.size()));
   } catch (const std::exception& error) {

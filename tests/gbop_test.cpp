@@ -3,10 +3,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
+#include "aags/env/sailing.hpp"
 #include "aags/error.hpp"
 #include "test_models.hpp"
 #include "value_iteration_oracle.hpp"
@@ -18,6 +21,7 @@ using testing::CountingModel;
 using testing::GridModel;
 using testing::GridState;
 using testing::TabularModel;
+using testing::TabularOutcome;
 
 template <class F>
 std::string invalid_message(F&& f) {
@@ -194,6 +198,91 @@ TEST(Gbop, NodeLimitIsReported) {
   EXPECT_TRUE(d.node_limit_reached);
   EXPECT_EQ(d.nodes, 4u);
   EXPECT_LT(d.samples, 300u);
+}
+
+// ---- Edges of many outcomes (their problems kept as moments, gbop.hpp) ------------------
+
+// A root whose two actions each lead to one of `width` states uniformly (overlapping ranges,
+// so states have one or two root parents); each state ends or moves to one of three hubs,
+// which end. Root edges collect hundreds of outcomes, and a hub's change reaches the root
+// through hundreds of states. With thousands of states a root edge's successors are mostly
+// sampled once, so their lower bounds all lie near V_min (a radius of log n), and the root's
+// lower values spread by the rewards only. Rewards in [0, 1], declared bounds [-10, 1]: as on
+// sailing (V in [-7607, 20906], the root's lower values within 8 of each other), V_min lies
+// far from them, which is where the moments' series applies (kl_ball.hpp).
+TabularModel make_wide(int width) {
+  const int states = width + width / 2, hub = states + 1, end = hub + 3;  // `end`: after a terminal step
+  std::vector<std::vector<std::vector<TabularOutcome>>> table(static_cast<std::size_t>(end) + 1);
+  std::vector<TabularOutcome> first, second;
+  for (int i = 1; i <= width; ++i) first.push_back({1.0 / width, i, 0.1 + 0.8 * (i % 7) / 6.0, false});
+  for (int i = width / 2 + 1; i <= states; ++i) second.push_back({1.0 / width, i, 0.05 * (i % 11) / 10.0, false});
+  table[0] = {first, second};
+  for (int i = 1; i <= states; ++i) {
+    table[static_cast<std::size_t>(i)] = {{{0.5, hub + i % 3, 0.6, false}, {0.5, end, (i % 3) / 2.0, true}},
+                                          {{1.0, end, 0.2 + 0.6 * ((i * 13) % 10) / 9.0, true}}};
+  }
+  for (int h = 0; h < 3; ++h) {
+    table[static_cast<std::size_t>(hub + h)] = {{{0.7, end, 0.1 * h, true}, {0.3, end, 1.0, true}}, {{1.0, end, 0.5, true}}};
+  }
+  return TabularModel(std::move(table), {-10.0, 1.0});
+}
+
+// Both ways of an edge of many outcomes are taken: the series for the lower problem (values
+// near V_min + the rewards, V_min far below), the direct solver on the cached values for the
+// upper one (values within 1 of V_max).
+TEST(Gbop, EdgesOfManyOutcomesKeepTheKlFixedPoint) {
+  const TabularModel model = make_wide(2000);
+  GbopPlanner planner(model, small_config(5000, 3));
+  planner.plan(0);
+  EXPECT_GE(planner.graph().edge(0, 0).successors.size(), 4 * GbopPlanner<TabularModel>::kIncrementalOutcomes);
+  EXPECT_GT(planner.statistics().moment_solves, 1000u);
+  EXPECT_GT(planner.statistics().moment_fallbacks, 1000u);
+  expect_matches_kl_oracle(planner);
+}
+
+// The moments' bounds are the direct solver's to its rounding: with them on and off, the same
+// trajectories (decisions, samples, nodes) and every bound within 1e-12 of the values' scale,
+// over decisions that reuse the graph (the second continues the first's edges and moments);
+// on the wide model and on 40 × 40 sailing.
+template <class M>
+void expect_moments_give_the_direct_bounds(const M& model, GbopConfig config, const std::vector<typename M::State>& roots) {
+  config.reuse_graph = true;
+  GbopPlanner with(model, config), without(model, config);
+  without.set_incremental_large_edges(false);
+  const double scale = std::max(std::abs(with.v_min()), std::abs(with.v_max()));
+  std::uint64_t moment_solves = 0;
+  for (const auto& root : roots) {
+    const Decision a = with.plan(root), b = without.plan(root);
+    moment_solves += with.statistics().moment_solves;
+    ASSERT_EQ(a.action, b.action);
+    ASSERT_EQ(a.samples, b.samples);
+    ASSERT_EQ(a.nodes, b.nodes);
+    ASSERT_EQ(a.trajectories, b.trajectories);
+    EXPECT_EQ(without.statistics().moment_solves, 0u);
+    for (NodeId n = 0; n < with.graph().size(); ++n) {
+      ASSERT_NEAR(with.node_bounds(n).lower, without.node_bounds(n).lower, 1e-12 * scale) << "node " << n;
+      ASSERT_NEAR(with.node_bounds(n).upper, without.node_bounds(n).upper, 1e-12 * scale) << "node " << n;
+      for (std::size_t e = 0; e < with.graph().num_actions(n); ++e) {
+        const EdgeId id = with.graph().edge_id(n, e);
+        ASSERT_NEAR(with.edge_bounds(id).lower, without.edge_bounds(id).lower, 1e-12 * scale) << "node " << n;
+        ASSERT_NEAR(with.edge_bounds(id).upper, without.edge_bounds(id).upper, 1e-12 * scale) << "node " << n;
+      }
+    }
+  }
+  EXPECT_GT(moment_solves, 0u);
+}
+
+TEST(Gbop, EdgesOfManyOutcomesGiveTheDirectSolversBounds) {
+  expect_moments_give_the_direct_bounds(make_wide(2000), small_config(5000, 3), std::vector<int>{0, 0});
+  SailingConfig sailing;  // the paper's 40 × 40
+  sailing.seed = 4;
+  const Sailing env(sailing);
+  GbopConfig c;
+  c.budget = 50000;
+  c.horizon = 50;
+  Rng rng(1);
+  const SailingState next = env.step(env.initial_state(), 0, rng).next;
+  expect_moments_give_the_direct_bounds(env, c, std::vector<SailingState>{env.initial_state(), next});
 }
 
 }  // namespace

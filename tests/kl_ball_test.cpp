@@ -9,6 +9,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "aags/error.hpp"
@@ -512,6 +515,141 @@ TEST(KlBall, RejectsBadInput) {
   // value is finite but max - min overflows, which used to return NaN.
   EXPECT_THROW(kl_ball_max(p_hat, std::vector<double>{-1e308, 1e308}, 0.1), InvalidArgument);
   EXPECT_DOUBLE_EQ(kl_ball_max(p_hat, std::vector<double>{0.0, 1e308}, 0.0), 0.5e308);
+}
+
+// ---- KlBallMoments: the series for edges of many outcomes -------------------------------
+
+// The direct solver's problem for counts c_i, values v_i and one unseen outcome.
+struct DirectProblem {
+  std::vector<double> p_hat, values;
+};
+DirectProblem direct_problem(const std::vector<double>& counts, const std::vector<double>& values, double unseen) {
+  double total = 0.0;
+  for (double c : counts) total += c;
+  DirectProblem d;
+  for (std::size_t i = 0; i < counts.size(); ++i) d.p_hat.push_back(counts[i] / total);
+  d.values = values;
+  d.p_hat.push_back(0.0);
+  d.values.push_back(unseen);
+  return d;
+}
+
+// Random sets like GBOP's edges (values in [V_min, V_max] = [-10, 30] around a centre with a
+// spread from 1e-6 to 10, counts 1..5, k up to 2000), built in pieces: a rebuild from half,
+// additions of the rest, then a quarter of the outcomes moved (removed and added again).
+// Where the series applies, both optima agree with kl_ball_min / kl_ball_max to 1e-13 of
+// the values' scale; the series must apply in most instances.
+TEST(KlBallMoments, AgreesWithTheDirectSolverAfterAdditionsAndRemovals) {
+  Rng rng(515);
+  int applied = 0, instances = 0;
+  for (int instance = 0; instance < 400; ++instance) {
+    const std::size_t k = 1 + rng.integer(2000);
+    const double v_min = -10.0, v_max = 30.0;
+    const double centre = v_min + 40.0 * rng.uniform();
+    const double spread = std::pow(10.0, -6.0 + 7.0 * rng.uniform());
+    std::vector<double> counts(k), values(k);
+    for (std::size_t i = 0; i < k; ++i) {
+      counts[i] = static_cast<double>(1 + rng.integer(5));
+      values[i] = std::clamp(centre + spread * (2.0 * rng.uniform() - 1.0), v_min, v_max);
+    }
+    KlBallMoments lower, upper;
+    const std::size_t half = k / 2;
+    lower.rebuild(std::span(counts).first(half), std::span(values).first(half));
+    upper.rebuild(std::span(counts).first(half), std::span(values).first(half));
+    for (std::size_t i = half; i < k; ++i) {
+      lower.add(counts[i], values[i]);
+      upper.add(counts[i], values[i]);
+    }
+    for (std::size_t move = 0; move < k / 4; ++move) {
+      const std::size_t i = rng.integer(k);
+      lower.remove(counts[i], values[i]);
+      upper.remove(counts[i], values[i]);
+      values[i] = std::clamp(values[i] + 0.1 * spread * (2.0 * rng.uniform() - 1.0), v_min, v_max);
+      counts[i] += 1.0;
+      lower.add(counts[i], values[i]);
+      upper.add(counts[i], values[i]);
+    }
+    ASSERT_FALSE(lower.stale());
+    const double radius = std::pow(10.0, -7.0 + 6.5 * rng.uniform());
+    const DirectProblem low = direct_problem(counts, values, v_min), high = direct_problem(counts, values, v_max);
+    const double scale = 30.0;  // max |v|
+    const std::optional<double> min = lower.min(v_min, radius), max = upper.max(v_max, radius);
+    instances += 2;
+    if (min) {
+      ++applied;
+      EXPECT_NEAR(*min, kl_ball_min(low.p_hat, low.values, radius), 1e-13 * scale) << instance << " k " << k;
+    }
+    if (max) {
+      ++applied;
+      EXPECT_NEAR(*max, kl_ball_max(high.p_hat, high.values, radius), 1e-13 * scale) << instance << " k " << k;
+    }
+  }
+  EXPECT_GT(applied, instances * 3 / 4) << applied << " of " << instances;
+}
+
+// An independent truth: two outcomes without a better unseen one (bisection on the KL
+// constraint, two_outcome_truth above), at radii where ν* lies far beyond the values.
+TEST(KlBallMoments, TwoOutcomesAgainstBisection) {
+  for (double p0 : {0.1, 0.5, 0.8}) {
+    for (double radius : {1e-6, 1e-5, 1e-4}) {
+      const std::vector<double> counts{1000.0 * p0, 1000.0 * (1.0 - p0)}, v{2.0, -1.0};
+      KlBallMoments m;
+      m.rebuild(counts, v);
+      const std::optional<double> max = m.max(-5.0, radius);  // the unseen outcome is the worst
+      ASSERT_TRUE(max.has_value()) << p0 << " " << radius;
+      EXPECT_NEAR(*max, two_outcome_truth({p0, 1.0 - p0}, v, radius), 1e-12) << p0 << " " << radius;
+      const std::optional<double> min = m.min(5.0, radius);  // for the minimum, the unseen is no help
+      ASSERT_TRUE(min.has_value());
+      EXPECT_NEAR(*min, -two_outcome_truth({p0, 1.0 - p0}, {-2.0, 1.0}, radius), 1e-12) << p0 << " " << radius;
+    }
+  }
+}
+
+// Closed forms: radius 0 is the mean; equal values with a better unseen outcome are
+// e^{-r}·v + (1 − e^{-r})·unseen (case Z with f ≡ 0); with no better unseen one, v itself.
+TEST(KlBallMoments, ClosedFormsAndWhereItDeclines) {
+  const std::vector<double> counts{1.0, 3.0}, v{4.0, -2.0};
+  KlBallMoments m;
+  m.rebuild(counts, v);
+  EXPECT_DOUBLE_EQ(*m.max(10.0, 0.0), 0.25 * 4.0 - 0.75 * 2.0);
+  EXPECT_DOUBLE_EQ(*m.min(-10.0, 0.0), 0.25 * 4.0 - 0.75 * 2.0);
+  const std::vector<double> same_counts{2.0, 5.0}, same{2.5, 2.5};
+  KlBallMoments equal;
+  equal.rebuild(same_counts, same);
+  EXPECT_DOUBLE_EQ(*equal.max(4.0, 0.7), 2.5 * std::exp(-0.7) + 4.0 * (1.0 - std::exp(-0.7)));
+  EXPECT_DOUBLE_EQ(*equal.min(1.0, 0.7), 2.5 * std::exp(-0.7) + 1.0 * (1.0 - std::exp(-0.7)));
+  EXPECT_DOUBLE_EQ(*equal.max(2.0, 0.7), 2.5);
+  // Declined, so the caller solves directly: an infinite radius, an empty set, a root of f
+  // within a few spreads of the values (a large radius), a stale set.
+  EXPECT_FALSE(m.max(10.0, kInf).has_value());
+  EXPECT_FALSE(KlBallMoments{}.max(10.0, 0.1).has_value());
+  EXPECT_FALSE(m.max(-10.0, 1.0).has_value());
+  KlBallMoments stale;
+  stale.rebuild(counts, v);
+  stale.add(1.0, 100.0);  // 32 scales from the centre
+  EXPECT_TRUE(stale.stale());
+  EXPECT_FALSE(stale.max(200.0, 1e-6).has_value());
+  stale.rebuild(std::vector<double>{1.0, 3.0, 1.0}, std::vector<double>{4.0, -2.0, 100.0});
+  EXPECT_FALSE(stale.stale());
+}
+
+// The sums are compensated: after 5 000 terms were added and all but three removed again,
+// the moments are those of the three (the same optimum as a set built from them alone).
+TEST(KlBallMoments, RemovedTermsLeaveNoTrace) {
+  Rng rng(77);
+  KlBallMoments kept, built;
+  const std::vector<double> counts{2.0, 1.0, 4.0}, v{0.3, 0.9, 0.5};
+  kept.rebuild(counts, v);
+  built.rebuild(counts, v);
+  std::vector<std::pair<double, double>> extra;
+  for (int i = 0; i < 5000; ++i) extra.emplace_back(static_cast<double>(1 + rng.integer(9)), 0.2 + 0.9 * rng.uniform());
+  for (const auto& [c, x] : extra) kept.add(c, x);
+  for (const auto& [c, x] : extra) kept.remove(c, x);
+  for (double radius : {1e-6, 1e-5, 1e-4}) {
+    ASSERT_TRUE(kept.max(2.0, radius).has_value());
+    EXPECT_NEAR(*kept.max(2.0, radius), *built.max(2.0, radius), 1e-15) << radius;
+    EXPECT_NEAR(*kept.min(-1.0, radius), *built.min(-1.0, radius), 1e-15) << radius;
+  }
 }
 
 }  // namespace

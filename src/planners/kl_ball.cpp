@@ -331,6 +331,145 @@ KlBallSolution kl_ball_argmin(std::span<const double> p_hat, std::span<const dou
   return solution;
 }
 
+// ---- KlBallMoments (the series of the header) ---------------------------------------------
+
+namespace {
+
+// Binomial coefficients C(j, i), j ≤ KlBallMoments::kOrder, for the shift to central moments.
+constexpr auto kBinomial = [] {
+  std::array<std::array<double, KlBallMoments::kOrder + 1>, KlBallMoments::kOrder + 1> c{};
+  for (int j = 0; j <= KlBallMoments::kOrder; ++j) {
+    c[j][0] = 1.0;
+    for (int i = 1; i <= j; ++i) c[j][i] = c[j - 1][i - 1] + (i < j ? c[j - 1][i] : 0.0);
+  }
+  return c;
+}();
+
+// The series at A (in units of the scale) given k_j = (−1)^j κ_j, j = 2 … kOrder:
+//   u = Σ k_j A^-j, f = −Σ k_j A^-j / j + log1p(u), T = A·u/(1 + u) (the tilted mean above the
+//   mean, in units of the scale) and df/dA = (u(2 + u) − Σ (j+1) k_j A^-j) / (A (1 + u)).
+struct Series {
+  double f = 0.0;
+  double slope = 0.0;
+  double tilt = 0.0;
+};
+Series evaluate_series(const std::array<double, KlBallMoments::kOrder + 1>& k, double a) {
+  const double inverse = 1.0 / a;
+  double power = inverse;  // A^-(j-1)
+  double u = 0.0, logs = 0.0, weighted = 0.0, tilt = 0.0;
+  for (int j = 2; j <= KlBallMoments::kOrder; ++j) {
+    tilt += k[j] * power;  // A^-(j-1)
+    power *= inverse;      // A^-j
+    const double term = k[j] * power;
+    u += term;
+    logs += term / j;
+    weighted += (j + 1) * term;
+  }
+  return {std::log1p(u) - logs, inverse * (u * (2.0 + u) - weighted) / (1.0 + u), tilt / (1.0 + u)};
+}
+
+}  // namespace
+
+void KlBallMoments::rebuild(std::span<const double> counts, std::span<const double> values) {
+  assert(counts.size() == values.size());
+  double total = 0.0, weighted = 0.0;
+  for (std::size_t i = 0; i < counts.size(); ++i) {
+    total += counts[i];
+    weighted += counts[i] * values[i];
+  }
+  centre_ = total > 0.0 ? weighted / total : 0.0;
+  double spread = 0.0;
+  for (double v : values) spread = std::max(spread, std::abs(v - centre_));
+  scale_ = spread > 0.0 ? spread : std::max(std::abs(centre_), 1.0);
+  spread_ = 0.0;
+  sums_ = {};
+  for (std::size_t i = 0; i < counts.size(); ++i) accumulate(counts[i], values[i]);
+}
+
+void KlBallMoments::accumulate(double count, double value) {
+  const double z = (value - centre_) / scale_;
+  spread_ = std::max(spread_, std::abs(z));
+  double term = count;
+  for (Compensated& sum : sums_) {  // high + term by TwoSum: the rounding error goes to low
+    const double high = sum.high + term;
+    const double back = high - sum.high;
+    sum.low += (sum.high - (high - back)) + (term - back);
+    sum.high = high;
+    term *= z;
+  }
+}
+
+std::optional<double> KlBallMoments::solve(double unseen, double radius, double sign) const {
+  const double total = this->total();
+  if (!(total > 0.0) || !(radius >= 0.0) || radius == kInf || stale()) return std::nullopt;
+  // Raw moments of z, then the central ones c_j (binomial shift by the mean z̄) and
+  // k_j = (−1)^j κ_j = sign^j c_j of the header's y = sign·(z̄ − z).
+  std::array<double, kOrder + 1> raw{};
+  for (int j = 0; j <= kOrder; ++j) raw[j] = (sums_[j].high + sums_[j].low) / total;
+  const double z_mean = raw[1];
+  std::array<double, kOrder + 1> k{};
+  double sign_power = 1.0;
+  for (int j = 2; j <= kOrder; ++j) {
+    double central = 0.0;
+    double shift = 1.0;  // (−z̄)^(j−i), i from j down
+    for (int i = j; i >= 0; --i) {
+      central += kBinomial[j][i] * raw[i] * shift;
+      shift *= -z_mean;
+    }
+    sign_power = j == 2 ? 1.0 : sign_power * sign;
+    k[j] = sign_power * central;
+    if (!std::isfinite(k[j])) return std::nullopt;
+  }
+  const double mean = sign * (centre_ + scale_ * z_mean);  // x̄, x = sign·v
+  if (radius == 0.0) return sign * mean;
+  const double bound = spread_ + std::abs(z_mean);  // ≥ max |y_i|
+  const double a_min = bound / kMaxRatio;            // the series holds for A ≥ a_min
+
+  double lo = a_min;
+  const double a_unseen = (sign * unseen - mean) / scale_;
+  if (a_unseen > 0.0 && a_unseen >= a_min) {  // then unseen > every value: case Z is decided here
+    const Series at_unseen = evaluate_series(k, a_unseen);
+    if (at_unseen.f < radius) {
+      const double support_mass = std::exp(at_unseen.f - radius);
+      return sign * (support_mass * (mean + scale_ * at_unseen.tilt) + (1.0 - support_mass) * sign * unseen);
+    }
+    lo = a_unseen;  // f(unseen) ≥ radius: the root lies beyond
+  } else if (bound == 0.0) {
+    return sign * mean;  // all values equal, the unseen one no better: f ≡ 0
+  }
+  // Root of f(A) = radius on [lo, ∞) by Newton's method from the left inside a bracket, as
+  // kl_ball.cpp's solve(); f is convex and decreasing.
+  Series at_lo = evaluate_series(k, lo);
+  if (!(at_lo.f > radius)) return std::nullopt;  // the root lies where the series is not used
+  double hi = 2.0 * lo;
+  for (int grow = 0;; ++grow) {
+    const Series at_hi = evaluate_series(k, hi);
+    if (at_hi.f <= radius) break;
+    if (grow == 2000) return std::nullopt;
+    lo = hi;
+    at_lo = at_hi;
+    hi *= 4.0;
+  }
+  double a = lo;
+  Series at = at_lo;
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    double next = at.slope < 0.0 ? a - (at.f - radius) / at.slope : lo;
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    const Series at_next = evaluate_series(k, next);
+    if (at_next.f > radius) {
+      lo = next;
+    } else {
+      hi = next;
+    }
+    const bool converged = std::abs(at_next.f - radius) <= 1e-13 * radius || (hi - lo) <= 1e-15 * hi;
+    a = next;
+    at = at_next;
+    if (converged) break;
+  }
+  if (!std::isfinite(at.tilt)) return std::nullopt;
+  return sign * (mean + scale_ * at.tilt);
+}
+
 double kl_divergence(std::span<const double> p_hat, std::span<const double> p) {
   assert(p_hat.size() == p.size());
   double total = 0.0;

@@ -28,6 +28,22 @@
 // before the recommendation argmax_a Q⁻(s_0, a) (exact ties broken by the seeded RNG). A
 // root without actions is not searched (no sample, no action statistics).
 //
+// Edges of many outcomes (docs/PLANNERS.md "Cost per sample"). On sailing every sample of a
+// root edge is a new successor: at a budget of 10⁶ a root edge has thousands of outcomes, and
+// since β_p changes with every sample its two KL problems are solved again after every
+// trajectory, O(outcomes) each. An edge with at least kIncrementalOutcomes outcomes therefore
+// keeps each problem as running moments (KlBallMoments, kl_ball.hpp) and its outcomes'
+// counts and values in a cache, and at a backup updates both by the outcomes that changed
+// since its last one: those the skeleton recorded (on_record) and those whose successor's
+// bounds changed (on_bounds_changed, found through the successor's parents), O(1) each. The
+// moments give Q⁻ or Q⁺ to the direct solver's rounding (~1e-14 of the values) where their
+// series applies; where it does not, that problem is solved directly from the cache (no
+// pass over the successors' bounds) and its moments rest until the edge's next rebuild
+// (after k/2 changes, or when a value leaves their scale). Builds with assertions check the
+// cache against the graph at every such backup. Below the threshold (every edge at the
+// paper's budget of 500) the bounds are the direct solver's bit for bit.
+// set_incremental_large_edges(false) solves every edge directly (tests, measurements).
+//
 // The rules GBOP gives the skeleton: backup (the KL-ball bounds above, τ = tol),
 // end_search (the final value iteration), recommendation_value (Q⁻).
 //
@@ -35,9 +51,13 @@
 // derive_seed(seed, {d, 0}) (tie breaks) and derive_seed(seed, {d, 1}) (the model's steps).
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "aags/interrupt.hpp"
@@ -54,6 +74,10 @@ namespace aags {
 struct GbopSearchStatistics : GraphSearchStatistics {
   std::uint64_t final_sweeps = 0;  // sweeps of the final value iteration
   bool final_converged = false;
+  // KL problems of edges of many outcomes (header): solved from their moments, and solved
+  // directly because the series did not apply.
+  std::uint64_t moment_solves = 0;
+  std::uint64_t moment_fallbacks = 0;
 };
 
 template <GenerativeModel M>
@@ -70,6 +94,13 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
   // ---- Read-only views of the last search beyond GraphSearch's --------------------------
   // n, the generative samples stored in the graph (β_p = log n).
   std::uint64_t graph_samples() const noexcept { return this->graph_.samples(); }
+  // Whether edges of at least kIncrementalOutcomes outcomes keep their problems as moments
+  // (header; default on). Off: every edge is solved directly from the next backup on.
+  void set_incremental_large_edges(bool on) {
+    incremental_large_edges_ = on;
+    forget_large_edges();
+  }
+  static constexpr std::size_t kIncrementalOutcomes = 256;
   // The KL radius β_p / N(s,a) of a pair with `count` samples, at the current n.
   double radius(std::uint64_t count) const {
     return std::log(static_cast<double>(std::max<std::uint64_t>(graph_samples(), 1))) / static_cast<double>(count);
@@ -82,42 +113,216 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
   double recommendation_value(EdgeId e) const { return this->bounds_.edge_lower[e]; }  // Q⁻(s_0, a)
   void end_search() { final_value_iteration(); }
 
+  static constexpr bool kObservesBoundChanges = true;  // for the edges of many outcomes
+
   // Recomputes Q⁻, Q⁺ of every action of `node` (KL-ball backups), then L and U; returns τ = tol.
   double backup(NodeId node) {
     const auto& graph = this->graph_;
     auto& bounds = this->bounds_;
+    const bool may_have_large = has_large_edge_[node] != 0;
     double lower = -INFINITY, upper = -INFINITY;
     for (std::size_t a = 0; a < graph.num_actions(node); ++a) {
       const EdgeId edge = graph.edge_id(node, a);
       const Edge& e = graph.edge(edge);
       if (e.count > 0) {
-        const std::size_t k = e.successors.size();
-        if (p_hat_.size() < k + 1) {  // scratch only grows
-          p_hat_.resize(k + 1);
-          values_lower_.resize(k + 1);
-          values_upper_.resize(k + 1);
+        const auto large = may_have_large ? large_index_.find(edge) : large_index_.end();
+        if (large != large_index_.end()) {
+          backup_large_edge(large_edges_[large->second], e);
+        } else {
+          backup_edge(node, edge, e);
         }
-        for (std::size_t i = 0; i < k; ++i) {
-          const Successor& o = e.successors[i];
-          p_hat_[i] = static_cast<double>(o.count) / static_cast<double>(e.count);
-          const Interval v = this->outcome_values(o);
-          values_lower_[i] = v.lower;
-          values_upper_[i] = v.upper;
-        }
-        p_hat_[k] = 0.0;  // the placeholder for unseen successors
-        values_lower_[k] = this->v_min_;
-        values_upper_[k] = this->v_max_;
-        const double r = radius(e.count);
-        const std::span<const double> p(p_hat_.data(), k + 1);
-        // Trusted: p̂ comes from the counts, the values from bounds inside [V_min, V_max].
-        bounds.edge_lower[edge] = kl_ball_min(p, std::span<const double>(values_lower_.data(), k + 1), r, KlBallInput::kTrusted);
-        bounds.edge_upper[edge] = kl_ball_max(p, std::span<const double>(values_upper_.data(), k + 1), r, KlBallInput::kTrusted);
       }
       lower = std::max(lower, bounds.edge_lower[edge]);
       upper = std::max(upper, bounds.edge_upper[edge]);
     }
     bounds.set_node(node, lower, upper);
     return this->tolerance_;
+  }
+
+  // The bounds of one edge by the direct solver over its outcomes; an edge that has reached
+  // kIncrementalOutcomes outcomes then starts keeping its moments.
+  void backup_edge(NodeId node, EdgeId edge, const Edge& e) {
+    const std::size_t k = e.successors.size();
+    if (p_hat_.size() < k + 1) {  // scratch only grows
+      p_hat_.resize(k + 1);
+      values_lower_.resize(k + 1);
+      values_upper_.resize(k + 1);
+    }
+    for (std::size_t i = 0; i < k; ++i) {
+      const Successor& o = e.successors[i];
+      p_hat_[i] = static_cast<double>(o.count) / static_cast<double>(e.count);
+      const Interval v = this->outcome_values(o);
+      values_lower_[i] = v.lower;
+      values_upper_[i] = v.upper;
+    }
+    solve_directly(edge, e.count, k);
+    if (incremental_large_edges_ && k >= kIncrementalOutcomes) start_large_edge(node, edge, e);
+  }
+
+  // Q⁻ and/or Q⁺ of `edge` from p_hat_ and values_lower_ / values_upper_ (k outcomes) and
+  // the placeholder.
+  void solve_directly(EdgeId edge, std::uint64_t count, std::size_t k, bool lower = true, bool upper = true) {
+    p_hat_[k] = 0.0;  // the placeholder for unseen successors
+    values_lower_[k] = this->v_min_;
+    values_upper_[k] = this->v_max_;
+    const double r = radius(count);
+    const std::span<const double> p(p_hat_.data(), k + 1);
+    // Trusted: p̂ comes from the counts, the values from bounds inside [V_min, V_max].
+    if (lower) {
+      this->bounds_.edge_lower[edge] = kl_ball_min(p, std::span<const double>(values_lower_.data(), k + 1), r, KlBallInput::kTrusted);
+    }
+    if (upper) {
+      this->bounds_.edge_upper[edge] = kl_ball_max(p, std::span<const double>(values_upper_.data(), k + 1), r, KlBallInput::kTrusted);
+    }
+  }
+
+  // ---- Edges of many outcomes (header) -------------------------------------------------
+  // Per outcome, the count and values last folded into the moments.
+  struct LargeEdge {
+    EdgeId edge = kNoEdge;
+    std::vector<double> counts, lower_values, upper_values;
+    std::vector<std::uint32_t> dirty;     // outcomes changed since the last backup
+    std::vector<std::uint8_t> is_dirty;   // per outcome
+    std::size_t changes_since_rebuild = 0;
+    KlBallMoments lower, upper;
+    // Whether each problem's moments are kept: a problem whose series did not apply is solved
+    // directly, and its moments not updated, until the edge's next rebuild.
+    bool lower_kept = true, upper_kept = true;
+  };
+
+  void start_large_edge(NodeId node, EdgeId edge, const Edge& e) {
+    const std::size_t k = e.successors.size();
+    LargeEdge large;
+    large.edge = edge;
+    large.counts.resize(k);
+    for (std::size_t i = 0; i < k; ++i) large.counts[i] = static_cast<double>(e.successors[i].count);
+    large.lower_values.assign(values_lower_.begin(), values_lower_.begin() + static_cast<std::ptrdiff_t>(k));
+    large.upper_values.assign(values_upper_.begin(), values_upper_.begin() + static_cast<std::ptrdiff_t>(k));
+    large.is_dirty.assign(k, 0);
+    large.lower.rebuild(large.counts, large.lower_values);
+    large.upper.rebuild(large.counts, large.upper_values);
+    large_index_.emplace(edge, static_cast<std::uint32_t>(large_edges_.size()));
+    large_edges_.push_back(std::move(large));
+    has_large_edge_[node] = 1;
+  }
+
+  void mark_dirty(LargeEdge& large, std::size_t outcome) {
+    if (outcome >= large.is_dirty.size()) large.is_dirty.resize(outcome + 1, 0);  // a new outcome
+    if (large.is_dirty[outcome] != 0) return;
+    large.is_dirty[outcome] = 1;
+    large.dirty.push_back(static_cast<std::uint32_t>(outcome));
+  }
+
+  void on_record(EdgeId edge, std::size_t outcome) {
+    if (large_edges_.empty()) return;
+    const auto large = large_index_.find(edge);
+    if (large != large_index_.end()) mark_dirty(large_edges_[large->second], outcome);
+  }
+
+  // L or U of `node` changed: so did its value in every edge of many outcomes that has it.
+  void on_bounds_changed(NodeId node) {
+    if (large_edges_.empty()) return;
+    const auto& graph = this->graph_;
+    for (const NodeId parent : graph.parents(node)) {
+      if (has_large_edge_[parent] == 0) continue;
+      for (std::size_t a = 0; a < graph.num_actions(parent); ++a) {
+        const EdgeId edge = graph.edge_id(parent, a);
+        const auto large = large_index_.find(edge);
+        if (large == large_index_.end()) continue;
+        const std::size_t outcome = graph.find_outcome(edge, node, false);
+        if (outcome != Base::Graph::kNoOutcome) mark_dirty(large_edges_[large->second], outcome);
+      }
+    }
+  }
+
+  void backup_large_edge(LargeEdge& large, const Edge& e) {
+    const std::size_t k = e.successors.size();
+    if (large.counts.size() < k) {
+      large.counts.resize(k, 0.0);
+      large.lower_values.resize(k, 0.0);
+      large.upper_values.resize(k, 0.0);
+    }
+    for (const std::uint32_t i : large.dirty) {
+      large.is_dirty[i] = 0;
+      const Successor& o = e.successors[i];
+      const double count = static_cast<double>(o.count);
+      const Interval v = this->outcome_values(o);
+      if (count == large.counts[i] && v.lower == large.lower_values[i] && v.upper == large.upper_values[i]) continue;
+      if (large.lower_kept) {
+        if (large.counts[i] > 0.0) large.lower.remove(large.counts[i], large.lower_values[i]);
+        large.lower.add(count, v.lower);
+      }
+      if (large.upper_kept) {
+        if (large.counts[i] > 0.0) large.upper.remove(large.counts[i], large.upper_values[i]);
+        large.upper.add(count, v.upper);
+      }
+      large.counts[i] = count;
+      large.lower_values[i] = v.lower;
+      large.upper_values[i] = v.upper;
+      ++large.changes_since_rebuild;
+    }
+    large.dirty.clear();
+    // Rebuilt from the cache after k/2 changes (O(1) amortised): the centre follows the mean
+    // and the spread bound stays tight.
+    if (2 * large.changes_since_rebuild >= k || large.lower.stale() || large.upper.stale()) {
+      large.lower.rebuild(large.counts, large.lower_values);
+      large.upper.rebuild(large.counts, large.upper_values);
+      large.changes_since_rebuild = 0;
+      large.lower_kept = large.upper_kept = true;
+    }
+    assert(cache_is_current(large, e));
+    const double r = radius(e.count);
+    const std::optional<double> lower = large.lower_kept ? large.lower.min(this->v_min_, r) : std::nullopt;
+    const std::optional<double> upper = large.upper_kept ? large.upper.max(this->v_max_, r) : std::nullopt;
+    large.lower_kept = lower.has_value();
+    large.upper_kept = upper.has_value();
+    auto& stats = this->stats_;
+    stats.moment_solves += (lower ? 1 : 0) + (upper ? 1 : 0);
+    if (lower && upper) {
+      this->bounds_.edge_lower[large.edge] = *lower;
+      this->bounds_.edge_upper[large.edge] = *upper;
+      return;
+    }
+    stats.moment_fallbacks += (lower ? 0 : 1) + (upper ? 0 : 1);
+    if (p_hat_.size() < k + 1) {
+      p_hat_.resize(k + 1);
+      values_lower_.resize(k + 1);
+      values_upper_.resize(k + 1);
+    }
+    for (std::size_t i = 0; i < k; ++i) p_hat_[i] = large.counts[i] / static_cast<double>(e.count);
+    const auto copy = [k](const std::vector<double>& from, std::vector<double>& to) {
+      std::copy(from.begin(), from.begin() + static_cast<std::ptrdiff_t>(k), to.begin());
+    };
+    if (!lower) copy(large.lower_values, values_lower_);
+    if (!upper) copy(large.upper_values, values_upper_);
+    solve_directly(large.edge, e.count, k, !lower, !upper);
+    if (lower) this->bounds_.edge_lower[large.edge] = *lower;
+    if (upper) this->bounds_.edge_upper[large.edge] = *upper;
+  }
+
+  // Builds with assertions: the cache holds every outcome's current count and values (the
+  // dirty marks missed none).
+  bool cache_is_current(const LargeEdge& large, const Edge& e) const {
+    for (std::size_t i = 0; i < e.successors.size(); ++i) {
+      const Interval v = this->outcome_values(e.successors[i]);
+      if (large.counts[i] != static_cast<double>(e.successors[i].count) || large.lower_values[i] != v.lower ||
+          large.upper_values[i] != v.upper) {
+        return false;
+      }
+    }
+    return true;
+  }
+
+  void on_new_node(NodeId) { has_large_edge_.push_back(0); }
+  void on_clear() {
+    forget_large_edges();
+    has_large_edge_.clear();
+  }
+  // Edges keep their bounds; each starts its moments again at its next direct backup.
+  void forget_large_edges() {
+    large_edges_.clear();
+    large_index_.clear();
+    std::fill(has_large_edge_.begin(), has_large_edge_.end(), std::uint8_t{0});
   }
 
   void final_value_iteration() {
@@ -142,6 +347,10 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
   }
 
   std::vector<double> p_hat_, values_lower_, values_upper_;  // scratch
+  bool incremental_large_edges_ = true;
+  std::vector<LargeEdge> large_edges_;
+  std::unordered_map<EdgeId, std::uint32_t> large_index_;  // edge -> large_edges_
+  std::vector<std::uint8_t> has_large_edge_;                // per node: one of its edges is in large_edges_
 };
 
 }  // namespace aags

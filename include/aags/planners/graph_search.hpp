@@ -47,6 +47,11 @@
 //             new_node_bounds(via)           [V_min, V_max]
 //             on_new_node(n), on_clear(), begin_decision(), end_search(),
 //             diagnose_root(diagnostics)     nothing
+//             on_record(e, i)                nothing (a model call was recorded as outcome i
+//                                            of edge e: its count or mean reward changed)
+//             on_bounds_changed(n)           nothing; called only if the planner declares
+//                                            kObservesBoundChanges (a recomputation changed
+//                                            L(n) or U(n))
 //             on_horizon_leaf(n, r)          nothing (a trajectory ran to depth `horizon` and
 //                                            its last step, reward r, created node n)
 //             order_propagation(nodes)       nothing: the trajectory's nodes deepest first
@@ -158,7 +163,8 @@ class GraphSearch {
   }
 
   // ---- Default rules (the planner shadows those it changes) -----------------------------
-  static constexpr bool kHasKnownPairs = false;  // whether known() can ever be true
+  static constexpr bool kHasKnownPairs = false;         // whether known() can ever be true
+  static constexpr bool kObservesBoundChanges = false;  // whether on_bounds_changed is called
   bool known(EdgeId) const { return false; }
   std::uint64_t max_idle_trajectories() const { return std::numeric_limits<std::uint64_t>::max(); }
   // argmax_a Q⁺(s, a), exact ties broken by the choice RNG.
@@ -169,6 +175,8 @@ class GraphSearch {
   // [L, U] of a node created by a sample of edge `via` (kNoEdge: the root).
   Interval new_node_bounds(EdgeId /*via*/) const { return {v_min_, v_max_}; }
   void on_new_node(NodeId) {}
+  void on_record(EdgeId, std::size_t /*outcome*/) {}
+  void on_bounds_changed(NodeId) {}
   void on_horizon_leaf(NodeId, double /*reward*/) {}
   // Reorders the trajectory's nodes (given deepest first; a node may repeat, the queue keeps
   // its first place) that a propagation pass starts from.
@@ -187,14 +195,19 @@ class GraphSearch {
     return {o.mean_reward + (o.terminal ? 0.0 : config_.gamma * next.lower),
             o.mean_reward + (o.terminal ? 0.0 : config_.gamma * next.upper)};
   }
-  // Recomputes a node by the rule's backup (L = U = 0 without actions); returns τ(s).
+  // Recomputes a node by the rule's backup (L = U = 0 without actions); returns τ(s). Every
+  // change of a node's bounds passes here (besides a new node's initial bounds).
   double recompute(NodeId node) {
     ++stats_.recomputations;
-    if (graph_.num_actions(node) == 0) {
-      bounds_.set_node(node, 0.0, 0.0);
-      return tolerance_;
+    if constexpr (Derived::kObservesBoundChanges) {
+      const Interval before = bounds_.node(node);
+      const double tau = recompute_bounds(node);
+      const Interval after = bounds_.node(node);
+      if (after.lower != before.lower || after.upper != before.upper) self().on_bounds_changed(node);
+      return tau;
+    } else {
+      return recompute_bounds(node);
     }
-    return self().backup(node);
   }
 
   const M* model_;
@@ -213,6 +226,14 @@ class GraphSearch {
 
   Derived& self() { return static_cast<Derived&>(*this); }
   const Derived& self() const { return static_cast<const Derived&>(*this); }
+
+  double recompute_bounds(NodeId node) {
+    if (graph_.num_actions(node) == 0) {
+      bounds_.set_node(node, 0.0, 0.0);
+      return tolerance_;
+    }
+    return self().backup(node);
+  }
 
   void start_decision(const State& s0) {
     if (!config_.reuse_graph || graph_.full()) {
@@ -299,7 +320,7 @@ class GraphSearch {
           decision.node_limit_reached = true;
           break;
         }
-        graph_.record(node, a, next, last_reward, terminal);
+        self().on_record(e, graph_.record(node, a, next, last_reward, terminal));
       } else {
         const Successor& o = sample_empirical(graph_.edge(e));
         ++stats_.empirical_steps;

@@ -392,6 +392,13 @@ class SearchGraph {
     return more_parents_.list(p.head, p.size);
   }
 
+  // The index of the outcome (next, terminal) in the edge's successor list, or kNoOutcome:
+  // O(1) expected (a hash lookup for an edge of many outcomes, record()'s own).
+  static constexpr std::size_t kNoOutcome = std::numeric_limits<std::uint32_t>::max();
+  std::size_t find_outcome(EdgeId edge, NodeId next, bool terminal) const {
+    return find_outcome(edge, edges_[edge], next, terminal);
+  }
+
   // Records one generative sample (s, a) -> (next, reward, terminal): updates N(s, a), the
   // outcome's count and running mean reward, and the parent list of `next`. Returns the
   // index of the outcome in the edge's successor list.
@@ -430,7 +437,7 @@ class SearchGraph {
   }
 
  private:
-  static constexpr std::size_t kNoSlot = std::numeric_limits<std::uint32_t>::max();
+  static constexpr std::size_t kNoSlot = kNoOutcome;
 
   // An edge as stored: N(s, a) and its outcomes' list in outcomes_.
   struct EdgeRecord {
