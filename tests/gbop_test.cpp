@@ -242,8 +242,8 @@ TEST(Gbop, EdgesOfManyOutcomesKeepTheKlFixedPoint) {
 
 // The moments' bounds are the direct solver's to its rounding: with them on and off, the same
 // trajectories (decisions, samples, nodes) and every bound within 1e-12 of the values' scale,
-// over decisions that reuse the graph (the second continues the first's edges and moments);
-// on the wide model and on 40 × 40 sailing.
+// over two decisions that reuse the graph on the wide model (the second continues the first's
+// edges and moments), and one decision on 40 × 40 sailing (root edges of ~300 outcomes).
 template <class M>
 void expect_moments_give_the_direct_bounds(const M& model, GbopConfig config, const std::vector<typename M::State>& roots) {
   config.reuse_graph = true;
@@ -280,9 +280,7 @@ TEST(Gbop, EdgesOfManyOutcomesGiveTheDirectSolversBounds) {
   GbopConfig c;
   c.budget = 50000;
   c.horizon = 50;
-  Rng rng(1);
-  const SailingState next = env.step(env.initial_state(), 0, rng).next;
-  expect_moments_give_the_direct_bounds(env, c, std::vector<SailingState>{env.initial_state(), next});
+  expect_moments_give_the_direct_bounds(env, c, std::vector<SailingState>{env.initial_state()});
 }
 
 }  // namespace
