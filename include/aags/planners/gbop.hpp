@@ -143,11 +143,7 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
   // kIncrementalOutcomes outcomes then starts keeping its moments.
   void backup_edge(NodeId node, EdgeId edge, const Edge& e) {
     const std::size_t k = e.successors.size();
-    if (p_hat_.size() < k + 1) {  // scratch only grows
-      p_hat_.resize(k + 1);
-      values_lower_.resize(k + 1);
-      values_upper_.resize(k + 1);
-    }
+    grow_scratch(k);
     for (std::size_t i = 0; i < k; ++i) {
       const Successor& o = e.successors[i];
       p_hat_[i] = static_cast<double>(o.count) / static_cast<double>(e.count);
@@ -157,6 +153,14 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
     }
     solve_directly(edge, e.count, k);
     if (incremental_large_edges_ && k >= kIncrementalOutcomes) start_large_edge(node, edge, e);
+  }
+
+  // Room for k outcomes and the placeholder in p_hat_, values_lower_, values_upper_ (they only grow).
+  void grow_scratch(std::size_t k) {
+    if (p_hat_.size() >= k + 1) return;
+    p_hat_.resize(k + 1);
+    values_lower_.resize(k + 1);
+    values_upper_.resize(k + 1);
   }
 
   // Q⁻ and/or Q⁺ of `edge` from p_hat_ and values_lower_ / values_upper_ (k outcomes) and
@@ -213,8 +217,8 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
     large.dirty.push_back(static_cast<std::uint32_t>(outcome));
   }
 
-  void on_record(EdgeId edge, std::size_t outcome) {
-    if (large_edges_.empty()) return;
+  void on_record(NodeId node, EdgeId edge, std::size_t outcome) {
+    if (has_large_edge_[node] == 0) return;
     const auto large = large_index_.find(edge);
     if (large != large_index_.end()) mark_dirty(large_edges_[large->second], outcome);
   }
@@ -284,11 +288,7 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
       return;
     }
     stats.moment_fallbacks += (lower ? 0 : 1) + (upper ? 0 : 1);
-    if (p_hat_.size() < k + 1) {
-      p_hat_.resize(k + 1);
-      values_lower_.resize(k + 1);
-      values_upper_.resize(k + 1);
-    }
+    grow_scratch(k);
     for (std::size_t i = 0; i < k; ++i) p_hat_[i] = large.counts[i] / static_cast<double>(e.count);
     const auto copy = [k](const std::vector<double>& from, std::vector<double>& to) {
       std::copy(from.begin(), from.begin() + static_cast<std::ptrdiff_t>(k), to.begin());

@@ -47,8 +47,9 @@
 //             new_node_bounds(via)           [V_min, V_max]
 //             on_new_node(n), on_clear(), begin_decision(), end_search(),
 //             diagnose_root(diagnostics)     nothing
-//             on_record(e, i)                nothing (a model call was recorded as outcome i
-//                                            of edge e: its count or mean reward changed)
+//             on_record(s, e, i)             nothing (a model call from node s was recorded as
+//                                            outcome i of its edge e: that outcome's count
+//                                            or mean reward changed)
 //             on_bounds_changed(n)           nothing; called only if the planner declares
 //                                            kObservesBoundChanges (a recomputation changed
 //                                            L(n) or U(n))
@@ -175,7 +176,7 @@ class GraphSearch {
   // [L, U] of a node created by a sample of edge `via` (kNoEdge: the root).
   Interval new_node_bounds(EdgeId /*via*/) const { return {v_min_, v_max_}; }
   void on_new_node(NodeId) {}
-  void on_record(EdgeId, std::size_t /*outcome*/) {}
+  void on_record(NodeId, EdgeId, std::size_t /*outcome*/) {}
   void on_bounds_changed(NodeId) {}
   void on_horizon_leaf(NodeId, double /*reward*/) {}
   // Reorders the trajectory's nodes (given deepest first; a node may repeat, the queue keeps
@@ -320,7 +321,7 @@ class GraphSearch {
           decision.node_limit_reached = true;
           break;
         }
-        self().on_record(e, graph_.record(node, a, next, last_reward, terminal));
+        self().on_record(node, e, graph_.record(node, a, next, last_reward, terminal));
       } else {
         const Successor& o = sample_empirical(graph_.edge(e));
         ++stats_.empirical_steps;

@@ -409,7 +409,7 @@ class SearchGraph {
     ++e.count;
     ++samples_;
     const std::size_t i = find_outcome(id, e, next, terminal);
-    if (i != kNoSlot) {
+    if (i != kNoOutcome) {
       Successor& o = outcomes_[e.begin + i];
       ++o.count;
       o.mean_reward += (reward - o.mean_reward) / static_cast<double>(o.count);
@@ -437,8 +437,6 @@ class SearchGraph {
   }
 
  private:
-  static constexpr std::size_t kNoSlot = kNoOutcome;
-
   // An edge as stored: N(s, a) and its outcomes' list in outcomes_.
   struct EdgeRecord {
     std::uint64_t count = 0;
@@ -500,7 +498,7 @@ class SearchGraph {
     states_.push(std::forward<S>(state), origin);
     if constexpr (Identity::kTree) {
       arrivals_.push_back(arrival);
-      outcome_slot_.push_back(kNoSlot);
+      outcome_slot_.push_back(kNoOutcome);
     }
     parents_.emplace_back();
     if (inserted != nullptr) *inserted = true;
@@ -530,7 +528,7 @@ class SearchGraph {
     first_edge_.push_back(static_cast<EdgeId>(actions_.size()));
   }
 
-  // Index of the outcome (next, terminal) in e's successor list, or kNoSlot: O(1) expected.
+  // Index of the outcome (next, terminal) in e's successor list, or kNoOutcome: O(1) expected.
   // In a tree the successor node determines its outcome (its arrival holds the edge and the
   // flag), so its slot is stored with it. In a graph a short list is scanned; an edge with
   // more than kScannedOutcomes outcomes (on sailing every sample of a root edge is a new
@@ -539,7 +537,7 @@ class SearchGraph {
     const std::span<const Successor> outcomes = outcomes_.list(e.begin, e.size);
     if constexpr (Identity::kTree) {
       const std::size_t slot = outcome_slot_[next];
-      return slot < outcomes.size() && outcomes[slot].node == next ? slot : kNoSlot;
+      return slot < outcomes.size() && outcomes[slot].node == next ? slot : kNoOutcome;
     } else {
       if (outcomes.size() > kScannedOutcomes) {
         // A candidate slot names this edge's outcome (next, terminal) exactly when it matches:
@@ -547,12 +545,12 @@ class SearchGraph {
         const std::uint32_t slot = outcome_index_.find(outcome_hash(edge, next, terminal), [&](std::uint32_t i) {
           return i < outcomes.size() && outcomes[i].node == next && outcomes[i].terminal == terminal;
         });
-        return slot == HashIndex::kEmpty ? kNoSlot : slot;
+        return slot == HashIndex::kEmpty ? kNoOutcome : slot;
       }
       for (std::size_t i = 0; i < outcomes.size(); ++i) {
         if (outcomes[i].node == next && outcomes[i].terminal == terminal) return i;
       }
-      return kNoSlot;
+      return kNoOutcome;
     }
   }
   static std::size_t outcome_hash(EdgeId edge, NodeId next, bool terminal) noexcept {
