@@ -61,3 +61,28 @@ concept GenerativeModel = requires(const M& model, const typename M::State& stat
 };
 
 }  // namespace aags
+
+namespace aags {
+
+// ---- Explicit models: the exact transition distribution (docs/ALGORITHMS.md §10) --------
+// A model that can also list every outcome of a step, with its probability, can be solved
+// exactly (aags::solve in aags/solve.hpp: value iteration over the states reachable from a
+// start) and scored against its optimum (the truth suite, docs/EXPERIMENTS.md). The
+// textbook environments (aags/env/finite_mdp.hpp) are such models; a user's model opts in by
+// providing
+//   std::vector<aags::Outcome<State>> transitions(const State&, int action) const;
+// whose probabilities sum to 1 and whose entries match what step() samples.
+template <class State>
+struct Outcome {
+  double probability = 0.0;
+  State next;
+  double reward = 0.0;
+  bool terminal = false;
+};
+
+template <class M>
+concept ExplicitModel = GenerativeModel<M> && requires(const M& model, const typename M::State& state, Action action) {
+  { model.transitions(state, action) } -> std::convertible_to<std::vector<Outcome<typename M::State>>>;
+};
+
+}  // namespace aags
