@@ -258,7 +258,8 @@ class AAGS(Planner):
         k_max: int = 12,  # K_max: outcomes per (s, a) before merging ([R])
         dist2belief: str = "nonneg",  # [R] non-negative minimum-norm solve; pinv = the paper's literal pseudo-inverse
         confidence_outcomes: str = "two",  # k at which hoeffding/calibrated c(eps, N, k) is taken: two = 2 and k_max = K_max (both monotone: c never falls when an edge gets a sample), observed = the observed outcomes (not monotone)
-        belief: str = "fixed_epsilon",  # fixed_epsilon = the paper (eps fixed, discount c(eps, N)); fixed_confidence = c_req fixed, eps(c_req, N) from the model's inverse, no discount (tends to the empirical distribution)
+        belief: str = "fixed_epsilon",  # fixed_epsilon = the paper (eps fixed, discount c(eps, N)); fixed_confidence = c_req fixed, eps(c_req, N) from the model's inverse, no discount (tends to the empirical distribution); imprecise_dirichlet = Walley's IDM, frame s/(N + s) (idm_strength), eps and the confidence model unused
+        idm_strength: float = 2.0,  # s of belief = imprecise_dirichlet: singletons n_i/(N + s), frame s/(N + s) (Walley 1996)
         released_frame: bool = False,  # released code's frame: k = 1 frame 1 - c; k >= 2 frame c_req, sets times 1 - c_req, renormalised
         released_intervals: bool = False,  # released code's intervals p_i +- eps_r, eps_r its fixed-point fit (0 for confidence >= 0.75)
         released_merge: bool = False,  # released code's merging: from K_max - 1 outcomes on, K_max - 1 equal-width bins by value
@@ -271,12 +272,14 @@ class AAGS(Planner):
         node_bound: str = "hurwicz",  # node bounds: hurwicz = of a* = argmax H (paper); sampled = a* among the sampled actions when any is; max = L = max Q⁻, U = max Q⁺ (as GBOP)
         expand: str = "optimistic",  # trajectory action: optimistic = argmax Q⁺ (paper); all_first = an unsampled action first while the node has one
         recommend: str = "hurwicz",  # root choice: hurwicz = argmax H (paper); conditioned = argmax H of each belief function conditioned on its observed outcomes (frame mass removed; a sampled action first)
+        known: str = "count",  # when (s, a) stops calling the model: count = once N(s, a) >= N(eps, c_req, k), then free empirical steps (paper); never = every step calls the model (no belief is frozen while the budget lasts)
+        tie_break: str = "first",  # actions within the tolerance of the best H (a*, the recommendation) or of the best Q+ (the trajectory): first = the first (a*) or seeded random (paper); dominance = the greatest Q- + Q+ first, so a weakly dominated action is never chosen at alpha = 0 or 1
         released_node_init: bool = False,  # [released] a new node starts at its parent edge's [Q⁻, Q⁺] and keeps them until an action of it is sampled
         released_horizon_leaf: bool = False,  # [released] a node created by a trajectory's last step (cut at the horizon) is worth L = U = r/(1-γ), r that step's reward, until an action of it is sampled
         released_delta: bool = False,  # [released] Δ(s) = 0.1 in τ(s) at every node
         released_propagation: bool = False,  # [released] backpropagation: the trajectory's nodes once each in a seeded random order; a node never queues the parent that created it
         released_known: bool = False,  # [released] (s, a) is known when N(s, a) > t(ε, 1 - confidence) = 17.64 at the defaults, whatever k
-        profile: str = "paper",  # a named set of keys (`paper`: belief = "fixed_epsilon", expand = "optimistic", node_bound = "hurwicz", recommend = "hurwicz", released_delta = false, released_frame = false, released_horizon_leaf = false, released_intervals = false, released_known = false, released_merge = false, released_node_init = false, released_propagation = false; `released`: released_delta = true, released_frame = true, released_horizon_leaf = true, released_intervals = true, released_known = true, released_merge = true, released_node_init = true, released_propagation = true; explicit keys override the profile)
+        profile: str = "paper",  # a named set of keys (`paper`: belief = "fixed_epsilon", expand = "optimistic", known = "count", node_bound = "hurwicz", recommend = "hurwicz", released_delta = false, released_frame = false, released_horizon_leaf = false, released_intervals = false, released_known = false, released_merge = false, released_node_init = false, released_propagation = false, tie_break = "first"; `released`: released_delta = true, released_frame = true, released_horizon_leaf = true, released_intervals = true, released_known = true, released_merge = true, released_node_init = true, released_propagation = true; `consistent`: belief = "imprecise_dirichlet", known = "never", tie_break = "dominance"; explicit keys override the profile)
     ) -> None: ...
     # END GENERATED
 

@@ -680,6 +680,9 @@ BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2Bel
   if (!(parameters.half_width >= 0.0 && parameters.half_width <= 1.0)) {
     throw_invalid("half_width", parameters.half_width, "must be in [0, 1]");
   }
+  if (!(parameters.idm_strength >= 0.0) || !std::isfinite(parameters.idm_strength)) {
+    throw_invalid("idm_strength", parameters.idm_strength, "must be a finite number >= 0");
+  }
   if (parameters.released_frame &&
       !(parameters.released_frame_mass >= 0.0 && parameters.released_frame_mass <= 1.0)) {
     throw_invalid("released_frame_mass", parameters.released_frame_mass, "must be in [0, 1]");
@@ -717,6 +720,20 @@ BeliefFunction dist2belief(std::span<const std::uint64_t> counts, const Dist2Bel
       cell_of[i] = kept[i] ? next++ : merged_cell;
       cell_counts[cell_of[i]] += counts[i];
     }
+  }
+
+  // Imprecise Dirichlet model (BeliefMode::kImpreciseDirichlet): cell c gets n_c/(N + s),
+  // the frame s/(N + s); no interval, no discount.
+  if (parameters.idm_strength > 0.0) {
+    const double denominator = static_cast<double>(total) + parameters.idm_strength;
+    MassFunction mass(cells);
+    mass.reserve(static_cast<std::size_t>(cells) + 1);
+    for (int c = 0; c < cells; ++c) {
+      const auto n = cell_counts[static_cast<std::size_t>(c)];
+      if (n > 0) mass.append_new(FocalSet::singleton(c), static_cast<double>(n) / denominator);
+    }
+    mass.add(mass.frame(), parameters.idm_strength / denominator);
+    return BeliefFunction(std::move(mass), std::move(cell_of), 1.0);
   }
 
   // released_frame, one cell: the singleton gets c and the frame 1 - c, no interval
@@ -890,7 +907,7 @@ int confidence_outcomes_for(ConfidenceOutcomes rule, int cells, int k_max) noexc
 }
 
 const std::vector<std::string>& belief_mode_names() {
-  static const std::vector<std::string> names{"fixed_epsilon", "fixed_confidence"};  // BeliefMode order
+  static const std::vector<std::string> names{"fixed_epsilon", "fixed_confidence", "imprecise_dirichlet"};  // BeliefMode order
   return names;
 }
 
@@ -898,16 +915,21 @@ BeliefMode belief_mode_from_name(std::string_view name, std::string_view field) 
   const auto& names = belief_mode_names();
   if (name == names[0]) return BeliefMode::kFixedEpsilon;
   if (name == names[1]) return BeliefMode::kFixedConfidence;
+  if (name == names[2]) return BeliefMode::kImpreciseDirichlet;
   const std::vector<std::string_view> allowed(names.begin(), names.end());
-  throw_invalid(field, std::string(name), "expected one of fixed_epsilon, fixed_confidence" + did_you_mean(name, allowed));
+  throw_invalid(field, std::string(name),
+                "expected one of fixed_epsilon, fixed_confidence, imprecise_dirichlet" + did_you_mean(name, allowed));
 }
 
 void BeliefRules::validate() const {
   if (!(required_confidence > 0.0 && required_confidence < 1.0)) {
     throw_invalid("confidence", required_confidence, "must be in (0, 1)");
   }
-  if (mode == BeliefMode::kFixedConfidence && (released_frame || released_intervals)) {
-    throw_invalid("belief", "fixed_confidence",
+  if (!(idm_strength > 0.0) || !std::isfinite(idm_strength)) {
+    throw_invalid("idm_strength", idm_strength, "must be a finite number > 0");
+  }
+  if (mode != BeliefMode::kFixedEpsilon && (released_frame || released_intervals)) {
+    throw_invalid("belief", belief_mode_names()[static_cast<std::size_t>(mode)],
                   std::string("cannot be combined with ") + (released_frame ? "released_frame" : "released_intervals") +
                       " = true (both decide the interval width and the frame); use fixed_epsilon");
   }
@@ -964,7 +986,10 @@ BeliefParameters Dist2Belief::parameters_for(std::span<const std::uint64_t> coun
   if (rules_.released_intervals && samples > 0.0) {
     parameters.half_width = released_accuracy(rules_.required_confidence, samples);
   }
-  if (fixed_confidence_) {
+  if (rules_.mode == BeliefMode::kImpreciseDirichlet) {
+    parameters.idm_strength = rules_.idm_strength;
+    parameters.confidence = 1.0;
+  } else if (fixed_confidence_) {
     parameters.confidence = *fixed_confidence_;
   } else if (rules_.mode == BeliefMode::kFixedConfidence) {
     // ε(c_req, N, k) from the model's exact inverse; while none <= 1 exists, ε = 1 and the

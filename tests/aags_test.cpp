@@ -702,6 +702,11 @@ TEST_P(AagsVariantOracle, Chain) {
 }
 
 TEST_P(AagsVariantOracle, FreshTreeWithHorizonLeaves) {
+  if (std::string(std::get<0>(GetParam())).find("imprecise_dirichlet") != std::string::npos) {
+    // Its root edges collect more than K_max outcomes: the oracle's dist2belief merges them
+    // into K_max cells (an outer bound), AAGS's IDM backup is exact for any k (aags.hpp).
+    GTEST_SKIP() << "the oracle merges beyond K_max; the IDM backup does not";
+  }
   const testing::FreshTree model;
   AagsConfig c = config(std::get<1>(GetParam()), 60, 4);
   c.beta_scale = 0.0;
@@ -717,7 +722,11 @@ INSTANTIATE_TEST_SUITE_P(
                                          R"({"released_node_init": true})", R"({"released_horizon_leaf": true})",
                                          R"({"released_delta": true})", R"({"released_known": true})",
                                          R"({"node_bound": "sampled", "expand": "all_first", "released_node_init": true,
-                                             "released_horizon_leaf": true, "released_known": true})"),
+                                             "released_horizon_leaf": true, "released_known": true})",
+                                         // The consistent profile's beliefs: AAGS's closed-form IDM
+                                         // backup against the oracle's focal sets of dist2belief's IDM.
+                                         R"({"known": "never", "belief": "imprecise_dirichlet"})",
+                                         R"({"belief": "imprecise_dirichlet", "idm_strength": 0.5})"),
                        ::testing::Values(0.0, 0.5, 1.0)));
 
 // Root 0 with three actions, γ = 1/2 (V = [0, 2]): action 0 pays R_max = 1 into state 1,
@@ -997,6 +1006,104 @@ TEST(AagsVariants, ReleasedPropagationRecommendsFromTheChildrensCurrentBounds) {
     stale_root += root_matches_a_fresh_edge ? 0 : 1;
   }
   EXPECT_GT(stale_root, 0);  // the case the rule is for: the root's last backup saw a stale child
+}
+
+}  // namespace
+}  // namespace aags
+
+namespace aags {
+namespace {
+
+// ---- The consistent profile (docs/ALGORITHMS.md §10) -----------------------------------
+
+AagsConfig consistent_config(double alpha, std::uint64_t budget, int horizon, std::uint64_t seed = 11) {
+  AagsConfig base = small_config(alpha, budget, horizon);
+  base.seed = seed;
+  return AagsConfig::parameters().from_json(nlohmann::json{{"profile", "consistent"}}, base);
+}
+
+TEST(AagsConsistent, ProfileSetsItsRulesAndExplicitKeysOverrideThem) {
+  const AagsConfig c = AagsConfig::from_json(nlohmann::json{{"profile", "consistent"}});
+  EXPECT_EQ(c.known, "never");
+  EXPECT_EQ(c.belief, "imprecise_dirichlet");
+  EXPECT_EQ(c.tie_break, "dominance");
+  const AagsConfig paper = AagsConfig::from_json(nlohmann::json{{"profile", "paper"}});
+  EXPECT_EQ(paper.known, "count");
+  EXPECT_EQ(paper.belief, "fixed_epsilon");
+  EXPECT_EQ(paper.tie_break, "first");
+  const AagsConfig mixed = AagsConfig::from_json(nlohmann::json{{"profile", "consistent"}, {"known", "count"}});
+  EXPECT_EQ(mixed.known, "count");
+  EXPECT_EQ(mixed.belief, "imprecise_dirichlet");
+  EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"known", "sometimes"}}), InvalidArgument);
+  EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"tie_break", "random"}}), InvalidArgument);
+}
+
+TEST(AagsConsistent, EdgeBoundsAreWalleysLowerAndUpperExpectationsByHand) {
+  // One step, both actions terminal: Q⁻ = (Σ n_i r_i + s·V_min)/(N + s), Q⁺ with V_max.
+  const TabularModel model = testing::make_attitude(0.55, 1.0, 0.0, 0.6);
+  AagsConfig c = consistent_config(0.5, 300, 1);
+  const double s = c.idm_strength;
+  AagsPlanner planner(model, c);
+  const Decision d = planner.plan(0);
+  const double v_max = 1.0 / (1.0 - c.gamma);
+  for (std::size_t a = 0; a < 2; ++a) {
+    const Edge& e = planner.graph().edge(planner.graph().edge_id(0, a));
+    ASSERT_GT(e.count, 0U);
+    double sum = 0.0;
+    for (const Successor& o : e.successors) sum += static_cast<double>(o.count) * o.mean_reward;
+    const double n = static_cast<double>(e.count);
+    EXPECT_NEAR(d.actions[a].lower, sum / (n + s), 1e-12) << a;
+    EXPECT_NEAR(d.actions[a].upper, (sum + s * v_max) / (n + s), 1e-12) << a;
+    EXPECT_NEAR(d.diagnostics.frame_mass_root[a], s / (n + s), 1e-15);
+  }
+}
+
+TEST(AagsConsistent, EveryStepCallsTheModelSoTheSearchSpendsItsBudget) {
+  const TabularModel model = testing::make_stochastic();
+  for (double alpha : {0.0, 0.5, 1.0}) {
+    AagsPlanner consistent(model, consistent_config(alpha, 5000, 8));
+    const Decision d = consistent.plan(0);
+    EXPECT_EQ(d.samples, 5000U);
+    EXPECT_EQ(d.stop_reason, StopReason::budget);
+    EXPECT_EQ(d.diagnostics.known_edges, 0U);
+    EXPECT_EQ(consistent.statistics().empirical_steps, 0U);
+    // The paper's rules on the same model: every pair known after a few dozen calls, then idle.
+    AagsPlanner paper(model, small_config(alpha, 5000, 8));
+    const Decision p = paper.plan(0);
+    EXPECT_EQ(p.stop_reason, StopReason::idle);
+    EXPECT_LT(p.samples, 1000U);
+  }
+}
+
+TEST(AagsConsistent, RootIntervalsShrinkWithTheBudgetAndTheDecisionBecomesOptimalAtEveryAlpha) {
+  // Consistency: on a cyclic stochastic MDP with exact Q*, more samples give narrower root
+  // intervals around Q*, and the first decision is the optimal action at every α.
+  const TabularModel model = testing::make_stochastic();
+  const double gamma = 0.9;
+  const auto q = model.optimal_q(gamma);
+  const std::size_t best = q[0][1] > q[0][0] ? 1 : 0;
+  ASSERT_GT(std::abs(q[0][1] - q[0][0]), 0.05);
+  for (double alpha : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    double previous_width = INFINITY;
+    for (std::uint64_t budget : {300U, 3000U, 30000U}) {
+      AagsPlanner planner(model, consistent_config(alpha, budget, 20));
+      const Decision d = planner.plan(0);
+      double width = 0.0;
+      for (const ActionStatistics& a : d.actions) width = std::max(width, a.upper - a.lower);
+      EXPECT_LT(width, previous_width) << "alpha " << alpha << " budget " << budget;
+      previous_width = width;
+      if (budget == 30000U) {
+        EXPECT_EQ(static_cast<std::size_t>(d.action), best) << "alpha " << alpha;
+        for (std::size_t a = 0; a < 2; ++a) {
+          // Within the frame's share of the range, s/(N + s)·(V_max - V_min), plus the
+          // sampling error of the empirical model (0.15 of a Q* range of ~5).
+          EXPECT_LT(d.actions[a].lower, q[0][a] + 0.15) << "alpha " << alpha << " a " << a;
+          EXPECT_GT(d.actions[a].upper, q[0][a] - 0.15) << "alpha " << alpha << " a " << a;
+          EXPECT_LT(d.actions[a].upper - d.actions[a].lower, 1.0) << "alpha " << alpha << " a " << a;
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

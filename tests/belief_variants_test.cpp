@@ -321,6 +321,78 @@ double reference_released_accuracy(double c_req, double n) {
   return std::clamp(epsilon, 0.0, 1.0);
 }
 
+// ---- belief = imprecise_dirichlet (Walley 1996) ------------------------------------------
+// Truth: the IDM's own formulas, lower/upper probability n_A/(N + s), (n_A + s)/(N + s) of an
+// event A and lower/upper expectation (Σ n_i v_i + s·V_min or V_max)/(N + s).
+
+BeliefRules idm_rules(double s) {
+  BeliefRules rules = rules_with(ConfidenceOutcomes::kTwo, BeliefMode::kImpreciseDirichlet);
+  rules.idm_strength = s;
+  return rules;
+}
+
+TEST(ImpreciseDirichlet, BeliefPlausibilityAndExpectationsAreWalleysByHand) {
+  Dist2Belief idm(options_with(0.2), ConfidenceModel(Kind::kLogistic), std::nullopt, idm_rules(2.0));
+  const BeliefFunction& b = idm(Counts{5, 3});  // N = 8, s = 2: N + s = 10
+  EXPECT_NEAR(b.belief_of(0), 0.5, 1e-15);
+  EXPECT_NEAR(b.plausibility_of(0), 0.7, 1e-15);
+  EXPECT_NEAR(b.belief_of(1), 0.3, 1e-15);
+  EXPECT_NEAR(b.plausibility_of(1), 0.5, 1e-15);
+  EXPECT_NEAR(b.mass().mass_of(b.mass().frame()), 0.2, 1e-15);
+  EXPECT_EQ(b.mass().focal_sets().size(), 3U);  // two singletons and the frame: no pair
+  const std::vector<double> values{4.0, 1.0};
+  // (5·4 + 3·1 + 2·(-10))/10 = 0.3 and (5·4 + 3·1 + 2·20)/10 = 6.3.
+  EXPECT_NEAR(b.lower_expectation(values, -10.0), 0.3, 1e-13);
+  EXPECT_NEAR(b.upper_expectation(values, 20.0), 6.3, 1e-13);
+}
+
+TEST(ImpreciseDirichlet, FrameMassIsSOverNPlusSForEveryKAndEveryConfidenceModel) {
+  // Goal of consistency (docs/ALGORITHMS.md §10): the frame mass -> 0 as N -> ∞ whatever the
+  // number of outcomes (k > K_max merged included) and the confidence model.
+  Rng rng(2026);
+  for (const std::string& name : ConfidenceModel::names()) {
+    for (std::size_t k : {1U, 2U, 5U, 12U, 16U}) {
+      Dist2Belief idm(options_with(0.2), ConfidenceModel::from_name(name), std::nullopt, idm_rules(1.5));
+      double previous = 1.0;
+      for (std::uint64_t n : {1U, 10U, 100U, 1000U, 100000U}) {
+        Counts counts(k, 0);
+        for (std::uint64_t i = 0; i < n + k; ++i) ++counts[i < k ? i : rng.integer(k)];  // every outcome seen
+        const double total = static_cast<double>(std::accumulate(counts.begin(), counts.end(), std::uint64_t{0}));
+        const BeliefFunction& b = idm(counts);
+        const double frame = b.mass().mass_of(b.mass().frame());
+        EXPECT_NEAR(frame, 1.5 / (total + 1.5), 1e-14) << name << " k " << k << " N " << total;
+        EXPECT_LT(frame, previous);
+        previous = frame;
+        double masses = 0.0;
+        for (double m : b.mass().masses()) masses += m;
+        EXPECT_NEAR(masses, 1.0, 1e-12);
+      }
+      EXPECT_LT(previous, 2e-5) << name << " k " << k;
+    }
+  }
+}
+
+TEST(ImpreciseDirichlet, SureAndRiskyEdgesOfEqualNAreEquallyAmbiguous) {
+  // No k = 1 artefact: under fixed_epsilon a sure edge keeps >= ε/2 on the frame at any N,
+  // more than a two-outcome edge; the IDM gives both s/(N + s).
+  Dist2Belief idm(options_with(0.2), ConfidenceModel(Kind::kLogistic), std::nullopt, idm_rules(2.0));
+  const BeliefFunction& sure = idm(Counts{16});
+  const double sure_frame = sure.mass().mass_of(sure.mass().frame());
+  const BeliefFunction& risky = idm(Counts{13, 3});
+  EXPECT_DOUBLE_EQ(sure_frame, risky.mass().mass_of(risky.mass().frame()));
+  EXPECT_NEAR(sure_frame, 2.0 / 18.0, 1e-15);
+}
+
+TEST(ImpreciseDirichlet, BadStrengthAndReleasedRulesAreRefused) {
+  BeliefRules rules = idm_rules(0.0);
+  EXPECT_THROW(rules.validate(), InvalidArgument);
+  rules = idm_rules(2.0);
+  rules.released_frame = true;
+  EXPECT_THROW(rules.validate(), InvalidArgument);
+  EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"belief", "imprecise_dirichlet"}, {"idm_strength", -1}}),
+               InvalidArgument);
+}
+
 TEST(ReleasedRules, AccuracyFitIsZeroAtTheDefaultConfidenceAndFollowsTheReleasedLoop) {
   // c_req = 0.9: numerator -ln(1.5) < 0, the fit goes negative and is clamped to 0.
   for (double n : {1.0, 2.0, 5.0, 17.0, 500.0}) EXPECT_EQ(released_accuracy(0.9, n), 0.0) << n;

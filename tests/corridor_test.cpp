@@ -177,3 +177,26 @@ TEST(Corridor, DISABLED_Report) {
 
 }  // namespace
 }  // namespace aags
+
+namespace aags {
+namespace {
+
+// The consistent profile (docs/ALGORITHMS.md §10) with the tight bounds [−1, 10] that pin the
+// paper's Q⁻ at V_min: every α reaches the goal once the budget lets the search see it.
+TEST(Corridor, ConsistentProfileWithTightBoundsReachesTheGoalAtEveryAlpha) {
+  const WindyCorridor model(20, 0.2, -1.0);
+  const std::vector<std::pair<double, std::uint64_t>> settings = {{0.0, 2000}, {0.5, 2000}, {1.0, 10000}};
+  for (const auto& [alpha, budget] : settings) {
+    for (std::uint64_t episode = 0; episode < 2; ++episode) {
+      AagsConfig c = aags_config(R"({"profile": "consistent"})", alpha, 100 + episode);
+      c.budget = budget;
+      AagsPlanner<WindyCorridor> planner(model, c);
+      const Episode e = run_episode(planner, model, 1000 + episode);
+      EXPECT_TRUE(e.reached) << "alpha " << alpha << " episode " << episode;
+      EXPECT_LE(e.steps, 60) << "alpha " << alpha << " episode " << episode;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace aags

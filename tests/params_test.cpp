@@ -57,7 +57,7 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
               {"beta_scale", 1.0}, {"tolerance", 1e-9}, {"node_bound", "hurwicz"}, {"expand", "optimistic"},
               {"recommend", "hurwicz"}, {"released_node_init", false}, {"released_horizon_leaf", false},
               {"released_delta", false}, {"released_propagation", false}, {"released_known", false},
-              {"profile", "paper"}}},
+              {"idm_strength", 2.0}, {"known", "count"}, {"tie_break", "first"}, {"profile", "paper"}}},
     {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
     {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
@@ -212,10 +212,10 @@ TEST(ParameterTables, ValidateOnTheStructNamesTheField) {
 TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_EQ(error_of("aags", {{"alpah", 0.5}}),
             "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, epsilon, confidence, budget, "
-            "max_seconds, horizon, confidence_model, k_max, dist2belief, confidence_outcomes, belief, released_frame, "
-            "released_intervals, released_merge, seed, max_nodes, reuse_graph, max_idle_trajectories, "
-            "beta_scale, tolerance, node_bound, expand, recommend, released_node_init, released_horizon_leaf, "
-            "released_delta, released_propagation, released_known, profile (did you mean \"alpha\"?)");
+            "max_seconds, horizon, confidence_model, k_max, dist2belief, confidence_outcomes, belief, idm_strength, "
+            "released_frame, released_intervals, released_merge, seed, max_nodes, reuse_graph, max_idle_trajectories, "
+            "beta_scale, tolerance, node_bound, expand, recommend, known, tie_break, released_node_init, "
+            "released_horizon_leaf, released_delta, released_propagation, released_known, profile (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
             "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, max_seconds, rollout, "
             "horizon, seed, max_nodes (did you mean \"rollout\"?)");
@@ -258,7 +258,8 @@ TEST(ParameterTables, RoundTrip) {
                 {"max_nodes", 1234}, {"reuse_graph", true}, {"max_idle_trajectories", 3}, {"beta_scale", 0.0},
                 {"tolerance", 1e-6}, {"node_bound", "max"}, {"expand", "all_first"}, {"recommend", "conditioned"},
                 {"released_node_init", true}, {"released_horizon_leaf", false}, {"released_delta", true},
-                {"released_propagation", true}, {"released_known", true}, {"profile", "released"}}},
+                {"released_propagation", true}, {"released_known", true}, {"idm_strength", 0.5}, {"known", "never"},
+                {"tie_break", "dominance"}, {"profile", "released"}}},
       // fixed_confidence excludes the released frame and intervals: those set here.
       {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
                 {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
@@ -267,7 +268,8 @@ TEST(ParameterTables, RoundTrip) {
                 {"reuse_graph", false}, {"max_idle_trajectories", 50}, {"beta_scale", 1.0}, {"tolerance", 1e-9},
                 {"node_bound", "hurwicz"}, {"expand", "optimistic"}, {"recommend", "hurwicz"},
                 {"released_node_init", false}, {"released_horizon_leaf", false}, {"released_delta", false},
-                {"released_propagation", false}, {"released_known", false}, {"profile", "paper"}}},
+                {"released_propagation", false}, {"released_known", false}, {"idm_strength", 2.0}, {"known", "count"},
+                {"tie_break", "first"}, {"profile", "paper"}}},
       {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
       {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},

@@ -149,8 +149,19 @@ int confidence_outcomes_for(ConfidenceOutcomes rule, int cells, int k_max) noexc
 //                     with c_req >= 13/15 never), ε = 1 and the discount is c(1, N, k)/c_req < 1,
 //                     which rises to 1 where ε(N) = 1 is reached: the belief function is
 //                     continuous in the confidence the samples carry.
-enum class BeliefMode { kFixedEpsilon, kFixedConfidence };
-const std::vector<std::string>& belief_mode_names();  // "fixed_epsilon", "fixed_confidence"
+//   kImpreciseDirichlet  Walley's imprecise Dirichlet model (Walley 1996, "Inferences from
+//                     multinomial data: learning about a bag of marbles", JRSS B 58(1)) with
+//                     strength s: m({ω_i}) = n_i/(N + s), m(Θ ∪ {L, U}) = s/(N + s). Its
+//                     lower and upper probabilities are the IDM's, n_A/(N + s) and
+//                     (n_A + s)/(N + s) for every event A, and its lower expectation is the
+//                     IDM's, (Σ n_i v_i + s·V_min)/(N + s). ε and the confidence model are not
+//                     used; the frame mass s/(N + s) -> 0 for every k, so the belief
+//                     function tends to the empirical distribution (consistency,
+//                     docs/ALGORITHMS.md §10), and an edge of one outcome is no more ambiguous
+//                     than one of many with the same N (no k = 1 frame artefact).
+enum class BeliefMode { kFixedEpsilon, kFixedConfidence, kImpreciseDirichlet };
+// "fixed_epsilon", "fixed_confidence", "imprecise_dirichlet" (enum order).
+const std::vector<std::string>& belief_mode_names();
 BeliefMode belief_mode_from_name(std::string_view name, std::string_view field);
 
 // Rules beyond Dist2BeliefOptions that turn a count vector into a belief function.
@@ -168,6 +179,7 @@ struct BeliefRules {
   ConfidenceOutcomes outcomes = ConfidenceOutcomes::kTwo;
   BeliefMode mode = BeliefMode::kFixedEpsilon;
   double required_confidence = 0.9;  // c_req ∈ (0, 1): fixed_confidence's c, released rules' 1 - δ
+  double idm_strength = 2.0;         // s > 0 of kImpreciseDirichlet (Walley's s; he suggests 1 or 2)
   bool released_frame = false;
   bool released_intervals = false;
   void validate() const;  // throws InvalidArgument naming the field
@@ -187,6 +199,7 @@ struct BeliefParameters {
   double confidence = 1.0;  // Shafer discount c (the frame gets 1 - c); released_frame: k = 1's c
   bool released_frame = false;
   double released_frame_mass = 0.9;  // released_frame, k >= 2: the frame's mass c_req
+  double idm_strength = 0.0;         // > 0: imprecise Dirichlet model (BeliefMode), interval rules unused
 };
 
 // dist2belief with explicit parameters (half_width >= 0, confidence ∈ [0, 1]); the

@@ -21,6 +21,7 @@ BeliefRules AagsConfig::belief_rules() const {
   rules.required_confidence = confidence;
   rules.released_frame = released_frame;
   rules.released_intervals = released_intervals;
+  rules.idm_strength = idm_strength;
   return rules;
 }
 

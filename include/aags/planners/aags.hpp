@@ -161,6 +161,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
                   : c.node_bound == "max"   ? NodeBound::kMax
                                             : NodeBound::kHurwicz;
     expand_all_first_ = c.expand == "all_first";
+    never_known_ = c.known == "never";
+    idm_strength_ = c.belief == "imprecise_dirichlet" ? c.idm_strength : 0.0;
+    dominance_ = c.tie_break == "dominance";
     recommend_conditioned_ = c.recommend == "conditioned";
     backup_variants_ = node_bound_ != NodeBound::kHurwicz || c.released_node_init || c.released_horizon_leaf ||
                        c.released_delta || c.released_merge;
@@ -179,6 +182,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   void set_keep_clean_edges(bool keep) noexcept { keep_clean_edges_ = keep && !backup_variants_ && !this->config_.released_propagation; }
   // Whether (s, a) counts as known: N(s, a) >= N(ε, c_req, k), k = the confidence_outcomes rule's k.
   bool known(EdgeId edge) const {
+    if (never_known_) return false;
     const Edge& e = this->graph_.edge(edge);
     if (this->config_.released_known) return e.count > 0 && static_cast<double>(e.count) > released_known_threshold_;
     const std::size_t k = std::clamp<std::size_t>(e.successors.size(), 1, static_cast<std::size_t>(this->config_.k_max));
@@ -204,6 +208,11 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   double conditioned_value(EdgeId edge) {
     const Edge& e = this->graph_.edge(edge);
     if (e.count == 0) return this->v_min_ - (this->v_max_ - this->v_min_);
+    if (idm_strength_ > 0.0) {  // conditioned on the observed outcomes: the empirical distribution
+      const Interval sums = outcome_sums(e);
+      const auto n = static_cast<double>(e.count);
+      return hurwicz(sums.lower / n, sums.upper / n, this->config_.alpha);
+    }
     const BeliefFunction& m = current_belief(edge);
     const auto cells = static_cast<std::size_t>(m.num_cells());
     scratch_lower_.assign(cells, INFINITY);  // per cell: the least L-value, the greatest U-value
@@ -264,7 +273,55 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       }
       if (unsampled > 0) return pick;
     }
+    if (dominance_) {
+      const EdgeId first = this->graph_.first_edge(node);
+      const std::size_t n = this->graph_.num_actions(node);
+      const std::span<const double> upper(this->bounds_.edge_upper.data() + first, n);
+      const std::span<const double> lower(this->bounds_.edge_lower.data() + first, n);
+      return dominance_argmax(upper, lower, upper, &this->rngs_.choice);
+    }
     return Base::select(node);
+  }
+
+  // tie_break = dominance: among the indices whose `primary` is within tol of the greatest,
+  // the one of greatest lower + upper (the interval's midpoint: at α = 0 the H-ties are ties
+  // of Q⁻ and the midpoint orders them by Q⁺, at α = 1 the reverse, so a weakly dominated
+  // action is never chosen); exact ties then by `rng` (reservoir sampling), or the first
+  // when rng is null (a*, which must not depend on a draw: see the header on ties).
+  std::size_t dominance_argmax(std::span<const double> primary, std::span<const double> lower,
+                               std::span<const double> upper, Rng* rng) const {
+    const double best = *std::max_element(primary.begin(), primary.end());
+    const double tol = this->tolerance_;
+    std::size_t pick = primary.size();
+    double pick_mid = -INFINITY;
+    std::uint64_t ties = 0;
+    for (std::size_t a = 0; a < primary.size(); ++a) {
+      if (primary[a] < best - tol) continue;
+      const double mid = lower[a] + upper[a];
+      if (pick == primary.size() || mid > pick_mid + tol) {
+        pick = a;
+        pick_mid = mid;
+        ties = 1;
+      } else if (mid >= pick_mid - tol && rng != nullptr && rng->integer(++ties) == 0) {
+        pick = a;
+      }
+    }
+    return pick;
+  }
+  // a* under tie_break = dominance, from the H values of the backup in progress.
+  std::size_t dominance_a_star(NodeId node, std::size_t n) const {
+    const EdgeId first = this->graph_.first_edge(node);
+    return dominance_argmax(std::span<const double>(scratch_node_h_.data(), n),
+                            std::span<const double>(this->bounds_.edge_lower.data() + first, n),
+                            std::span<const double>(this->bounds_.edge_upper.data() + first, n), nullptr);
+  }
+  // The recommendation under tie_break = dominance (the skeleton's hook; else seeded random ties).
+  std::size_t recommended_index(std::span<const double> values) {
+    if (!dominance_) return argmax_random_tie(values, this->rngs_.choice);
+    const EdgeId first = this->graph_.first_edge(this->root_);
+    const std::span<const double> lower(this->bounds_.edge_lower.data() + first, values.size());
+    const std::span<const double> upper(this->bounds_.edge_upper.data() + first, values.size());
+    return dominance_argmax(values, lower, upper, &this->rngs_.choice);
   }
 
   // released_node_init: the creating edge's [Q⁻, Q⁺] (before this sample is recorded).
@@ -320,6 +377,10 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     for (std::size_t a = 0; a < graph.num_actions(root); ++a) {
       const EdgeId edge = graph.edge_id(root, a);
       if (graph.edge(edge).count == 0) continue;
+      if (idm_strength_ > 0.0) {
+        diagnostics.frame_mass_root[a] = idm_strength_ / (static_cast<double>(graph.edge(edge).count) + idm_strength_);
+        continue;
+      }
       const MassFunction& mass = current_belief(edge).mass();
       diagnostics.frame_mass_root[a] = mass.mass_of(mass.frame());
     }
@@ -388,6 +449,10 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // Q⁻(s,a), Q⁺(s,a) of a sampled edge: the belief function's lower and upper expectations.
   template <bool kVariants>
   void backup_edge(EdgeId edge) {
+    if (idm_strength_ > 0.0) {
+      backup_edge_idm(edge);
+      return;
+    }
     const Edge& e = this->graph_.edge(edge);
     const BeliefFunction& m = belief(edge);
     const std::size_t k = e.successors.size();
@@ -412,6 +477,31 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
                                    : m.expectation(lower, upper, this->v_min_, this->v_max_);
     bounds.edge_lower[edge] = q.lower;
     bounds.edge_upper[edge] = q.upper;
+  }
+
+  // belief = imprecise_dirichlet (dist2belief.hpp, BeliefMode): the belief function is the
+  // empirical distribution n_i/(N + s) on the outcomes plus s/(N + s) on the frame, so its
+  // expectations have a closed form and need no focal sets and no merging (any k):
+  //   Q⁻ = (Σ n_i (r̄_i + γ·L(s'_i)) + s·V_min)/(N + s),  Q⁺ = (Σ n_i (r̄_i + γ·U(s'_i)) + s·V_max)/(N + s).
+  void backup_edge_idm(EdgeId edge) {
+    const Edge& e = this->graph_.edge(edge);
+    const Interval sums = outcome_sums(e);
+    const double s = idm_strength_;
+    const double weight = 1.0 / (static_cast<double>(e.count) + s);
+    this->bounds_.edge_lower[edge] = (sums.lower + s * this->v_min_) * weight;
+    this->bounds_.edge_upper[edge] = (sums.upper + s * this->v_max_) * weight;
+    edge_beliefs_[edge].count = e.count;  // what edge_is_clean compares
+  }
+  // Σ n_i (r̄_i + γ·L(s'_i)) and Σ n_i (r̄_i + γ·U(s'_i)) over the edge's outcomes.
+  Interval outcome_sums(const Edge& e) const {
+    double lower = 0.0, upper = 0.0;
+    for (const Successor& o : e.successors) {
+      const Interval v = this->outcome_values(o);
+      const auto n = static_cast<double>(o.count);
+      lower += n * v.lower;
+      upper += n * v.upper;
+    }
+    return {lower, upper};
   }
 
   // released_merge (ambiguity_toolbox.py, bin_dist with _n = MAX_NUMEL - 1, MAX_NUMEL read
@@ -498,9 +588,13 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       node_choices_[node].keep_initial = 0;
       if (node_bound_ == NodeBound::kSampled && any_sampled) {  // ... among the sampled actions
         while (graph.edge(node, best).count == 0 || scratch_node_h_[best] < best_sampled_h - tol) ++best;
+      } else if (dominance_) {
+        best = dominance_a_star(node, n);
       } else {
         while (scratch_node_h_[best] < best_h - tol) ++best;
       }
+    } else if (dominance_) {
+      best = dominance_a_star(node, n);
     } else {
       while (scratch_node_h_[best] < best_h - tol) ++best;
     }
@@ -528,6 +622,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   double released_known_threshold_ = 0.0;
   NodeBound node_bound_ = NodeBound::kHurwicz;
   bool expand_all_first_ = false;
+  bool never_known_ = false;  // known = never
+  double idm_strength_ = 0.0;  // belief = imprecise_dirichlet: its s (0: another belief)
+  bool dominance_ = false;    // tie_break = dominance
   bool recommend_conditioned_ = false;
   bool backup_variants_ = false;  // a variant that backup_impl<true> handles is on
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node

@@ -28,6 +28,7 @@ struct AagsConfig {
   // Variants of the belief functions (dist2belief.hpp, docs/PLANNERS.md).
   std::string confidence_outcomes = "two";  // k of a k-dependent confidence model; monotone
   std::string belief = "fixed_epsilon";     // the paper
+  double idm_strength = 2.0;                // s of belief = imprecise_dirichlet (Walley 1996)
   bool released_frame = false;
   bool released_intervals = false;
   bool released_merge = false;
@@ -41,6 +42,9 @@ struct AagsConfig {
   std::string node_bound = "hurwicz";  // L(s), U(s): hurwicz (a*), sampled (a* among sampled), max
   std::string expand = "optimistic";   // trajectory action: optimistic (argmax Q⁺), all_first
   std::string recommend = "hurwicz";   // root choice: hurwicz (argmax H), conditioned
+  // Consistency rules (docs/PLANNERS.md "Profiles"; docs/ALGORITHMS.md §10).
+  std::string known = "count";         // count: known at N(ε, c_req, k) (paper); never: every step calls the model
+  std::string tie_break = "first";     // first (paper: a* the first, else seeded random); dominance
   // The released code's search rules (wvu-irl/decision-making, decision_making/planners/aogs.py).
   bool released_node_init = false;
   bool released_horizon_leaf = false;
@@ -93,7 +97,10 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
               "c never falls when an edge gets a sample), observed = the observed outcomes (not monotone)"),
        choice("belief", &C::belief, belief_mode_names(),
               "fixed_epsilon = the paper (eps fixed, discount c(eps, N)); fixed_confidence = c_req fixed, "
-              "eps(c_req, N) from the model's inverse, no discount (tends to the empirical distribution)"),
+              "eps(c_req, N) from the model's inverse, no discount (tends to the empirical distribution); "
+              "imprecise_dirichlet = Walley's IDM, frame s/(N + s) (idm_strength), eps and the confidence model unused"),
+       number("idm_strength", &C::idm_strength, above(0),
+              "s of belief = imprecise_dirichlet: singletons n_i/(N + s), frame s/(N + s) (Walley 1996)"),
        flag("released_frame", &C::released_frame,
             "released code's frame: k = 1 frame 1 - c; k >= 2 frame c_req, sets times 1 - c_req, renormalised"),
        flag("released_intervals", &C::released_intervals,
@@ -116,6 +123,13 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
        choice("recommend", &C::recommend, {"hurwicz", "conditioned"},
               "root choice: hurwicz = argmax H (paper); conditioned = argmax H of each belief function "
               "conditioned on its observed outcomes (frame mass removed; a sampled action first)"),
+       choice("known", &C::known, {"count", "never"},
+              "when (s, a) stops calling the model: count = once N(s, a) >= N(eps, c_req, k), then free empirical "
+              "steps (paper); never = every step calls the model (no belief is frozen while the budget lasts)"),
+       choice("tie_break", &C::tie_break, {"first", "dominance"},
+              "actions within the tolerance of the best H (a*, the recommendation) or of the best Q+ (the "
+              "trajectory): first = the first (a*) or seeded random (paper); dominance = the greatest Q- + Q+ "
+              "first, so a weakly dominated action is never chosen at alpha = 0 or 1"),
        flag("released_node_init", &C::released_node_init,
             "[released] a new node starts at its parent edge's [Q⁻, Q⁺] and keeps them until an action of it "
             "is sampled"),
@@ -128,7 +142,7 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
             "never queues the parent that created it"),
        flag("released_known", &C::released_known,
             "[released] (s, a) is known when N(s, a) > t(ε, 1 - confidence) = 17.64 at the defaults, whatever k"),
-       choice("profile", &C::profile, {"paper", "released"}, "a named set of keys")},
+       choice("profile", &C::profile, {"paper", "released", "consistent"}, "a named set of keys")},
       [](const C& c) { c.belief_rules().validate(); },
       Profiles{"profile",
                // The paper's rules as specified, listed so that "paper" keeps meaning them
@@ -145,7 +159,9 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
                   {"released_known", false},
                   {"released_frame", false},
                   {"released_intervals", false},
-                  {"released_merge", false}}},
+                  {"released_merge", false},
+                  {"known", "count"},
+                  {"tie_break", "first"}}},
                 // The released code's rules, search and dist2belief, each its own key.
                 {"released",
                  {{"released_node_init", true},
@@ -155,7 +171,13 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
                   {"released_known", true},
                   {"released_frame", true},
                   {"released_intervals", true},
-                  {"released_merge", true}}}}});
+                  {"released_merge", true}}},
+                // A consistent AAGS (docs/ALGORITHMS.md §10, docs/PLANNERS.md "Profiles"):
+                // beliefs that concentrate as N grows, every step a sample, no dominated choice.
+                {"consistent",
+                 {{"known", "never"},
+                  {"belief", "imprecise_dirichlet"},
+                  {"tie_break", "dominance"}}}}});
   return table;
 }
 

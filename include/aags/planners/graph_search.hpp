@@ -47,6 +47,8 @@
 //             new_node_bounds(via)           [V_min, V_max]
 //             on_new_node(n), on_clear(), begin_decision(), end_search(),
 //             diagnose_root(diagnostics)     nothing
+//             recommended_index(values)      argmax of the root's recommendation values,
+//                                            seeded random ties
 //             on_record(s, e, i)             nothing (a model call from node s was recorded as
 //                                            outcome i of its edge e: that outcome's count
 //                                            or mean reward changed)
@@ -173,6 +175,9 @@ class GraphSearch {
     const std::span<const double> upper(bounds_.edge_upper.data() + graph_.first_edge(node), graph_.num_actions(node));
     return argmax_random_tie(upper, rngs_.choice);
   }
+  // The recommended root action's index given every root action's recommendation value:
+  // argmax, exact ties broken by the choice RNG.
+  std::size_t recommended_index(std::span<const double> values) { return argmax_random_tie(values, rngs_.choice); }
   // [L, U] of a node created by a sample of edge `via` (kNoEdge: the root).
   Interval new_node_bounds(EdgeId /*via*/) const { return {v_min_, v_max_}; }
   void on_new_node(NodeId) {}
@@ -377,7 +382,7 @@ class GraphSearch {
       decision.actions.push_back({graph_.actions(root_)[a], bounds_.edge_lower[e], bounds_.edge_upper[e],
                                   recommendation_values_[a], graph_.edge(e).count});
     }
-    if (n_root > 0) decision.action = graph_.actions(root_)[argmax_random_tie(recommendation_values_, rngs_.choice)];
+    if (n_root > 0) decision.action = graph_.actions(root_)[self().recommended_index(recommendation_values_)];
   }
 
   // Step 5 of the header: O(nodes + edges).
