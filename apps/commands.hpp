@@ -19,5 +19,6 @@ void add_run_command(CLI::App& app);
 void add_submit_command(CLI::App& app);
 void add_params_command(CLI::App& app);  // hidden (maintainers): aags params --update / --check
 void add_inspect_command(CLI::App& app);
+void add_solve_command(CLI::App& app);
 
 }  // namespace aags::cli

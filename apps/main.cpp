@@ -79,6 +79,7 @@ int main(int argc, char** argv) {
   aags::cli::add_submit_command(app);
   aags::cli::add_params_command(app);  // hidden: regenerates the parameter docs
   aags::cli::add_inspect_command(app);
+  aags::cli::add_solve_command(app);
   // Further subcommands register here.
 
   std::signal(SIGPIPE, SIG_IGN);

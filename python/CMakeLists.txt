@@ -29,7 +29,8 @@ pybind11_add_module(aags_python MODULE NO_EXTRAS
   src/core.cpp
   src/environments.cpp
   src/planners.cpp
-  src/planners_env.cpp)
+  src/planners_env.cpp
+  src/solve.cpp)
 target_link_libraries(aags_python PRIVATE aags::aags aags_version)
 set_target_properties(aags_python PROPERTIES
   OUTPUT_NAME _aags

@@ -93,5 +93,6 @@ void bind_core(py::module_& m);          // core.cpp: Rng, belief functions, con
 void bind_environments(py::module_& m);  // environments.cpp
 void bind_planners(py::module_& m);      // planners.cpp
 void bind_experiment(py::module_& m);    // planners_env.cpp: run_experiment (if the runner is built)
+void bind_solve(py::module_& m);         // solve.cpp: aags.solve, aags.Solution
 
 }  // namespace aags::python

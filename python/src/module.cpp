@@ -34,5 +34,6 @@ OSError). See docs/PYTHON.md.)doc";
   aags::python::bind_environments(m);
   aags::python::bind_planners(m);
   aags::python::bind_experiment(m);
+  aags::python::bind_solve(m);
   m.attr("__version__") = aags::kVersion;  // the VERSION file
 }
