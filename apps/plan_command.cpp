@@ -98,7 +98,7 @@ void run_plan(PlanArguments args) {
     throw_invalid("--step", args.step, "needs --from-trace FILE (the step of that trace to start from)");
   }
   PlannerArguments& p = args.planner;
-  if (p.env.empty()) throw_invalid("--env", "(missing)", "required: sailing, grid_world or grid_tunnel (or --from-trace FILE)");
+  if (p.env.empty()) throw_invalid("--env", "(missing)", "required: sailing, grid_world, grid_tunnel or a textbook environment (frozenlake, gambler, riverswim, sixarms, cliff, corridor; or --from-trace FILE)");
   if (p.planner.empty()) {
     throw_invalid("--planner", "(missing)", "required: aags, gbop or uct (or --from-trace FILE of a trace naming one)");
   }

@@ -13,6 +13,7 @@ nlohmann::ordered_json view_of(const Sailing& env, std::string_view) { return in
 nlohmann::ordered_json view_of(const GridWorld& env, std::string_view name) {
   return inspect::environment_view(env, name);
 }
+nlohmann::ordered_json view_of(const FiniteMdp& env, std::string_view) { return inspect::environment_view(env); }
 
 }  // namespace
 

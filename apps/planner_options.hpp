@@ -54,7 +54,7 @@ struct PlannerArguments {
 // `required`: CLI11 requires --env and --planner (`aags plan` checks them itself, since
 // --from-trace can name both).
 inline void add_planner_options(CLI::App& command, PlannerArguments& args, bool required = true) {
-  command.add_option("--env", args.env, "sailing, grid_world or grid_tunnel")->required(required);
+  command.add_option("--env", args.env, "sailing, grid_world, grid_tunnel, frozenlake, gambler, riverswim, sixarms, cliff or corridor")->required(required);
   command.add_option("--env-config", args.env_config,
                      "environment config: inline JSON object or a file holding one (keys: docs/ENVIRONMENTS.md)");
   command.add_option("--planner", args.planner, "aags, gbop or uct")->required(required);

@@ -38,6 +38,8 @@ struct SimulateArguments {
 
 template <class E>
 constexpr bool kIsSailing = std::is_same_v<E, Sailing>;
+template <class E>
+constexpr bool kIsFinite = std::is_same_v<E, FiniteMdp>;  // the textbook environments: a state index
 
 std::uint64_t parse_seed(const std::string& text) {
   std::uint64_t value = 0;
@@ -108,15 +110,18 @@ void print_start(const E& env, const SimulateArguments& args, const typename E::
   if (args.json) {
     OrderedJson first = {{"t", 0}, {"x", p0.x}, {"y", p0.y}};
     if constexpr (kIsSailing<E>) first["heading"] = start.heading();
+    if constexpr (kIsFinite<E>) first["state"] = start.index;
     first["goal"] = {goal.x, goal.y};
     print_ordered_line(first);
     return;
   }
   std::cout << args.env << ": start (" << p0.x << ", " << p0.y;
   if constexpr (kIsSailing<E>) std::cout << ", heading " << start.heading();
+  if constexpr (kIsFinite<E>) std::cout << ", state " << start.index;
   std::cout << "), goal (" << goal.x << ", " << goal.y << "), " << steps << " steps\n";
   std::cout << std::setw(5) << "t" << std::setw(8) << "action" << std::setw(5) << "x" << std::setw(5) << "y";
   if constexpr (kIsSailing<E>) std::cout << std::setw(9) << "heading";
+  if constexpr (kIsFinite<E>) std::cout << std::setw(7) << "state";
   std::cout << std::setw(12) << "reward";
   if constexpr (kIsSailing<E>) std::cout << std::setw(6) << "reef";
   std::cout << std::setw(10) << "distance" << std::setw(10) << "terminal" << '\n';
@@ -132,6 +137,7 @@ void print_step(const E& env, const SimulateArguments& args, int t, Action actio
   if (args.json) {
     OrderedJson line = {{"t", t}, {"action", action}, {"x", p.x}, {"y", p.y}};
     if constexpr (kIsSailing<E>) line["heading"] = state.heading();
+    if constexpr (kIsFinite<E>) line["state"] = state.index;
     line["reward"] = transition.reward;
     if constexpr (kIsSailing<E>) line["reef"] = env.on_reef(state);
     line["distance"] = distance;
@@ -141,6 +147,7 @@ void print_step(const E& env, const SimulateArguments& args, int t, Action actio
   }
   std::cout << std::setw(5) << t << std::setw(8) << action << std::setw(5) << p.x << std::setw(5) << p.y;
   if constexpr (kIsSailing<E>) std::cout << std::setw(9) << state.heading();
+  if constexpr (kIsFinite<E>) std::cout << std::setw(7) << state.index;
   std::cout << std::setw(12) << std::fixed << std::setprecision(4) << transition.reward;
   if constexpr (kIsSailing<E>) std::cout << std::setw(6) << (env.on_reef(state) ? "yes" : "no");
   std::cout << std::setw(10) << std::setprecision(3) << distance << std::setw(10) << (transition.terminal ? "yes" : "no")
@@ -192,6 +199,14 @@ void simulate(const E& env, const SimulateArguments& args, std::uint64_t seed, c
       const auto n = static_cast<std::uint64_t>(std::ranges::distance(choices));
       action = *std::ranges::next(choices.begin(), static_cast<std::ptrdiff_t>(chooser.integer(n)));
     }
+    if constexpr (kIsFinite<E>) {  // the gambler's stakes depend on the state
+      const auto allowed = env.actions(state);
+      if (std::find(allowed.begin(), allowed.end(), action) == allowed.end()) {
+        throw_invalid("--actions", args.actions,
+                      "element " + std::to_string(t) + " (" + std::to_string(action) + ") is not an action of " + args.env +
+                          " in state " + std::to_string(state.index) + "; allowed: " + action_list(allowed));
+      }
+    }
     const Transition<State> transition = env.step(state, action, dynamics);
     tracker.record(transition);
     state = transition.next;
@@ -229,7 +244,8 @@ void add_simulate_command(CLI::App& app) {
   auto args = std::make_shared<SimulateArguments>();
   CLI::App* command = app.add_subcommand(
       "simulate", "Run one episode of an environment with given or uniformly random actions");
-  command->add_option("--env", args->env, "sailing, grid_world or grid_tunnel")->required();
+  command->add_option("--env", args->env,
+                      "sailing, grid_world, grid_tunnel, frozenlake, gambler, riverswim, sixarms, cliff or corridor")->required();
   command->add_option("--env-config", args->env_config,
                       "environment config: inline JSON object or a file holding one (keys: docs/ENVIRONMENTS.md)");
   command->add_option("--seed", args->seed, "seed S (default 0): env seed if the config has none, dynamics, actions");

@@ -5,6 +5,7 @@
 
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
+#include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
 #include "aags/planners/aags_config.hpp"
 #include "aags/planners/gbop_config.hpp"
@@ -13,12 +14,15 @@
 namespace aags {
 
 std::vector<TableDescription> parameter_catalogue() {
-  return {{"planner", "aags", AagsConfig::parameters().describe()},
-          {"planner", "gbop", GbopConfig::parameters().describe()},
-          {"planner", "uct", UctConfig::parameters().describe()},
-          {"environment", "sailing", SailingConfig::parameters().describe()},
-          {"environment", "grid_world", GridConfig::parameters().describe()},
-          {"environment", "grid_tunnel", GridConfig::parameters().describe(grid_tunnel_config())}};
+  std::vector<TableDescription> all = {
+      {"planner", "aags", AagsConfig::parameters().describe()},
+      {"planner", "gbop", GbopConfig::parameters().describe()},
+      {"planner", "uct", UctConfig::parameters().describe()},
+      {"environment", "sailing", SailingConfig::parameters().describe()},
+      {"environment", "grid_world", GridConfig::parameters().describe()},
+      {"environment", "grid_tunnel", GridConfig::parameters().describe(grid_tunnel_config())}};
+  for (std::string_view name : textbook_names()) all.push_back({"environment", std::string(name), describe_textbook(name)});
+  return all;
 }
 
 const TableDescription& parameter_table(const std::string& name) {

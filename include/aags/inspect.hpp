@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "aags/env/finite_mdp.hpp"
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
 
@@ -25,6 +26,8 @@ namespace aags::inspect {
 //  "heading_vectors": [[dx, dy], ...] (sailing's 8 headings; empty for a grid world)}.
 nlohmann::ordered_json environment_view(const Sailing& env);
 nlohmann::ordered_json environment_view(const GridWorld& env, std::string_view name);
+// A textbook environment: its cells as position() lays them out (width × rows, or one row).
+nlohmann::ordered_json environment_view(const FiniteMdp& env);
 
 // Throws InvalidArgument naming `source` and the first field that breaks the schema.
 void validate_decision_graph(const nlohmann::json& graph, std::string_view source);

@@ -17,7 +17,8 @@ struct TableDescription {
 };
 
 // Planners in the order aags, gbop, uct; then sailing, grid_world, grid_tunnel (the
-// tunnel: the grid table with grid_tunnel_config()'s defaults).
+// tunnel: the grid table with grid_tunnel_config()'s defaults), then the textbook
+// environments in textbook_names() order (aags/env/textbook.hpp).
 std::vector<TableDescription> parameter_catalogue();
 
 // The entry of `name` (throws InvalidArgument for an unknown one).

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
 
 namespace aags {
@@ -24,7 +25,11 @@ std::string join(const std::vector<std::string_view>& words) {
 
 }  // namespace
 
-std::vector<std::string_view> environment_names() { return {"sailing", "grid_world", "grid_tunnel"}; }
+std::vector<std::string_view> environment_names() {
+  std::vector<std::string_view> names = {"sailing", "grid_world", "grid_tunnel"};
+  for (std::string_view name : textbook_names()) names.push_back(name);
+  return names;
+}
 
 SailingConfig sailing_config_from_json(const json& config) { return SailingConfig::parameters().from_json(config); }
 
@@ -41,6 +46,7 @@ AnyEnvironment make_env(std::string_view name, const json& config) {
   if (name == "grid_tunnel") {
     return AnyEnvironment(std::in_place_type<GridWorld>, grid_config_from_json(config, grid_tunnel_config(), name));
   }
+  if (is_textbook(name)) return AnyEnvironment(std::in_place_type<FiniteMdp>, make_textbook(name, config));
   throw_invalid("env", std::string(name), "expected one of: " + join(environment_names()) + did_you_mean(name, environment_names()));
 }
 

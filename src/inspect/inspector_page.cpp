@@ -1,4 +1,5 @@
 // The inspector page and the environments' part of a decision graph (aags/inspect.hpp).
+#include <algorithm>
 #include <string>
 #include <string_view>
 
@@ -53,6 +54,24 @@ nlohmann::ordered_json environment_view(const GridWorld& env, std::string_view n
           {"goal", cell_json(env.goal())},
           {"reef", "none"},
           {"trap", trap ? cell_json(*trap) : nlohmann::ordered_json(nullptr)},
+          {"heading_vectors", nlohmann::ordered_json::array()}};
+}
+
+nlohmann::ordered_json environment_view(const FiniteMdp& env) {
+  int width = 1;
+  int height = 1;
+  for (int s = 0; s < env.num_states(); ++s) {
+    const Cell p = env.position(FiniteState{s});
+    width = std::max(width, p.x + 1);
+    height = std::max(height, p.y + 1);
+  }
+  const Cell goal = env.goal();
+  return {{"name", env.name()},
+          {"width", width},
+          {"height", height},
+          {"goal", goal.x >= 0 ? cell_json(goal) : nlohmann::ordered_json(nullptr)},
+          {"reef", "none"},
+          {"trap", nullptr},
           {"heading_vectors", nlohmann::ordered_json::array()}};
 }
 

@@ -12,7 +12,9 @@
 //
 // Config keys (every one optional): the tables SailingConfig::parameters() (sailing.hpp)
 // and GridConfig::parameters() (grid_world.hpp; grid_tunnel has other defaults,
-// grid_tunnel_config()), listed in docs/ENVIRONMENTS.md. `seed` draws whatever is random
+// grid_tunnel_config()), and the textbook environments' (aags/env/textbook.hpp: frozenlake,
+// gambler, riverswim, sixarms, cliff, corridor, each a FiniteMdp), listed in
+// docs/ENVIRONMENTS.md. `seed` draws whatever is random
 // and not given: start, goal and (sailing) the initial wind field. Every unknown key,
 // wrong type or out-of-range value throws InvalidArgument naming the environment, the key,
 // the value and what is allowed (with a "did you mean" for a near miss of a key).
@@ -23,14 +25,18 @@
 
 #include <nlohmann/json.hpp>
 
+#include "aags/env/finite_mdp.hpp"
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
 
 namespace aags {
 
-using AnyEnvironment = std::variant<Sailing, GridWorld>;
+// One alternative for all textbook environments (FiniteMdp), so that each planner is
+// instantiated once for them.
+using AnyEnvironment = std::variant<Sailing, GridWorld, FiniteMdp>;
 
-// The names make_env accepts: "sailing", "grid_world", "grid_tunnel".
+// The names make_env accepts: "sailing", "grid_world", "grid_tunnel", then the textbook
+// environments "frozenlake", "gambler", "riverswim", "sixarms", "cliff", "corridor".
 std::vector<std::string_view> environment_names();
 
 AnyEnvironment make_env(std::string_view name, const nlohmann::json& config = nlohmann::json::object());
