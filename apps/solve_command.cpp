@@ -11,7 +11,9 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
+#include <string_view>
 #include <system_error>
 #include <type_traits>
 #include <variant>
@@ -111,8 +113,20 @@ void run_solve(const SolveArguments& args) {
         using E = std::decay_t<decltype(e)>;
         if constexpr (kExplicit<E>) {
           Solution solution;
-          with_flag_names({{"gamma", "--gamma"}, {"max_states", "--max-states"}},
-                          [&] { solution = solve(e, e.initial_state(), options); });
+          try {
+            with_flag_names({{"gamma", "--gamma"}, {"max_states", "--max-states"}},
+                            [&] { solution = solve(e, e.initial_state(), options); });
+          } catch (const InvalidArgument& error) {
+            // The iteration cap is not a flag: a model that does not converge is the
+            // discount's doing (γ = 1 on a model whose episodes need not end), so name --gamma.
+            const std::string_view message = error.what();
+            const std::string_view marker = " is invalid: ";
+            if (!message.starts_with("max_iterations = ")) throw;
+            std::ostringstream gamma;
+            gamma.precision(17);
+            gamma << options.gamma;
+            throw InvalidArgument("--gamma = " + gamma.str() + std::string(message.substr(message.find(marker))));
+          }
           if (args.json) {
             std::cout << to_json(args.env, options, solution).dump() << '\n';
           } else {

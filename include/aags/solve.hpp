@@ -159,8 +159,8 @@ inline std::pair<int, double> iterate(const Table& t, std::vector<double>& v, co
   allowed << (optimal ? "value iteration" : "the uniform-random policy's evaluation") << " did not reach residual < "
           << options.tolerance << " (residual " << residual << " after " << sweep << " sweeps at gamma = "
           << options.gamma << ")"
-          << (options.gamma >= 1.0 ? "; at gamma = 1 some policy's episodes may not end (its return is unbounded): "
-                                     "use gamma < 1"
+          << (options.gamma >= 1.0 ? "; at gamma = 1 it converges only if every policy's episodes end, and slowly "
+                                     "where they take long: use gamma < 1 (or raise max_iterations)"
                                    : "; raise max_iterations or the tolerance");
   throw_invalid("max_iterations", options.max_iterations, allowed.str());
 }

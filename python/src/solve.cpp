@@ -12,10 +12,14 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 #include <pybind11/stl.h>
 
+#include "aags/env/factory.hpp"
+#include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
 #include "aags/solve.hpp"
 #include "bindings.hpp"
@@ -178,9 +182,51 @@ std::string solution_repr(const PySolution& p) {
 
 }  // namespace
 
-// The built-in environments with exact transitions, solved in C++ with the GIL released;
-// nullopt when `model` is not one of them.
-std::optional<Solution> solve_builtin(py::handle, py::handle, const SolveOptions&) { return std::nullopt; }
+// The start (None) or a state index of a FiniteMdp.
+FiniteState finite_state(const FiniteMdp& env, py::handle state) {
+  if (state.is_none()) return env.initial_state();
+  if (!PyLong_Check(state.ptr())) {
+    throw py::type_error("aags.solve: the state of " + env.name() + " is a state index (an int) or None (its start), got " +
+                         repr_of(state));
+  }
+  const long long index = state.cast<long long>();
+  if (index < 0 || index >= env.num_states()) {
+    throw_invalid("state", index, env.name() + " has states 0.." + std::to_string(env.num_states() - 1));
+  }
+  return {static_cast<int>(index)};
+}
+
+Solution solve_finite(const FiniteMdp& env, py::handle state, const SolveOptions& options) {
+  const FiniteState start = finite_state(env, state);
+  py::gil_scoped_release release;  // pure C++ from here
+  return solve(env, start, options);
+}
+
+// The built-in environments with exact transitions, solved in C++ with the GIL released:
+// a FiniteMdp object (if the module binds one), or an environment's name with `env_config`
+// (make_env's keys). nullopt when `model` is neither.
+std::optional<Solution> solve_builtin(py::handle model, py::handle state, py::handle env_config,
+                                      const SolveOptions& options) {
+  if (py::isinstance<FiniteMdp>(model)) {
+    if (!env_config.is_none()) throw py::type_error("aags.solve: env_config is only for an environment given by name");
+    return solve_finite(model.cast<const FiniteMdp&>(), state, options);
+  }
+  if (!py::isinstance<py::str>(model)) {
+    if (!env_config.is_none()) throw py::type_error("aags.solve: env_config is only for an environment given by name");
+    return std::nullopt;
+  }
+  const std::string name = model.cast<std::string>();
+  const nlohmann::json config = env_config.is_none() ? nlohmann::json::object() : to_json(env_config, "env_config");
+  if (!config.is_object()) throw_invalid("env_config", config.dump(), "expected a dict");
+  const AnyEnvironment env = make_env(name, config);
+  if (!std::holds_alternative<FiniteMdp>(env)) {
+    std::string list;
+    for (const std::string_view n : textbook_names()) list += (list.empty() ? "" : ", ") + std::string(n);
+    throw_invalid("model", "\"" + name + "\"", "has no exact transitions (a simulator only); aags.solve needs one of: " + list +
+                                                  ", or a Python model with transitions(state, action)");
+  }
+  return solve_finite(std::get<FiniteMdp>(env), state, options);
+}
 
 void bind_solve(py::module_& m) {
   py::class_<PySolution>(m, "Solution",
@@ -226,7 +272,7 @@ void bind_solve(py::module_& m) {
   m.def(
       "solve",
       [](py::object model, py::object state, double gamma, long long max_states, double tolerance,
-         int max_iterations) {
+         int max_iterations, py::object env_config) {
         SolveOptions options;
         options.gamma = gamma;
         options.tolerance = tolerance;
@@ -234,7 +280,7 @@ void bind_solve(py::module_& m) {
         options.max_states = static_cast<std::size_t>(max_states);
         options.max_iterations = max_iterations;
         check_solve_options(options);
-        if (std::optional<Solution> builtin = solve_builtin(model, state, options)) {
+        if (std::optional<Solution> builtin = solve_builtin(model, state, env_config, options)) {
           return PySolution{std::move(*builtin), options};
         }
         const PyExplicitModel explicit_model(model);
@@ -244,12 +290,14 @@ void bind_solve(py::module_& m) {
         return PySolution{solve(explicit_model, SolveState::from(state), options), options};
       },
       py::arg("model"), py::arg("state") = py::none(), py::arg("gamma") = 0.95,
-      py::arg("max_states") = 1'000'000, py::arg("tolerance") = 1e-10, py::arg("max_iterations") = 100'000,
+      py::arg("max_states") = 1'000'000, py::arg("tolerance") = 1e-10, py::arg("max_iterations") = 100'000, py::arg("env_config") = py::none(),
       R"doc(The exact solution of `model` from `state` by value iteration (docs/PYTHON.md, "Exact solutions").
 
-model: a built-in environment with exact transitions (state None = its start), or any object with
-  actions(state), transitions(state, action) -> [(probability, next_state, reward, terminal), ...]
-  and reward_bounds = (R_min, R_max); states are hashable values.
+model: the name of a built-in environment with exact transitions ("frozenlake", "gambler",
+  "riverswim", "sixarms", "cliff", "corridor"; its keys in env_config, a dict; state None = its
+  start, else a state index), or any object with actions(state),
+  transitions(state, action) -> [(probability, next_state, reward, terminal), ...] and
+  reward_bounds = (R_min, R_max); states are hashable values.
 gamma: discount in (0, 1]; 1 only where every policy's episodes end.
 max_states: most states enumerated from `state` (more: ValueError naming max_states).
 tolerance: the Bellman residual at which the iteration stops.
