@@ -125,7 +125,10 @@ void run_solve(const SolveArguments& args) {
             std::ostringstream gamma;
             gamma.precision(17);
             gamma << options.gamma;
-            throw InvalidArgument("--gamma = " + gamma.str() + std::string(message.substr(message.find(marker))));
+            std::string rest(message.substr(message.find(marker)));
+            const std::string cap = " (or raise max_iterations)";  // not a flag of the command line
+            if (const auto at = rest.find(cap); at != std::string::npos) rest.erase(at, cap.size());
+            throw InvalidArgument("--gamma = " + gamma.str() + rest);
           }
           if (args.json) {
             std::cout << to_json(args.env, options, solution).dump() << '\n';

@@ -12,6 +12,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
 #include "aags/solve.hpp"
 
@@ -244,6 +245,21 @@ TEST(Solve, GamblerGoal16AtGamma095IsBoldPlay) {
   EXPECT_THAT(aags::solve(gambler(16, p), 8, {.gamma = g}).optimal, ElementsAre(8));
 }
 
+// The built-in gambler (aags/env/textbook.hpp; action a stakes a + 1) against the same truth.
+TEST(Solve, BuiltInGamblerEqualsBoldPlay) {
+  for (const int goal : {16, 64}) {
+    const std::vector<double> bold = bold_play(goal, 0.4, 1.0);
+    for (int start = 1; start < goal; start += 3) {
+      const aags::FiniteMdp env = aags::make_textbook("gambler", {{"goal", goal}, {"p_heads", 0.4}, {"start", start}});
+      const Solution s = aags::solve(env, env.initial_state(), {.gamma = 1.0});
+      EXPECT_NEAR(s.value, bold[static_cast<std::size_t>(start)], 1e-9) << "goal " << goal << ", start " << start;
+      EXPECT_EQ(s.actions.size(), static_cast<std::size_t>(std::min(start, goal - start)));
+    }
+    const aags::FiniteMdp half = aags::make_textbook("gambler", {{"goal", goal}, {"p_heads", 0.4}, {"start", goal / 2}});
+    EXPECT_THAT(aags::solve(half, half.initial_state(), {.gamma = 1.0}).optimal, ElementsAre(goal / 2 - 1));
+  }
+}
+
 // The random policy's value on the gambler with goal 4 at γ = 1, by hand. Stakes: 1 in
 // {1, 3}, {1, 2} in 2. R(1) = p R(2); R(3) = p + (1-p) R(2);
 // R(2) = ½ [p R(3) + (1-p) R(1)] + ½ p   (stake 2: heads wins, tails ruins)
@@ -314,7 +330,7 @@ TEST(SolveErrors, MaxStates) {
                               [](int s, Action) -> std::vector<Outcome<int>> { return {{1.0, s + 1, 0.0, false}}; },
                               {0.0, 1.0});
   const std::string message = error_of([&] { aags::solve(endless, 0, {.max_states = 50}); });
-  EXPECT_THAT(message, AllOf(HasSubstr("max_states = 50 is invalid"), HasSubstr("51 found"), HasSubstr("raise max_states")));
+  EXPECT_THAT(message, AllOf(HasSubstr("max_states = 50 is invalid"), HasSubstr("51 found"), HasSubstr("raise the cap")));
   // Exactly at the cap is fine: the gambler of goal 16 has 15 states.
   EXPECT_EQ(aags::solve(gambler(16, 0.4), 5, {.gamma = 1.0, .max_states = 15}).states, 15u);
   EXPECT_THAT(error_of([] { aags::solve(gambler(16, 0.4), 5, {.gamma = 1.0, .max_states = 14}); }),

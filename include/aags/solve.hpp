@@ -215,7 +215,7 @@ Solution solve(const M& model, const typename M::State& start, const SolveOption
             if (states.size() >= options.max_states) {
               throw_invalid("max_states", options.max_states,
                             "more states are reachable from the start: " + std::to_string(states.size() + 1) +
-                                " found before the enumeration stopped; raise max_states (or give a smaller model)");
+                                " found before the enumeration stopped; raise the cap (or give a smaller model)");
             }
             states.push_back(o.next);
           }
