@@ -191,6 +191,31 @@ class EpisodeTracker:
     def record(self, next_state: Any, reward: float, terminal: bool = False) -> None: ...
     metrics: dict
 
+# ---- Exact solutions (docs/PYTHON.md, "Exact solutions") --------------------------------
+
+class ExplicitModel(Protocol):
+    """What aags.solve needs of a Python model (step() is not needed)."""
+    reward_bounds: Tuple[float, float]
+    def actions(self, state: Hashable) -> Sequence[int]: ...
+    def transitions(self, state: Hashable, action: int) -> Sequence[Tuple[float, Hashable, float, bool]]: ...
+
+class Solution:
+    """V*, Q* and the uniform-random policy's value at the solved state."""
+    value: float                 # V*(state)
+    actions: list[int]           # the state's actions, in the model's order
+    q: list[float]               # Q*(state, a), one per entry of actions
+    optimal: list[int]           # every action within 1e-9·(1 + |V*|) of V*
+    random_value: float          # the uniform-random policy's value at the state
+    random_q: list[float]        # its Q, one per entry of actions
+    states: int                  # states reachable from the state
+    iterations: int              # sweeps of the optimal-value iteration
+    residual: float              # its final Bellman residual
+    gamma: float
+    def to_dict(self) -> dict: ...
+
+def solve(model: Union[str, ExplicitModel], state: Any = None, gamma: float = 0.95, max_states: int = 1000000,
+          tolerance: float = 1e-10, max_iterations: int = 100000, env_config: Optional[dict] = None) -> Solution: ...
+
 # ---- Planners -------------------------------------------------------------------------
 
 class Simulator(Protocol):
