@@ -181,12 +181,14 @@ Solution solve(const M& model, const typename M::State& start, const SolveOption
   std::vector<Action> start_actions;
   auto name = [&](std::size_t s) { return "state " + state_text(model, states[s], s); };
   for (std::size_t s = 0; s < states.size(); ++s) {
+    // A copy: `states` grows below, and an actions() range may refer to its argument.
+    const State state = states[s];
     std::size_t count = 0;
-    for (const Action action : model.actions(states[s])) {
+    for (const Action action : model.actions(state)) {
       if (s == 0) start_actions.push_back(action);
       ++count;
       // The outcomes are copied into a vector: transitions() may return a temporary.
-      const std::vector<Outcome<State>> outcomes = model.transitions(states[s], action);
+      const std::vector<Outcome<State>> outcomes = model.transitions(state, action);
       const auto where = [&](std::size_t i) {
         return "outcome " + std::to_string(i) + " of transitions(" + name(s) + ", action " + std::to_string(action) +
                ")";
