@@ -56,7 +56,7 @@ def run_episode(planner, model=None, state=None, steps=None, seed=0):
     state = _start_state(model, state)
     steps = _step_count(model, steps)
     rng = _aags.Rng(seed)
-    tracker = _aags.EpisodeTracker(model, state) if isinstance(model, (_aags.Sailing, _aags.GridWorld)) else None
+    tracker = _aags.EpisodeTracker(model, state) if isinstance(model, (_aags.Sailing, _aags.GridWorld, _aags.FiniteMdp)) else None
     trace = []
     total_reward = 0.0
     terminal = False

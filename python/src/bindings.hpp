@@ -14,11 +14,32 @@
 #include <nlohmann/json.hpp>
 #include <pybind11/pybind11.h>
 
+#include "aags/env/finite_mdp.hpp"
 #include "aags/env/sailing.hpp"
 #include "aags/planners/decision.hpp"
 #include "aags/rng.hpp"
 
 namespace py = pybind11;
+
+// The states of the textbook environments (aags.FrozenLake, ...; aags::FiniteState) are
+// plain Python ints, the state indices (Gymnasium's observations). Whether an int is a state
+// of a given environment is checked where the environment is known (check_state below).
+namespace pybind11::detail {
+template <>
+struct type_caster<aags::FiniteState> {
+  PYBIND11_TYPE_CASTER(aags::FiniteState, const_name("int"));
+  bool load(handle src, bool convert) {
+    if (PyBool_Check(src.ptr())) return false;
+    type_caster<int> index;
+    if (!index.load(src, convert)) return false;
+    value.index = static_cast<int>(index);
+    return true;
+  }
+  static handle cast(const aags::FiniteState& state, return_value_policy, handle) {
+    return PyLong_FromLong(state.index);
+  }
+};
+}  // namespace pybind11::detail
 
 namespace aags::python {
 
@@ -80,7 +101,8 @@ class AnyPlanner {
 
 enum class PlannerKind { kAags, kGbop, kUct };
 
-// A planner on a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel), or
+// A planner on a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel, the
+// textbook environments aags.FrozenLake, ... of aags.FiniteMdp), or
 // nullptr when `model` is not one of them. Config errors: InvalidArgument.
 std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handle model,
                                                      const nlohmann::json& config);
@@ -88,6 +110,8 @@ std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handl
 // A state built in Python (aags.SailingState(...)) must fit the environment it is used with:
 // the position on its grid and its number of wind cells; InvalidArgument otherwise.
 void check_state(const Sailing& env, const SailingState& state);
+// A textbook environment's state must be one of its indices 0..S-1.
+void check_state(const FiniteMdp& env, const FiniteState& state);
 
 void bind_core(py::module_& m);          // core.cpp: Rng, belief functions, confidence, Hurwicz
 void bind_environments(py::module_& m);  // environments.cpp

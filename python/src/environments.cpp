@@ -1,5 +1,7 @@
 // Python bindings of the built-in environments (docs/ALGORITHMS.md §8): aags.Sailing, aags.GridWorld,
-// aags.GridTunnel, their states, and the episode metrics (aags/env/episode.hpp).
+// aags.GridTunnel, the textbook environments (aags.FiniteMdp and its subclasses aags.FrozenLake,
+// aags.Gambler, aags.RiverSwim, aags.SixArms, aags.CliffWalking, aags.WindyCorridor; states are
+// ints), their states, and the episode metrics (aags/env/episode.hpp).
 #include <algorithm>
 #include <string>
 #include <variant>
@@ -11,6 +13,7 @@
 #include "aags/env/factory.hpp"
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
+#include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
 #include "bindings.hpp"
 
@@ -22,6 +25,14 @@ namespace {
 class GridTunnel : public GridWorld {
  public:
   explicit GridTunnel(GridWorld grid) : GridWorld(std::move(grid)) {}
+};
+
+// One Python type per textbook environment (isinstance(env, aags.FiniteMdp) holds for all),
+// as the tunnel's: the C++ type is FiniteMdp for each, so the planners are shared.
+template <int Tag>
+class TextbookEnvironment : public FiniteMdp {
+ public:
+  explicit TextbookEnvironment(FiniteMdp mdp) : FiniteMdp(std::move(mdp)) {}
 };
 
 template <class Env>
@@ -87,6 +98,12 @@ void check_action(const Env& env, const typename Env::State& state, Action actio
 
 }  // namespace
 
+void check_state(const FiniteMdp& env, const FiniteState& state) {
+  if (state.index < 0 || state.index >= env.num_states()) {
+    throw_invalid("state", state.index, "expected a state of " + env.name() + " in 0.." + std::to_string(env.num_states() - 1));
+  }
+}
+
 void check_state(const Sailing& env, const SailingState& state) {
   const SailingConfig& config = env.config();
   const std::string grid = std::to_string(config.width) + "x" + std::to_string(config.height);
@@ -104,7 +121,7 @@ namespace {
 
 template <class Env, class State>
 void check_env_state(const Env& env, const State& state) {
-  if constexpr (std::is_same_v<Env, Sailing>) check_state(env, state);
+  if constexpr (std::is_same_v<Env, Sailing> || std::is_same_v<Env, FiniteMdp>) check_state(env, state);
 }
 
 // Members every environment has (aags/env/episode.hpp, Environment concept).
@@ -116,6 +133,7 @@ void bind_environment_members(Class& cls) {
       .def(
           "actions",
           [](const Env& env, const State& state) {
+            check_env_state(env, state);
             const auto actions = env.actions(state);
             return std::vector<Action>(actions.begin(), actions.end());
           },
@@ -157,8 +175,11 @@ class PyEpisodeTracker {
     } else if (py::isinstance<GridWorld>(env_)) {
       const GridWorld& grid = env_.cast<const GridWorld&>();
       tracker_.emplace<EpisodeTracker<GridWorld>>(grid, start.cast<const GridState&>());
+    } else if (py::isinstance<FiniteMdp>(env_)) {
+      const FiniteMdp& mdp = env_.cast<const FiniteMdp&>();
+      tracker_.emplace<EpisodeTracker<FiniteMdp>>(mdp, start.cast<FiniteState>());
     } else {
-      throw py::type_error("EpisodeTracker: env must be aags.Sailing, aags.GridWorld or aags.GridTunnel");
+      throw py::type_error("EpisodeTracker: env must be aags.Sailing, aags.GridWorld, aags.GridTunnel or a textbook environment (aags.FiniteMdp)");
     }
   }
 
@@ -167,7 +188,7 @@ class PyEpisodeTracker {
         [&](auto& tracker) {
           if constexpr (!std::is_same_v<std::decay_t<decltype(tracker)>, std::monostate>) {
             using State = typename std::decay_t<decltype(tracker)>::State;
-            tracker.record(Transition<State>{next.cast<const State&>(), reward, terminal});
+            tracker.record(Transition<State>{next.cast<State>(), reward, terminal});
           }
         },
         tracker_);
@@ -187,8 +208,65 @@ class PyEpisodeTracker {
 
  private:
   py::object env_;  // keeps the environment alive
-  std::variant<std::monostate, EpisodeTracker<Sailing>, EpisodeTracker<GridWorld>> tracker_;
+  std::variant<std::monostate, EpisodeTracker<Sailing>, EpisodeTracker<GridWorld>, EpisodeTracker<FiniteMdp>> tracker_;
 };
+
+template <int Tag>
+void bind_textbook_class(py::module_& m, py::class_<FiniteMdp>& base, const char* python_name, const char* env_name,
+                         const std::string& header) {
+  (void)base;
+  // pybind11 keeps the pointer: the text must outlive the module.
+  const char* doc = (new std::string(header + "\n\n" + parameter_doc(env_name)))->c_str();
+  py::class_<TextbookEnvironment<Tag>, FiniteMdp>(m, python_name, doc)
+      .def(py::init([env_name](const py::kwargs& kwargs) {
+        return TextbookEnvironment<Tag>(make<FiniteMdp>(env_name, kwargs));
+      }))
+      .def_property_readonly_static("name", [env_name](py::handle) { return env_name; });
+}
+
+void bind_textbook(py::module_& m) {
+  py::class_<FiniteMdp> base(m, "FiniteMdp", R"doc(A textbook environment: an exact finite MDP (docs/ENVIRONMENTS.md, "Textbook environments").
+
+States are ints 0..num_states-1; env.transitions(state, action) lists every outcome of a
+step as (probability, next_state, reward, terminal), exactly the distribution env.step
+samples. Built by its subclasses: aags.FrozenLake, aags.Gambler, aags.RiverSwim,
+aags.SixArms, aags.CliffWalking, aags.WindyCorridor.)doc");
+  bind_environment_members<FiniteMdp>(base);
+  base.def(
+          "transitions",
+          [](const FiniteMdp& env, const FiniteState& state, Action action) {
+            check_state(env, state);
+            check_action(env, state, action);
+            py::list out;
+            for (const FiniteOutcome& o : env.outcomes(state.index, action)) {
+              out.append(py::make_tuple(o.probability, o.next, o.reward, o.terminal));
+            }
+            return out;
+          },
+          py::arg("state"), py::arg("action"),
+          "Every outcome of `action` in `state`: a list of (probability, next_state, reward, terminal); the "
+          "probabilities sum to 1.")
+      .def_property_readonly("num_states", &FiniteMdp::num_states, "States 0..num_states-1.")
+      .def_property_readonly("action_names", &FiniteMdp::action_names, "A name per action index (\"left\", ...).");
+  bind_textbook_class<0>(m, base, "FrozenLake", "frozenlake",
+                         "Gymnasium's FrozenLake-v1. Actions: 0 left, 1 down, 2 right, 3 up; state = row·ncol + col; "
+                         "reward 1 on entering G; H and G terminal.");
+  bind_textbook_class<1>(m, base, "Gambler", "gambler",
+                         "Sutton & Barto's gambler (Example 4.3). State = capital 0..goal; action a stakes a + 1, "
+                         "1..min(s, goal - s); reward 1 on reaching the goal; 0 and the goal terminal.");
+  bind_textbook_class<2>(m, base, "RiverSwim", "riverswim",
+                         "RiverSwim (Strehl & Littman 2008). Actions: 0 left (with the current), 1 right; start state 1; "
+                         "rewards 5 and 10000 scaled by 1/10000.");
+  bind_textbook_class<3>(m, base, "SixArms", "sixarms",
+                         "SixArms (Strehl & Littman 2008). State 0 is the centre, 1..6 the rooms; start 0; rewards "
+                         "50..6000 scaled by 1/6000.");
+  bind_textbook_class<4>(m, base, "CliffWalking", "cliff",
+                         "Gymnasium's CliffWalking, 4 × 12. Actions: 0 up, 1 right, 2 down, 3 left; -1 per step, -100 "
+                         "and back to the start on the cliff; the goal terminal; slip: a random direction.");
+  bind_textbook_class<5>(m, base, "WindyCorridor", "corridor",
+                         "The windy corridor of docs/PLANNERS.md. Actions: 0 left, 1 right (pushed back with "
+                         "probability push); -1 per step, +10 onto the goal (terminal).");
+}
 
 }  // namespace
 
@@ -279,6 +357,8 @@ rebuilds a state from its to_dict() record, e.g. one of a run_episode trace.)doc
         return GridTunnel(make<GridWorld>("grid_tunnel", kwargs));
       }))
       .def_property_readonly_static("name", [](py::handle) { return "grid_tunnel"; });
+
+  bind_textbook(m);
 
   py::class_<PyEpisodeTracker>(m, "EpisodeTracker", R"doc(Accumulates the episode metrics of docs/ALGORITHMS.md §8.
 

@@ -20,7 +20,9 @@ Planners on built-in environments or on simulators written in Python:
 
 Belief functions: aags.dist2belief, aags.MassFunction; confidence models:
 aags.confidence, aags.samples_needed, aags.ConfidenceModel; the criterion: aags.hurwicz.
-Environments: aags.Sailing, aags.GridWorld, aags.GridTunnel. Parameter names are those of
+Environments: aags.Sailing, aags.GridWorld, aags.GridTunnel; the textbook environments
+(aags.FiniteMdp, exact tables): aags.FrozenLake, aags.Gambler, aags.RiverSwim, aags.SixArms,
+aags.CliffWalking, aags.WindyCorridor. Parameter names are those of
 the command line's JSON configs; a bad value raises aags.InvalidArgument (a ValueError)
 with the command line's message, an output that cannot be written aags.IoError (an
 OSError). See docs/PYTHON.md.)doc";

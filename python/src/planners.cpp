@@ -246,7 +246,8 @@ class PythonPlanner final : public AnyPlanner {
 
   py::dict run_episode(std::uint64_t, std::optional<int>) override {
     throw py::type_error(
-        "planner.run_episode needs a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel); for a "
+        "planner.run_episode needs a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel, a textbook "
+        "environment of aags.FiniteMdp); for a "
         "Python simulator or a GymModel use aags.run_episode(planner, state=..., steps=...)");
   }
 
@@ -336,7 +337,8 @@ class GbopHandle : public PlannerHandle {
 std::string planner_doc(const char* header, const char* table) {
   std::string text = std::string(header) + "\n\n" + parameter_doc(table);
   text += R"doc(
-model: a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel) or a Python
+model: a built-in environment (aags.Sailing, aags.GridWorld, aags.GridTunnel, aags.FrozenLake,
+aags.Gambler, aags.RiverSwim, aags.SixArms, aags.CliffWalking, aags.WindyCorridor) or a Python
 simulator with actions(state), step(state, action, rng) -> (next_state, reward, terminal)
 and reward_bounds = (R_min, R_max); states are hashable values. config: an optional dict of
 the same keys (e.g. loaded from a JSON file), overridden by the keyword arguments. A bad key

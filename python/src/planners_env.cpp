@@ -1,4 +1,5 @@
-// Planners on the built-in environments (aags.Sailing, aags.GridWorld, aags.GridTunnel):
+// Planners on the built-in environments (aags.Sailing, aags.GridWorld, aags.GridTunnel, the
+// textbook environments of aags.FiniteMdp):
 // the planner template is instantiated with the concrete C++ environment, so nothing of
 // Python is on the hot path, and the GIL is released while planning. Ctrl-C raises
 // KeyboardInterrupt in the caller after the current trajectory (interrupt.hpp).
@@ -9,6 +10,7 @@
 #include <pybind11/stl.h>
 
 #include "aags/env/episode.hpp"
+#include "aags/env/finite_mdp.hpp"
 #include "aags/env/grid_world.hpp"
 #include "aags/env/sailing.hpp"
 #include "aags/error.hpp"
@@ -25,6 +27,13 @@ namespace {
 
 template <class State>
 State state_from(py::handle state) {
+  if constexpr (std::is_same_v<State, FiniteState>) {  // an int (bindings.hpp)
+    if (!py::isinstance<py::int_>(state) || py::isinstance<py::bool_>(state)) {
+      throw py::type_error("plan(state): expected a state of the planner's environment (an int), got " +
+                           py::repr(state).cast<std::string>());
+    }
+    return state.cast<FiniteState>();
+  } else {
   if constexpr (std::is_same_v<State, GridState>) {
     if (!py::isinstance<GridState>(state) && py::isinstance<py::tuple>(state) && py::len(state) == 2) {
       return GridState{py::cast<int>(state[py::int_(0)]), py::cast<int>(state[py::int_(1)])};
@@ -36,6 +45,7 @@ State state_from(py::handle state) {
                          py::repr(state).cast<std::string>());
   }
   return state.cast<const State&>();
+  }
 }
 
 template <class Config, class Env>
@@ -51,7 +61,7 @@ class EnvironmentPlanner final : public AnyPlanner {
 
   Decision plan(py::handle state) override {
     const State s = state_from<State>(state);
-    if constexpr (std::is_same_v<Env, Sailing>) check_state(env_, s);
+    if constexpr (std::is_same_v<Env, Sailing> || std::is_same_v<Env, FiniteMdp>) check_state(env_, s);
     InterruptibleCall interruptible;
     {
       py::gil_scoped_release release;
@@ -106,7 +116,7 @@ class EnvironmentPlanner final : public AnyPlanner {
 
  private:
   nlohmann::ordered_json environment_view() const {
-    if constexpr (std::is_same_v<Env, Sailing>) {
+    if constexpr (std::is_same_v<Env, Sailing> || std::is_same_v<Env, FiniteMdp>) {
       return inspect::environment_view(env_);
     } else {
       return inspect::environment_view(env_, "grid_world");  // the tunnel is a grid world with a trap
@@ -124,10 +134,12 @@ class EnvironmentPlanner final : public AnyPlanner {
 std::unique_ptr<AnyPlanner> make_environment_planner(PlannerKind kind, py::handle model, const nlohmann::json& json) {
   const bool is_sailing = py::isinstance<Sailing>(model);
   const bool is_grid = !is_sailing && py::isinstance<GridWorld>(model);
-  if (!is_sailing && !is_grid) return nullptr;
+  const bool is_finite = !is_sailing && !is_grid && py::isinstance<FiniteMdp>(model);
+  if (!is_sailing && !is_grid && !is_finite) return nullptr;
   return visit_config(kind, json, [&](auto config) -> std::unique_ptr<AnyPlanner> {
     using Config = decltype(config);
     if (is_sailing) return std::make_unique<EnvironmentPlanner<Config, Sailing>>(model.cast<const Sailing&>(), config);
+    if (is_finite) return std::make_unique<EnvironmentPlanner<Config, FiniteMdp>>(model.cast<const FiniteMdp&>(), config);
     return std::make_unique<EnvironmentPlanner<Config, GridWorld>>(model.cast<const GridWorld&>(), config);
   });
 }
