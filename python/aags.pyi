@@ -186,6 +186,84 @@ class GridTunnel(GridWorld):
     ) -> None: ...
     # END GENERATED
 
+class FiniteMdp(_Environment):
+    """A textbook environment: an exact finite MDP; states are ints 0..num_states-1."""
+    num_states: int
+    action_names: list[str]
+    initial_state: int
+    def reset(self) -> int: ...
+    def transitions(self, state: int, action: int) -> list[Tuple[float, int, float, bool]]: ...
+
+class FrozenLake(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init frozenlake (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        map: Union[str, Sequence[str]] = "4x4",  # the lake, top row first: S start, F frozen, H hole, G goal (Gymnasium's MAPS by name)
+        slippery: bool = True,  # the intended move or either perpendicular one, 1/3 each (false: the intended move)
+        time_limit: Optional[int] = None,  # steps of an episode (null: Gymnasium's, 200 for "8x8", else 100)
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class Gambler(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init gambler (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        goal: int = 100,  # capital that wins (reward 1, terminal)
+        p_heads: float = 0.4,  # probability that a flip wins the stake
+        start: Optional[int] = None,  # capital at the start (null: max(1, goal / 4))
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class RiverSwim(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init riverswim (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        states: int = 6,  # cells of the river (the paper's: 6)
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class SixArms(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init sixarms (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class CliffWalking(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init cliff (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        slip: float = 0.0,  # probability that the move is a uniformly random one of the four instead
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class WindyCorridor(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init corridor (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        cells: int = 20,  # cells; the start is cell 0, the goal (terminal) the last
+        push: float = 0.2,  # probability that the wind pushes a right move one cell back
+        reward_min: float = -1.0,  # declared R_min (the rewards are −1 and +10; below −1 declares looser bounds than the rewards)
+        time_limit: int = 150,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
 class EpisodeTracker:
     def __init__(self, env: _Environment, start: Any) -> None: ...
     def record(self, next_state: Any, reward: float, terminal: bool = False) -> None: ...
@@ -199,7 +277,7 @@ class Simulator(Protocol):
     def actions(self, state: Hashable) -> Sequence[int]: ...
     def step(self, state: Hashable, action: int, rng: Rng) -> Tuple[Hashable, float, bool]: ...
 
-Model = Union[Simulator, Sailing, GridWorld]
+Model = Union[Simulator, Sailing, GridWorld, FiniteMdp]
 
 class ActionStatistics:
     action: int

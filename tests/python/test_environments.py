@@ -158,3 +158,115 @@ def test_sailing_initial_wind_field_errors():
         aags.Sailing(size=[3, 2], initial_wind=[[0.5, 1, 2], [3, 4, 5]])
     with pytest.raises(ValueError, match=r"initial_wind = a string of 5 digits is invalid: expected W·H = 6 digits"):
         aags.Sailing(size=[3, 2], initial_wind="01234")
+
+
+# ---- The textbook environments (docs/ENVIRONMENTS.md, "Textbook environments") -------------
+
+TEXTBOOK = [
+    (aags.FrozenLake, "frozenlake"),
+    (aags.Gambler, "gambler"),
+    (aags.RiverSwim, "riverswim"),
+    (aags.SixArms, "sixarms"),
+    (aags.CliffWalking, "cliff"),
+    (aags.WindyCorridor, "corridor"),
+]
+
+
+def outcome_set(outcomes):
+    """transitions() as a set, probabilities rounded to 1e-12."""
+    return {(round(p, 12), nxt, r, t) for p, nxt, r, t in outcomes}
+
+
+def test_frozenlake_transitions_by_hand():
+    # Gymnasium's FrozenLake-v1 4x4 slippery: from (3, 2) = 14, right is down (stays at the
+    # bottom edge), right (onto G = 15, reward 1, terminal) or up (to 10), 1/3 each.
+    env = aags.FrozenLake()
+    assert isinstance(env, aags.FiniteMdp) and env.name == "frozenlake"
+    assert env.num_states == 16 and env.initial_state == 0 and env.reset() == 0
+    assert env.goal == (3, 3) and env.time_limit == 100 and env.reward_bounds == (0.0, 1.0)
+    assert env.action_names == ["left", "down", "right", "up"]
+    third = round(1 / 3, 12)
+    assert outcome_set(env.transitions(14, 2)) == {(third, 14, 0.0, False), (third, 15, 1.0, True), (third, 10, 0.0, False)}
+    # The corner, left: up and left both stay (one outcome, 2/3), down to 4.
+    assert outcome_set(env.transitions(0, 0)) == {(round(2 / 3, 12), 0, 0.0, False), (third, 4, 0.0, False)}
+    assert env.transitions(5, 3) == [(1.0, 5, 0.0, True)]  # a hole
+    assert aags.FrozenLake(map="8x8").time_limit == 200
+    lake = aags.FrozenLake(map=["SH", "FG"], slippery=False)
+    assert lake.transitions(0, 1) == [(1.0, 2, 0.0, False)] and lake.transitions(2, 2) == [(1.0, 3, 1.0, True)]
+    assert lake.config["map"] == ["SH", "FG"]
+
+
+def test_gambler_transitions_by_hand():
+    env = aags.Gambler(goal=16, p_heads=0.4, start=5)
+    assert env.initial_state == 5 and env.actions(5) == [0, 1, 2, 3, 4] and env.actions(12) == [0, 1, 2, 3]
+    assert outcome_set(env.transitions(12, 3)) == {(0.4, 16, 1.0, True), (0.6, 8, 0.0, False)}
+    assert outcome_set(env.transitions(5, 4)) == {(0.4, 10, 0.0, False), (0.6, 0, 0.0, True)}
+    assert aags.Gambler().initial_state == 25 and aags.Gambler(goal=16).initial_state == 4
+
+
+@pytest.mark.parametrize("cls,name", TEXTBOOK)
+def test_textbook_tables_sum_to_one_within_bounds(cls, name):
+    env = cls()
+    assert env.name == name
+    low, high = env.reward_bounds
+    for s in range(env.num_states):
+        for a in env.actions(s):
+            outcomes = env.transitions(s, a)
+            assert sum(p for p, _, _, _ in outcomes) == pytest.approx(1.0, abs=1e-12)
+            for p, nxt, r, _ in outcomes:
+                assert 0 < p <= 1 and 0 <= nxt < env.num_states and low <= r <= high
+
+
+# Upper 1e-4 quantiles of chi-square with 1..3 degrees of freedom.
+CHI2_CRITICAL = {1: 15.137, 2: 18.421, 3: 21.108}
+
+
+@pytest.mark.parametrize("env,state,action", [
+    (aags.FrozenLake(), 1, 1),
+    (aags.Gambler(), 25, 3),
+    (aags.RiverSwim(), 3, 1),
+    (aags.SixArms(), 0, 1),
+    (aags.CliffWalking(slip=0.2), 36, 1),
+    (aags.WindyCorridor(), 18, 1),
+])
+def test_textbook_steps_follow_transitions(env, state, action):
+    # Pearson's chi-square of 20000 steps at a fixed seed against transitions().
+    outcomes = env.transitions(state, action)
+    counts = {(nxt, r, t): 0 for _, nxt, r, t in outcomes}
+    rng = aags.Rng(7)
+    n = 20000
+    for _ in range(n):
+        key = env.step(state, action, rng)
+        assert key in counts, f"{env.name}: step drew {key}, not listed by transitions()"
+        counts[key] += 1
+    chi2 = sum((counts[(nxt, r, t)] - n * p) ** 2 / (n * p) for p, nxt, r, t in outcomes)
+    assert chi2 < CHI2_CRITICAL[len(outcomes) - 1]
+
+
+def test_textbook_planners_episodes_and_errors():
+    env = aags.Gambler(goal=16, start=5)
+    for planner in (aags.AAGS, aags.GBOP, aags.UCT):
+        decision = planner(env, budget=300, seed=1).plan(env.initial_state)
+        assert decision.action in env.actions(5) and decision.samples <= 300
+    lake = aags.FrozenLake()
+    uct = aags.UCT(lake, budget=100, seed=2)
+    episode = uct.run_episode(seed=3, max_steps=5)
+    assert 1 <= len(episode["actions"]) <= 5 and len(episode["positions"]) == len(episode["actions"]) + 1
+    uct.plan(lake.initial_state)
+    graph = uct.last_graph()
+    assert graph["environment"]["name"] == "frozenlake" and graph["environment"]["width"] == 4
+    tracker = aags.EpisodeTracker(lake, 0)
+    tracker.record(1, 0.0)
+    assert tracker.metrics["steps"] == 1
+    with pytest.raises(ValueError, match="state = 16 is invalid: expected a state of frozenlake in 0..15"):
+        lake.transitions(16, 0)
+    with pytest.raises(ValueError, match="state = -1 is invalid"):
+        uct.plan(-1)
+    with pytest.raises(TypeError, match="expected a state of the planner's environment"):
+        uct.plan("start")
+    with pytest.raises(ValueError, match="action = 5 is invalid"):
+        env.transitions(5, 5)
+    with pytest.raises(ValueError, match=r"gambler env-config: p_heads = 1 is invalid: must be in \(0, 1\)"):
+        aags.Gambler(p_heads=1)
+    with pytest.raises(ValueError, match="frozenlake env-config: map = "):
+        aags.FrozenLake(map=["SF", "FF"])
