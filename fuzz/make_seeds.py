@@ -169,6 +169,31 @@ STUDY = {
 }
 
 
+# ---- textbook_config_fuzz -------------------------------------------------------------------
+# One JSON document, handed to every textbook environment's table (a key of one is unknown to
+# the others, so each seed exercises one environment's accepting path and the rest's errors).
+TEXTBOOK = {
+    "empty": "{}",
+    "frozenlake_8x8": '{"map": "8x8", "slippery": true, "time_limit": null, "seed": 4}',
+    "frozenlake_custom": '{"map": ["SFH", "FFG", "HFF"], "slippery": false, "time_limit": 7}',
+    "frozenlake_two_starts": '{"map": ["SS", "FG"]}',
+    "frozenlake_ragged": '{"map": ["SFF", "G"]}',
+    "frozenlake_bad_letter": '{"map": ["SX", "FG"], "slippery": 1}',
+    "gambler_small": '{"goal": 16, "p_heads": 0.4, "start": 5, "time_limit": 50}',
+    "gambler_edges": '{"goal": 2, "p_heads": 0.999999, "start": 1}',
+    "gambler_bad_start": '{"goal": 10, "start": 10}',
+    "riverswim_long": '{"states": 40, "time_limit": 20}',
+    "riverswim_two": '{"states": 2}',
+    "sixarms": '{"time_limit": 1, "seed": 18446744073709551615}',
+    "cliff_slip": '{"slip": 0.25, "time_limit": 30}',
+    "cliff_slip_one": '{"slip": 1}',
+    "corridor_loose": '{"cells": 5, "push": 0.5, "reward_min": -2}',
+    "corridor_bad": '{"cells": 1, "push": 1, "reward_min": -0.5}',
+    "not_an_object": '[1, 2]',
+    "wrong_types": '{"map": 4, "goal": "x", "states": 2.5, "slip": null}',
+}
+
+
 # ---- submit_script_fuzz --------------------------------------------------------------------
 # Byte 0: bit 0 PBS, bits 1-3 shards - 1, bit 4 --trials; the rest is the value.
 def submit(value, pbs=False, shards=4, trials=False):
@@ -201,6 +226,7 @@ def main():
     write("kl_ball_fuzz", KL_BALL)
     write("study_config_fuzz", STUDY)
     write("submit_script_fuzz", SUBMIT)
+    write("textbook_config_fuzz", TEXTBOOK)
     for config in sorted(CONFIGS.glob("*.json")):
         shutil.copyfile(config, CORPUS / "study_config_fuzz" / ("config_" + config.name))
 
