@@ -75,7 +75,9 @@ class PyExplicitModel {
       throw py::type_error("aags.solve: model " + repr_of(model_) +
                            " has no exact transitions: it needs actions(state), transitions(state, action) -> "
                            "[(probability, next_state, reward, terminal), ...] and reward_bounds = (R_min, R_max); "
-                           "missing: " + missing);
+                           "missing: " + missing +
+                           " (the built-in environments that have them: aags.FiniteMdp's subclasses such as "
+                           "aags.FrozenLake(), or a name such as \"frozenlake\")");
     }
     actions_ = model_.attr("actions");
     transitions_ = model_.attr("transitions");

@@ -166,8 +166,11 @@ def test_builtin_frozenlake_matches_numpy_value_iteration(cli):
         assert random_value == pytest.approx(rv[0], abs=1e-8)
         assert states == 11
     assert out["optimal"] == py.optimal == [0]
-    # and from another state, by index (row 1, col 2 = 6)
+    # and from another state, by index (row 1, col 2 = 6); the environment object solves the same
     assert aags.solve("frozenlake", 6, gamma=GAMMA).value == pytest.approx(v[6], abs=1e-8)
+    lake = aags.FrozenLake()
+    assert aags.solve(lake, gamma=GAMMA).q == pytest.approx(list(q[0]), abs=1e-8)
+    assert aags.solve(lake, 6, gamma=GAMMA).q == pytest.approx(list(q[6]), abs=1e-8)
 
 
 def test_builtin_gambler_matches_numpy_value_iteration(cli):
@@ -182,6 +185,11 @@ def test_builtin_gambler_matches_numpy_value_iteration(cli):
         assert value == pytest.approx(v[start], abs=1e-8)
         assert qs == pytest.approx(list(q[start, :stakes]), abs=1e-8)
     assert out["actions"] == py.actions == list(range(stakes))
+    obj = aags.solve(aags.Gambler(**config), gamma=GAMMA)
+    assert obj.value == pytest.approx(v[start], abs=1e-8) and obj.optimal == [2, 4]
+    for s in range(1, goal):  # every start, as a state of the same object
+        solved = aags.solve(aags.Gambler(**config), s, gamma=GAMMA)
+        assert solved.q == pytest.approx(list(q[s, :min(s, goal - s)]), abs=1e-8)
     # Stakes 3 and 5 (actions 2 and 4) tie exactly (tests/solve_test.cpp derives it by hand).
     assert out["optimal"] == py.optimal == [2, 4]
     assert out["states"] == py.states == 15
@@ -220,6 +228,10 @@ def test_model_without_transitions_is_a_type_error():
 
     with pytest.raises(TypeError, match="missing: transitions"):
         aags.solve(Simulator(), 0)
+    with pytest.raises(TypeError, match="missing: transitions.*aags.FrozenLake"):
+        aags.solve(aags.Sailing())
+    with pytest.raises(TypeError, match="env_config is only for an environment given by name"):
+        aags.solve(aags.FrozenLake(), env_config={"slippery": False})
     with pytest.raises(TypeError, match="state is required"):
         aags.solve(FrozenLake())
     with pytest.raises(ValueError, match='model = "sailing" is invalid: has no exact transitions.*frozenlake'):
@@ -251,6 +263,8 @@ def test_option_errors():
         aags.solve(FrozenLake(), (0, 0), max_states=0)
     with pytest.raises(ValueError, match="state = 16 is invalid"):
         aags.solve("frozenlake", 16)
+    with pytest.raises(TypeError, match="state index"):
+        aags.solve(aags.FrozenLake(), (0, 0))
     with pytest.raises(ValueError, match="frozenlake env-config"):
         aags.solve("frozenlake", env_config={"slipery": True})
     with pytest.raises(ValueError, match="max_iterations = 1000 is invalid.*use gamma < 1"):
