@@ -1,8 +1,7 @@
 #pragma once
 // Exact solution of an explicit model (aags/model.hpp, ExplicitModel) from one start state:
-// the truth the truth suite scores planners against (docs/ALGORITHMS.md §10,
-// docs/ENVIRONMENTS.md "Exact solutions (`aags solve`)"). `aags solve` and Python's
-// aags.solve call it.
+// the truth the truth suite scores planners against (docs/ENVIRONMENTS.md, "Exact solutions
+// (`aags solve`)"). `aags solve` and Python's aags.solve call it.
 //
 //   1. Enumerate the states reachable from `start` (breadth first over transitions();
 //      a terminal transition's successor is not expanded: its value is 0, and it is not

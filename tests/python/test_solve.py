@@ -173,6 +173,20 @@ def test_builtin_frozenlake_matches_numpy_value_iteration(cli):
     assert aags.solve(lake, 6, gamma=GAMMA).q == pytest.approx(list(q[6]), abs=1e-8)
 
 
+def test_cli_readable_output(cli):
+    run = subprocess.run([cli, "solve", "--env", "frozenlake"], capture_output=True, text=True, check=True)
+    P, R, D = frozen_lake_arrays()
+    v, q = value_iteration(P, R, D, GAMMA)
+    lines = run.stdout.splitlines()
+    assert lines[0].startswith("frozenlake (gamma 0.95): V*(start) = ")
+    assert float(lines[0].split("= ")[1].split(",")[0]) == pytest.approx(v[0], abs=1e-9)
+    assert lines[1].startswith("states 11, ")
+    rows = [line.split() for line in lines[3:]]
+    assert [int(r[0]) for r in rows] == [0, 1, 2, 3]
+    assert [float(r[1]) for r in rows] == pytest.approx(list(q[0]), abs=1e-9)
+    assert [r[0] for r in rows if "optimal" in r] == ["0"]
+
+
 def test_builtin_gambler_matches_numpy_value_iteration(cli):
     goal, p, start = 16, 0.4, 5
     P, R, D = gambler_arrays(goal, p)
