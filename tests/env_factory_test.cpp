@@ -2,6 +2,7 @@
 // checks with messages naming the key, the value and what is allowed, and seeding.
 #include "aags/env/factory.hpp"
 
+#include <map>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -173,7 +174,11 @@ TEST(MakeEnv, VisitInstantiatesPerConcreteType) {
     const AnyEnvironment any = make_env(name);
     const int actions = std::visit(
         [](const auto& env) { return static_cast<int>(std::ranges::distance(env.actions(env.initial_state()))); }, any);
-    EXPECT_EQ(actions, name == "sailing" ? 3 : 5) << name;
+    // The textbook environments: their start states' actions (the gambler's 25 stakes at capital 25).
+    const std::map<std::string_view, int> textbook = {{"frozenlake", 4}, {"gambler", 25}, {"riverswim", 2},
+                                                      {"sixarms", 6},    {"cliff", 4},    {"corridor", 2}};
+    const auto it = textbook.find(name);
+    EXPECT_EQ(actions, it != textbook.end() ? it->second : name == "sailing" ? 3 : 5) << name;
   }
 }
 
