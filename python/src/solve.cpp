@@ -109,11 +109,14 @@ class PyExplicitModel {
     const py::object result = transitions_(state.value, action);
     const std::string where = "transitions(state " + repr_of(state.value) + ", action " + std::to_string(action) + ")";
     const std::string form = "expected a list of (probability, next_state, reward, terminal) tuples";
-    if (!py::isinstance<py::sequence>(result) || py::isinstance<py::str>(result)) {
+    if (py::isinstance<py::str>(result) || !(py::isinstance<py::sequence>(result) || py::isinstance<py::iterator>(result) ||
+                                              py::hasattr(result, "__iter__"))) {
       throw_invalid(where, repr_of(result), form);
     }
     std::vector<Outcome<State>> out;
-    const py::sequence items = result.cast<py::sequence>();
+    // Any iterable (a generator too) is read once into a list.
+    const py::sequence items =
+        py::isinstance<py::sequence>(result) ? result.cast<py::sequence>() : py::sequence(py::list(result));
     for (std::size_t i = 0; i < items.size(); ++i) {
       const py::object item = items[i];
       const std::string field = where + "[" + std::to_string(i) + "]";
@@ -132,7 +135,13 @@ class PyExplicitModel {
       Outcome<State> o;
       o.probability = number(0, "probability");
       o.reward = number(2, "reward");
-      o.next = SolveState::from(tuple[1]);
+      const py::object next = tuple[1];
+      if (PyObject_Hash(next.ptr()) == -1 && PyErr_Occurred()) {
+        PyErr_Clear();
+        throw py::type_error(field + " = " + repr_of(item) + ": its next_state " + repr_of(next) +
+                             " is not hashable (states must be hashable values)");
+      }
+      o.next = SolveState::from(next);
       const int terminal = PyObject_IsTrue(tuple[3].ptr());
       if (terminal < 0) throw py::error_already_set();
       o.terminal = terminal == 1;

@@ -268,6 +268,16 @@ def test_bad_transitions_name_the_state_and_action(outcomes, message):
         aags.solve(Broken(outcomes), "start")
 
 
+def test_generators_and_unhashable_states():
+    class Generating(FrozenLake):
+        def transitions(self, state, action):
+            yield from frozen_lake_outcomes(*state, action)
+
+    assert aags.solve(Generating(), (0, 0)).value == pytest.approx(aags.solve(FrozenLake(), (0, 0)).value, abs=1e-15)
+    with pytest.raises(TypeError, match=r"transitions\(state 'bad', action 2\)\[0\].*next_state \[1\] is not hashable"):
+        aags.solve(Broken([(1.0, [1], 0.0, True)]), "start")
+
+
 def test_option_errors():
     with pytest.raises(ValueError, match="gamma = 0 is invalid"):
         aags.solve(FrozenLake(), (0, 0), gamma=0.0)
