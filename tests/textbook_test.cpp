@@ -3,6 +3,7 @@
 // cliffwalking.py, Sutton & Barto Example 4.3, Strehl & Littman 2008 Fig. 1, the windy
 // corridor of docs/PLANNERS.md), invariants of every table, a χ² goodness-of-fit test that
 // step() samples what transitions() lists, and the config errors.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -224,6 +225,38 @@ TEST(FrozenLake, ChiSquareRejectsAWrongDistribution) {
   EXPECT_GT(chi2_of_steps(env, 1, 1, wrong, 40000, 12), chi2_critical(2));
 }
 
+// Undiscounted optimal values over `steps` steps (finite-horizon value iteration over
+// transitions(); a terminal successor is worth 0): the probability of reaching the goal in
+// time for the 0/1-reward environments.
+std::vector<double> optimal_values(const FiniteMdp& env, int steps) {
+  std::vector<double> v(static_cast<std::size_t>(env.num_states()), 0.0);
+  for (int t = 0; t < steps; ++t) {
+    std::vector<double> next(v.size(), 0.0);
+    for (int s = 0; s < env.num_states(); ++s) {
+      double best = -INFINITY;
+      for (const Action a : env.actions(FiniteState{s})) {
+        double q = 0.0;
+        for (const auto& o : env.transitions(FiniteState{s}, a)) {
+          q += o.probability * (o.reward + (o.terminal ? 0.0 : v[static_cast<std::size_t>(o.next.index)]));
+        }
+        best = std::max(best, q);
+      }
+      next[static_cast<std::size_t>(s)] = best;
+    }
+    v = std::move(next);
+  }
+  return v;
+}
+
+// Gymnasium's registrations state the optimal success rate within the time limit:
+// FrozenLake-v1 "optimum = 0.74" (100 steps), FrozenLake8x8-v1 "optimum = 0.91" (200 steps).
+TEST(FrozenLake, OptimalSuccessWithinTheTimeLimitIsGymnasiums) {
+  const FiniteMdp small = env_of("frozenlake");
+  EXPECT_NEAR(optimal_values(small, small.time_limit())[0], 0.74, 0.005);
+  const FiniteMdp big = env_of("frozenlake", {{"map", "8x8"}});
+  EXPECT_NEAR(optimal_values(big, big.time_limit())[0], 0.91, 0.005);
+}
+
 // ---- gambler: Sutton & Barto Example 4.3 ------------------------------------------------
 
 TEST(Gambler, Table) {
@@ -251,6 +284,17 @@ TEST(Gambler, Table) {
   expect_entry(small, 12, 3, {{0.25, 16, 1.0, true}, {0.75, 8, 0.0, false}});
   EXPECT_EQ(env_of("gambler", {{"goal", 16}}).initial_state().index, 4);
   EXPECT_EQ(env_of("gambler", {{"goal", 3}}).initial_state().index, 1);
+}
+
+// For p_heads < 1/2 bold play is optimal (Dubins & Savage; the policy of S&B Fig. 4.3), so
+// V*(s) is its success probability: V*(50) = 0.4, V*(25) = 0.4² = 0.16, V*(75) = 0.4 + 0.6·0.4
+// = 0.64 (undiscounted; 1000 sweeps of finite-horizon value iteration).
+TEST(Gambler, OptimalValuesAreBoldPlays) {
+  const std::vector<double> v = optimal_values(env_of("gambler"), 1000);
+  EXPECT_NEAR(v[50], 0.4, 1e-9);
+  EXPECT_NEAR(v[25], 0.16, 1e-9);
+  EXPECT_NEAR(v[75], 0.64, 1e-9);
+  EXPECT_NEAR(v[0], 0.0, 1e-12);
 }
 
 TEST(Gambler, StepsFollowTheTable) {
