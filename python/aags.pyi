@@ -186,10 +186,113 @@ class GridTunnel(GridWorld):
     ) -> None: ...
     # END GENERATED
 
+class FiniteMdp(_Environment):
+    """A textbook environment: an exact finite MDP; states are ints 0..num_states-1."""
+    num_states: int
+    action_names: list[str]
+    initial_state: int
+    def reset(self) -> int: ...
+    def transitions(self, state: int, action: int) -> list[Tuple[float, int, float, bool]]: ...
+
+class FrozenLake(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init frozenlake (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        map: Union[str, Sequence[str]] = "4x4",  # the lake, top row first: S start, F frozen, H hole, G goal (Gymnasium's MAPS by name)
+        slippery: bool = True,  # the intended move or either perpendicular one, 1/3 each (false: the intended move)
+        time_limit: Optional[int] = None,  # steps of an episode (null: Gymnasium's, 200 for "8x8", else 100)
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class Gambler(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init gambler (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        goal: int = 100,  # capital that wins (reward 1, terminal)
+        p_heads: float = 0.4,  # probability that a flip wins the stake
+        start: Optional[int] = None,  # capital at the start (null: max(1, goal / 4))
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class RiverSwim(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init riverswim (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        states: int = 6,  # cells of the river (the paper's: 6)
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class SixArms(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init sixarms (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class CliffWalking(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init cliff (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        slip: float = 0.0,  # probability that the move is a uniformly random one of the four instead
+        time_limit: int = 100,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
+class WindyCorridor(FiniteMdp):
+    # BEGIN GENERATED aags params: pyi-init corridor (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    def __init__(
+        self,
+        *,
+        cells: int = 20,  # cells; the start is cell 0, the goal (terminal) the last
+        push: float = 0.2,  # probability that the wind pushes a right move one cell back
+        reward_min: float = -1.0,  # declared R_min (the rewards are −1 and +10; below −1 declares looser bounds than the rewards)
+        time_limit: int = 150,  # steps of an episode
+        seed: int = 0,  # unused (the layout is fixed); accepted like every environment's seed
+    ) -> None: ...
+    # END GENERATED
+
 class EpisodeTracker:
     def __init__(self, env: _Environment, start: Any) -> None: ...
     def record(self, next_state: Any, reward: float, terminal: bool = False) -> None: ...
     metrics: dict
+
+# ---- Exact solutions (docs/PYTHON.md, "Exact solutions") --------------------------------
+
+class ExplicitModel(Protocol):
+    """What aags.solve needs of a Python model (step() is not needed)."""
+    reward_bounds: Tuple[float, float]
+    def actions(self, state: Hashable) -> Sequence[int]: ...
+    def transitions(self, state: Hashable, action: int) -> Sequence[Tuple[float, Hashable, float, bool]]: ...
+
+class Solution:
+    """V*, Q* and the uniform-random policy's value at the solved state."""
+    value: float                 # V*(state)
+    actions: list[int]           # the state's actions, in the model's order
+    q: list[float]               # Q*(state, a), one per entry of actions
+    optimal: list[int]           # every action within 1e-9·(1 + |V*|) of V*
+    random_value: float          # the uniform-random policy's value at the state
+    random_q: list[float]        # its Q, one per entry of actions
+    states: int                  # states reachable from the state
+    iterations: int              # sweeps of the optimal-value iteration
+    residual: float              # its final Bellman residual
+    gamma: float
+    def to_dict(self) -> dict: ...
+
+def solve(model: Union[str, ExplicitModel], state: Any = None, gamma: float = 0.95, max_states: int = 1000000,
+          tolerance: float = 1e-10, max_iterations: int = 100000, env_config: Optional[dict] = None) -> Solution: ...
 
 # ---- Planners -------------------------------------------------------------------------
 
@@ -199,7 +302,7 @@ class Simulator(Protocol):
     def actions(self, state: Hashable) -> Sequence[int]: ...
     def step(self, state: Hashable, action: int, rng: Rng) -> Tuple[Hashable, float, bool]: ...
 
-Model = Union[Simulator, Sailing, GridWorld]
+Model = Union[Simulator, Sailing, GridWorld, FiniteMdp]
 
 class ActionStatistics:
     action: int
