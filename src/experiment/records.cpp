@@ -1,10 +1,14 @@
 // The record of one job of a study (the line of trials.jsonl) and its episode trace
 // (include/aags/experiment/runner.hpp lists the fields; seeds: study.hpp).
 #include <cctype>
+#include <cmath>
+#include <optional>
+#include <type_traits>
 
 #include "aags/env/factory.hpp"
 #include "aags/experiment/episode_runner.hpp"
 #include "aags/experiment/runner.hpp"
+#include "aags/experiment/truth.hpp"
 #include "aags/planners/planner_registry.hpp"
 
 namespace aags::experiment {
@@ -36,11 +40,34 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   const EpisodeOptions options{.steps = config.steps, .record_trace = record_trace, .record_decisions = record_decisions};
   // Mode "decisions" (study.hpp): the first decision goes into the record whole.
   json first_decision;
+  // Explicit models (truth.hpp): the regret of the first action and, in episodes, the score
+  // of the discounted return Σ γ^t r_t at the study's truth discount.
+  json truth;
   EpisodeResult episode = with_env_and_named_planner(env, entry.planner, resolved, [&](const auto& concrete, auto& planner) {
+    using E = std::decay_t<decltype(concrete)>;
     Rng env_rng(seeds.env_steps);
-    return run_episode(concrete, planner, env_rng, options, [&](const Decision& decision, const auto&) {
+    std::optional<Action> first_action;
+    double discounted_return = 0.0, discount = 1.0;
+    EpisodeResult result = run_episode(concrete, planner, env_rng, options, [&](const Decision& decision, const auto& transition) {
       if (config.mode == StudyMode::decisions && first_decision.is_null()) first_decision = json(to_json(decision));
+      if (!first_action) first_action = decision.action;
+      discounted_return += discount * transition.reward;
+      discount *= config.gamma;
     });
+    if constexpr (ExplicitModel<E>) {
+      if (first_action) {
+        const auto start = concrete.initial_state();
+        const std::string key = truth_key(config.env, config.env_config, describe_pose(concrete, start), config.gamma);
+        const std::shared_ptr<const Solution> solution = cached_solution(key, [&] {
+          SolveOptions solve_options;
+          solve_options.gamma = config.gamma;
+          return solve(concrete, start, solve_options);
+        });
+        truth = truth_fields(*solution, concrete.reward_bounds(), config.gamma, *first_action,
+                             config.mode == StudyMode::episodes ? std::optional(discounted_return) : std::nullopt);
+      }
+    }
+    return result;
   });
 
   json record = {{"label", entry.label},
@@ -56,6 +83,7 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   const json statistics = decision_statistics_json(episode);
   for (const auto& [key, value] : statistics.items()) record[key] = value;
   if (config.mode == StudyMode::decisions) record["decision"] = std::move(first_decision);
+  for (const auto& [key, value] : truth.items()) record[key] = value;
   if (record_trace && trace_out) {
     // Everything `aags plan --from-trace` needs to rebuild the problem and the planner.
     episode.trace["env"] = config.env;

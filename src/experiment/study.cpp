@@ -127,7 +127,7 @@ TrialSeeds trial_seeds(std::uint64_t master_seed, int trial, const std::string& 
 
 StudyConfig StudyConfig::from_json(const json& input) {
   if (!input.is_object()) throw_invalid("config", input.dump().substr(0, 80), "expected a JSON object");
-  params::check_keys(input, {"env", "env_config", "trials", "steps", "mode", "master_seed", "planners", "description"});
+  params::check_keys(input, {"env", "env_config", "trials", "steps", "mode", "master_seed", "gamma", "planners", "description"});
   StudyConfig config;
   config.env = read_string(require(input, "", "env"), "env");
   config.env_config = input.value("env_config", json::object());
@@ -142,6 +142,14 @@ StudyConfig StudyConfig::from_json(const json& input) {
     throw_invalid("master_seed", seed.dump(), "expected a non-negative integer");
   }
   config.master_seed = seed.get<std::uint64_t>();
+  if (const auto gamma = input.find("gamma"); gamma != input.end()) {
+    // The truth's values R/(1-γ) need γ < 1; γ = 0 would score the first reward alone.
+    if (!gamma->is_number() || !(gamma->get<double>() > 0.0 && gamma->get<double>() < 1.0)) {
+      throw_invalid("gamma", gamma->dump(),
+                    "expected a number in (0, 1): the discount of the exact solution that scores the planners");
+    }
+    config.gamma = gamma->get<double>();
+  }
 
   // The environment config is checked by building trial 0's environment.
   json env_config = config.env_config;
@@ -208,6 +216,7 @@ json StudyConfig::to_json() const {
   // Only when not the default: an episodes study's config.json is what it always was, so
   // --resume and aags merge accept directories written before the key existed.
   if (mode == StudyMode::decisions) out["mode"] = "decisions";
+  if (gamma != kDefaultTruthGamma) out["gamma"] = gamma;  // likewise (study.hpp)
   return out;
 }
 

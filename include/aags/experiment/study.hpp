@@ -9,6 +9,7 @@
 //     "steps": 100,                        // steps per episode, >= 1 (default: the env's time_limit)
 //     "mode": "episodes",                  // or "decisions": only the first decision per trial
 //     "master_seed": 2023,                 // non-negative integer
+//     "gamma": 0.95,                       // the truth's discount (explicit models only, below)
 //     "planners": [                        // >= 1 entries
 //       {"label": "UCT", "planner": "uct", "params": {"c": 8, "rollout": 25}},
 //       {"label": "AAGS α={alpha}", "planner": "aags", "params": {"horizon": 50},
@@ -32,6 +33,14 @@
 // resumed or merged study must not mix them (config.json carries "mode"; it is written only
 // when not "episodes", so the config.json of an episodes study is unchanged).
 //
+// Truth (docs/EXPERIMENTS.md "Planning quality: the truth suite"): on an environment with
+// exact transitions (aags::ExplicitModel, aags/model.hpp) each record also carries the first
+// decision's simple regret and, in mode "episodes", the episode's normalised score, against
+// aags::solve's exact solution at the discount `gamma` (default kDefaultTruthGamma, in
+// (0, 1)), whatever discount the planners themselves use. `gamma` is written to config.json
+// only when it is not the default, so the config.json of a study written before the key
+// existed is unchanged (and still resumes and merges).
+//
 // Seeds (the paired design of §9: every planner meets the same problem):
 //   trial seed    t_i    = derive_seed(master, {i})            -> env_config "seed": start,
 //                                                                 goal, initial wind
@@ -49,6 +58,7 @@
 namespace aags::experiment {
 
 inline constexpr std::size_t kMaxEntries = 10000;  // planner entries after sweep expansion
+inline constexpr double kDefaultTruthGamma = 0.95;  // "gamma": the discount of regret and score
 
 enum class StudyMode { episodes, decisions };
 
@@ -65,6 +75,7 @@ struct StudyConfig {
   int steps = 0;  // 0 in a config means "the environment's time_limit"; resolved by from_json
   StudyMode mode = StudyMode::episodes;
   std::uint64_t master_seed = 0;
+  double gamma = kDefaultTruthGamma;  // the truth's discount (regret and score; header comment)
   std::vector<PlannerEntry> entries;  // expanded: no sweeps left
 
   // Parses, expands sweeps, resolves `steps`, and validates everything (env config and
