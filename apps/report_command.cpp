@@ -73,6 +73,18 @@ void add_report_command(CLI::App& app) {
         item["h_margin"] = e.h_margin ? nlohmann::json(*e.h_margin) : nlohmann::json();
         item["vacuous_fraction"] = e.vacuous_fraction ? nlohmann::json(*e.vacuous_fraction) : nlohmann::json();
         item["baseline"] = e.baseline ? nlohmann::json(*e.baseline) : nlohmann::json();
+        // Planning quality (truth.hpp): only in studies whose records have it.
+        const auto optional_interval = [](const std::optional<experiment::Interval>& i) {
+          return i ? interval_json(*i) : nlohmann::json();
+        };
+        if (report.has_score) {
+          item["score"] = optional_interval(e.score);
+          item["score_difference"] = optional_interval(e.score_difference);
+        }
+        if (report.has_regret) {
+          item["regret"] = optional_interval(e.regret);
+          item["regret_difference"] = optional_interval(e.regret_difference);
+        }
         if (report.reference) {
           if (e.agreement) {
             const experiment::Agreement& a = *e.agreement;

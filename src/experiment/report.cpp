@@ -64,6 +64,33 @@ std::optional<double> diagnostics_mean(const std::map<int, const json*>& trials,
   return sum / static_cast<double>(n);
 }
 
+// record[key] where it is a number (truth.hpp: records on explicit models; a null score is
+// a problem where the random policy is optimal).
+std::optional<double> optional_metric(const json& record, const char* key) {
+  const auto it = record.find(key);
+  if (it == record.end() || !it->is_number()) return std::nullopt;
+  return it->get<double>();
+}
+
+// Mean and CI of record[key] over the trials that have it, and the paired difference to the
+// baseline's records over the trials both have.
+void truth_summary(const std::map<int, const json*>& trials, const std::map<int, const json*>* base, const char* key,
+                   std::uint64_t seed, std::uint64_t difference_seed, std::optional<Interval>& mean,
+                   std::optional<Interval>& difference) {
+  std::vector<double> values, differences;
+  for (const auto& [trial, record] : trials) {
+    const std::optional<double> x = optional_metric(*record, key);
+    if (!x) continue;
+    values.push_back(*x);
+    if (!base) continue;
+    const auto other = base->find(trial);
+    if (other == base->end()) continue;
+    if (const std::optional<double> y = optional_metric(*other->second, key)) differences.push_back(*x - *y);
+  }
+  if (!values.empty()) mean = bootstrap_mean(values, seed);
+  if (!differences.empty()) difference = bootstrap_mean(differences, difference_seed);
+}
+
 struct Entry {
   std::string label;
   std::string planner;
@@ -322,6 +349,13 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
         summary.reef_difference = bootstrap_mean(reef_diff, derive_seed(kBootstrapSeed, {id, 3}));
       }
     }
+    const std::map<int, const json*>* base = summary.baseline ? &by_label[*summary.baseline] : nullptr;
+    truth_summary(trials, base, "score", derive_seed(kBootstrapSeed, {id, 4}), derive_seed(kBootstrapSeed, {id, 5}),
+                  summary.score, summary.score_difference);
+    truth_summary(trials, base, "regret", derive_seed(kBootstrapSeed, {id, 6}), derive_seed(kBootstrapSeed, {id, 7}),
+                  summary.regret, summary.regret_difference);
+    report.has_score = report.has_score || summary.score.has_value();
+    report.has_regret = report.has_regret || summary.regret.has_value();
     if (report.reference) {
       std::vector<std::int64_t> mine, theirs;
       const auto& reference = first_action[*report.reference];
@@ -396,6 +430,14 @@ std::string format_table(const StudyReport& report) {
                 ("reward - " + base).substr(0, 30).c_str(), ("reef - " + base).substr(0, 24).c_str(), "ms/dec", "samples",
                 "h_margin", "vacuous");
   out += line;
+  if (report.has_score) {
+    std::snprintf(line, sizeof line, "  %-24s %-26s", "score [95% CI]", ("score - " + base).substr(0, 26).c_str());
+    out += line;
+  }
+  if (report.has_regret) {
+    std::snprintf(line, sizeof line, "  %-24s", "regret [95% CI]");
+    out += line;
+  }
   if (report.reference) {
     std::string header = agreement_header;
     header.resize(agreement_width, ' ');
@@ -416,6 +458,18 @@ std::string format_table(const StudyReport& report) {
                   1000.0 * e.median_decision_seconds, e.samples_per_decision, optional_text(e.h_margin).c_str(),
                   optional_text(e.vacuous_fraction).c_str());
     out += line;
+    const auto optional_interval = [](const std::optional<Interval>& i) {
+      return i ? interval_text(*i, "%.3f [%.3f, %.3f]") : std::string("-");
+    };
+    if (report.has_score) {
+      std::snprintf(line, sizeof line, "  %-24s %-26s", optional_interval(e.score).c_str(),
+                    optional_interval(e.score_difference).c_str());
+      out += line;
+    }
+    if (report.has_regret) {
+      std::snprintf(line, sizeof line, "  %-24s", optional_interval(e.regret).c_str());
+      out += line;
+    }
     if (report.reference) out += agreement_text(e.agreement, agreement_width);
     out += '\n';
   }
@@ -427,6 +481,8 @@ std::string format_csv(const StudyReport& report) {
       "label,planner,trials,reward_mean,reward_low,reward_high,reef_mean,reef_low,reef_high,baseline,paired,"
       "reward_diff_mean,reward_diff_low,reward_diff_high,reef_diff_mean,reef_diff_low,reef_diff_high,"
       "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction";
+  if (report.has_score) out += ",score_mean,score_low,score_high,score_diff_mean,score_diff_low,score_diff_high";
+  if (report.has_regret) out += ",regret_mean,regret_low,regret_high,regret_diff_mean,regret_diff_low,regret_diff_high";
   if (report.reference) out += ",reference,compared,agreed,agreement,agreement_low,agreement_high,chance,kappa";
   out += '\n';
   auto number = [](double x) {
@@ -451,6 +507,8 @@ std::string format_csv(const StudyReport& report) {
            interval(e.reward_difference) + "," + interval(e.reef_difference) + "," +
            (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
            (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "");
+    if (report.has_score) out += "," + interval(e.score) + "," + interval(e.score_difference);
+    if (report.has_regret) out += "," + interval(e.regret) + "," + interval(e.regret_difference);
     if (report.reference) {
       const auto& a = e.agreement;
       out += "," + quoted(*report.reference) + "," + (a ? std::to_string(a->compared) : "0") + "," +

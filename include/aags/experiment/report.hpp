@@ -89,6 +89,14 @@ struct EntrySummary {
   std::optional<double> h_margin;
   std::optional<double> vacuous_fraction;
   std::optional<Agreement> agreement;  // with ReportOptions::reference
+  // Planning quality (truth.hpp; studies on environments with exact transitions): the mean
+  // and bootstrap CI of the records' "score" (mode "episodes"; records with a null score
+  // are left out) and "regret" (the first decision's), and their paired differences to the
+  // baseline over the trials both have; none when no record has the field.
+  std::optional<Interval> score;
+  std::optional<Interval> regret;
+  std::optional<Interval> score_difference;
+  std::optional<Interval> regret_difference;
 };
 
 struct StudyReport {
@@ -96,6 +104,8 @@ struct StudyReport {
   std::optional<std::string> pair_by;
   std::optional<std::string> reference;
   std::size_t expected_trials = 0;  // trials of config.json
+  bool has_score = false;   // some entry has a score (the table's and CSV's score columns)
+  bool has_regret = false;  // ... a regret
   std::vector<EntrySummary> entries;  // in config order
 };
 
@@ -121,10 +131,15 @@ StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::
 StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::json>& records,
                       const std::optional<std::string>& baseline, std::string_view baseline_field = "baseline");
 
-// The table of `aags report`; with a reference, the columns agreement [95% CI], chance, kappa.
+// The table of `aags report`; with scores / regrets (StudyReport::has_score, has_regret) the
+// columns score [95% CI], score - baseline, regret [95% CI]; with a reference, the columns
+// agreement [95% CI], chance, kappa.
 std::string format_table(const StudyReport& report);
-// One row per entry; with a reference, the columns reference, compared, agreed, agreement,
-// agreement_low, agreement_high, chance, kappa after the others.
+// One row per entry; with scores, the columns score_mean, score_low, score_high,
+// score_diff_mean, score_diff_low, score_diff_high, and with regrets regret_mean, regret_low,
+// regret_high, regret_diff_mean, regret_diff_low, regret_diff_high, after the diagnostics;
+// with a reference, the columns reference, compared, agreed, agreement, agreement_low,
+// agreement_high, chance, kappa after the others.
 std::string format_csv(const StudyReport& report);
 
 }  // namespace aags::experiment
