@@ -166,6 +166,9 @@ STUDY = {
     "study_wrong_types": '{"env": 3, "trials": "many", "planners": {"label": 1}}',
     "study_bad_label": '{"env": "grid_tunnel", "planners": [{"label": "", "planner": "uct"}]}',
     "malformed": '{"env": "sailing", "trials": 3,,}',
+    "study_truth_gamma": '{"env": "grid_world", "env_config": {"size": 4}, "trials": 2, "mode": "decisions",'
+                         ' "master_seed": 1, "gamma": 0.9, "planners": [{"planner": "uct", "sweep": {"budget": [10, 20]}}]}',
+    "study_bad_gamma": '{"env": "grid_world", "trials": 1, "master_seed": 1, "gamma": 1.0, "planners": [{"planner": "uct"}]}',
 }
 
 
