@@ -1,0 +1,226 @@
+#!/usr/bin/env python3
+"""Figures of the truth suite: score and regret against the budget (docs/EXPERIMENTS.md
+"Planning quality: the truth suite").
+
+    /usr/bin/python3 scripts/plot_suite.py OUT [--out FIGDIR] [--labels REGEX] [--split-alpha]
+
+OUT is a directory written by scripts/run_suite.py (its <env>-<mode>/ study directories),
+or a single study directory. Writes into OUT/figures/ (or FIGDIR):
+
+* suite_score.png: the mean episode score (J - J_random)/(V* - J_random) against the budget
+  (log x), one panel per environment, one line per planner setting (the entry labels without
+  " budget=N"), bands the 95% percentile-bootstrap interval of the mean over the trials
+  (2 000 resamples, fixed seed); from the studies of mode "episodes".
+* suite_regret.png: the first decision's normalised simple regret likewise, from the
+  studies of mode "decisions" (those of mode "episodes" where an environment has none),
+  as Leurent & Maillard (2020) plot simple regret against the budget.
+* with --split-alpha, suite_score_by_alpha.png and suite_regret_by_alpha.png: one row per
+  environment, one column per AAGS alpha (UCT and GBOP in every column), for readability.
+
+A figure is written only when some record has its metric. --labels keeps the settings whose
+label (without " budget=N") matches the regular expression (re.search).
+"""
+
+import argparse
+import json
+import re
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+BUDGET = re.compile(r" budget=[^ ]+")
+ALPHA = re.compile(r" alpha=([^ ]+)")
+
+
+def fail(message):
+    print(f"plot_suite.py: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def read_study(directory):
+    config = json.loads((directory / "config.json").read_text())
+    records = [json.loads(line) for line in (directory / "trials.jsonl").read_text().splitlines() if line.strip()]
+    return config, records
+
+
+def bootstrap(values, rng, resamples=2000):
+    values = np.asarray(values, dtype=float)
+    if len(values) == 1:
+        return values[0], values[0], values[0]
+    means = values[rng.integers(0, len(values), size=(resamples, len(values)))].mean(axis=1)
+    return values.mean(), np.quantile(means, 0.025), np.quantile(means, 0.975)
+
+
+def series_of(config, records, metric):
+    """setting -> budget -> values of the metric, over the records that have it."""
+    budgets = {e["label"]: e["params"].get("budget") for e in config["planners"]}
+    planners = {e["label"]: e["planner"] for e in config["planners"]}
+    data = {}
+    kinds = {}
+    for record in records:
+        value = record.get(metric)
+        if not isinstance(value, (int, float)):
+            continue
+        label = record["label"]
+        budget = budgets.get(label) or record.get("params", {}).get("budget")
+        setting = BUDGET.sub("", label)
+        data.setdefault(setting, {}).setdefault(budget, []).append(value)
+        kinds[setting] = planners.get(label, record.get("planner"))
+    return data, kinds
+
+
+def studies(root):
+    """env -> mode -> study directory."""
+    found = {}
+    candidates = [root] if (root / "config.json").exists() else sorted(p for p in root.iterdir() if (p / "config.json").exists())
+    for directory in candidates:
+        if not (directory / "trials.jsonl").exists():
+            continue
+        config = json.loads((directory / "config.json").read_text())
+        found.setdefault(config["env"], {})[config.get("mode", "episodes")] = directory
+    return found
+
+
+def colour_of(settings, kinds):
+    """UCT black, GBOP grey, each AAGS family its colour map, darker for larger alpha."""
+    maps = ["Blues", "Reds", "Greens", "Purples", "Oranges", "YlOrBr", "PuRd", "BuGn", "Greys", "RdPu", "GnBu"]
+    families = []
+    for s in settings:
+        if kinds.get(s) == "aags":
+            family = ALPHA.sub("", s)
+            if family not in families:
+                families.append(family)
+    colours = {}
+    for s in settings:
+        if kinds.get(s) == "uct":
+            colours[s] = ("black", "-")
+        elif kinds.get(s) == "gbop":
+            colours[s] = ("0.55", "-")
+        else:
+            family = ALPHA.sub("", s)
+            alpha = ALPHA.search(s)
+            a = float(alpha.group(1)) if alpha else 0.5
+            cmap = plt.get_cmap(maps[families.index(family) % len(maps)])
+            colours[s] = (cmap(0.35 + 0.6 * a), "-" if families.index(family) < len(maps) else "--")
+    return colours
+
+
+def draw(ax, data, kinds, colours, rng, keep):
+    for setting in sorted(data, key=lambda s: (kinds.get(s) != "uct", kinds.get(s) != "gbop", s)):
+        if not keep(setting):
+            continue
+        budgets = sorted(b for b in data[setting] if b is not None)
+        if not budgets:
+            continue
+        stats = np.array([bootstrap(data[setting][b], rng) for b in budgets])
+        colour, style = colours[setting]
+        ax.plot(budgets, stats[:, 0], style, color=colour, marker="o", markersize=3, linewidth=1.2, label=setting)
+        ax.fill_between(budgets, stats[:, 1], stats[:, 2], color=colour, alpha=0.15, linewidth=0)
+    ax.set_xscale("log")
+    ax.grid(True, which="both", alpha=0.3)
+
+
+METRICS = {"score": ("episodes", "score (1 = optimal, 0 = random)"),
+           "regret": ("decisions", "simple regret of the first decision")}
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("dir")
+    parser.add_argument("--out")
+    parser.add_argument("--labels", help="keep the settings whose label matches (re.search)")
+    parser.add_argument("--split-alpha", action="store_true")
+    args = parser.parse_args()
+    root = Path(args.dir)
+    if not root.is_dir():
+        fail(f"DIR = {root} is invalid: expected a directory written by scripts/run_suite.py or aags experiment")
+    found = studies(root)
+    if not found:
+        fail(f"DIR = {root} is invalid: no study directory (config.json and trials.jsonl) in it")
+    pattern = re.compile(args.labels) if args.labels else None
+    keep = (lambda s: pattern.search(s) is not None) if pattern else (lambda s: True)
+    out = Path(args.out) if args.out else root / "figures"
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    for metric, (preferred, ylabel) in METRICS.items():
+        per_env = {}
+        for env, modes in sorted(found.items()):
+            order = [preferred] + [m for m in modes if m != preferred]
+            for mode in order:
+                if mode not in modes:
+                    continue
+                data, kinds = series_of(*read_study(modes[mode]), metric)
+                if data:
+                    per_env[env] = (data, kinds, mode)
+                    break
+        if not per_env:
+            continue
+        if pattern and not any(keep(s) for data, _, _ in per_env.values() for s in data):
+            fail(f"--labels = {args.labels} is invalid: matches no setting")
+        all_settings = sorted({s for data, _, _ in per_env.values() for s in data})
+        all_kinds = {s: k for _, kinds, _ in per_env.values() for s, k in kinds.items()}
+        colours = colour_of(all_settings, all_kinds)
+        envs = list(per_env)
+        columns = min(3, len(envs))
+        rows = (len(envs) + columns - 1) // columns
+        figure, axes = plt.subplots(rows, columns, figsize=(5.2 * columns + 3.2, 3.6 * rows), squeeze=False)
+        rng = np.random.default_rng(20260101)
+        for k, env in enumerate(envs):
+            ax = axes[k // columns][k % columns]
+            data, kinds, mode = per_env[env]
+            draw(ax, data, kinds, colours, rng, keep)
+            ax.set_title(f"{env} ({mode})")
+            ax.set_xlabel("budget (samples per decision)")
+            ax.set_ylabel(ylabel)
+        for k in range(len(envs), rows * columns):
+            axes[k // columns][k % columns].axis("off")
+        handles, labels = axes[0][0].get_legend_handles_labels()
+        figure.legend(handles, labels, loc="center right", fontsize=7, frameon=False)
+        figure.tight_layout(rect=(0, 0, 1 - 3.2 / (5.2 * columns + 3.2), 1))
+        path = out / f"suite_{metric}.png"
+        figure.savefig(path, dpi=110)
+        plt.close(figure)
+        written.append(path)
+
+        if args.split_alpha:
+            alphas = sorted({float(ALPHA.search(s).group(1)) for s in all_settings if ALPHA.search(s)})
+            if alphas:
+                figure, axes = plt.subplots(len(envs), len(alphas), figsize=(3.6 * len(alphas) + 3, 2.9 * len(envs)),
+                                            squeeze=False, sharex=True)
+                for i, env in enumerate(envs):
+                    data, kinds, mode = per_env[env]
+                    for j, a in enumerate(alphas):
+                        def in_column(s, a=a):
+                            match = ALPHA.search(s)
+                            return keep(s) and (match is None or float(match.group(1)) == a)
+                        draw(axes[i][j], data, kinds, colours, rng, in_column)
+                        axes[i][j].set_title(f"{env}, AAGS alpha = {a:g}", fontsize=9)
+                        if j == 0:
+                            axes[i][j].set_ylabel(metric)
+                handles, labels = [], []
+                for ax in axes.flat:
+                    for h, l in zip(*ax.get_legend_handles_labels()):
+                        name = ALPHA.sub("", l)
+                        if name not in labels:
+                            handles.append(h)
+                            labels.append(name)
+                figure.legend(handles, labels, loc="center right", fontsize=7, frameon=False)
+                figure.tight_layout(rect=(0, 0, 1 - 3 / (3.6 * len(alphas) + 3), 1))
+                path = out / f"suite_{metric}_by_alpha.png"
+                figure.savefig(path, dpi=100)
+                plt.close(figure)
+                written.append(path)
+    if not written:
+        fail(f"DIR = {root} is invalid: no record has a score or a regret (a study on an environment with exact "
+             "transitions writes them)")
+    for path in written:
+        print(path)
+
+
+if __name__ == "__main__":
+    main()
