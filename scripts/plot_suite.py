@@ -14,6 +14,9 @@ or a single study directory. Writes into OUT/figures/ (or FIGDIR):
 * suite_regret.png: the first decision's normalised simple regret likewise, from the
   studies of mode "decisions" (those of mode "episodes" where an environment has none),
   as Leurent & Maillard (2020) plot simple regret against the budget.
+* suite_summary.csv and suite_summary.md: per metric, setting and budget, the mean over the
+  trials in each environment and the mean of those means over the environments (the
+  "mean" column, only where every environment has the setting at that budget).
 * with --split-alpha, suite_score_by_alpha.png and suite_regret_by_alpha.png: one row per
   environment, one column per AAGS alpha (UCT and GBOP in every column), for readability.
 
@@ -111,7 +114,7 @@ def colour_of(settings, kinds):
 
 
 def draw(ax, data, kinds, colours, rng, keep):
-    for setting in sorted(data, key=lambda s: (kinds.get(s) != "uct", kinds.get(s) != "gbop", s)):
+    for setting in data:  # the study's entry order (records are sorted by trial and entry)
         if not keep(setting):
             continue
         budgets = sorted(b for b in data[setting] if b is not None)
@@ -215,6 +218,47 @@ def main():
                 figure.savefig(path, dpi=100)
                 plt.close(figure)
                 written.append(path)
+    summary_rows = []
+    for metric, (preferred, _) in METRICS.items():
+        per_env = {}
+        for env, modes in sorted(found.items()):
+            for mode in [preferred] + [m for m in modes if m != preferred]:
+                if mode in modes:
+                    data, kinds = series_of(*read_study(modes[mode]), metric)
+                    if data:
+                        per_env[env] = (data, kinds, mode)
+                        break
+        settings = list(dict.fromkeys(s for data, _, _ in per_env.values() for s in data if keep(s)))
+        for setting in settings:
+            budgets = sorted({b for data, _, _ in per_env.values() for b in data.get(setting, {}) if b is not None})
+            for budget in budgets:
+                means = {env: float(np.mean(data[setting][budget])) for env, (data, _, _) in per_env.items()
+                         if budget in data.get(setting, {})}
+                overall = float(np.mean(list(means.values()))) if len(means) == len(per_env) else None
+                summary_rows.append((metric, per_env[next(iter(means))][2], setting, budget, means, overall))
+    if summary_rows:
+        envs = sorted(found)
+        with open(out / "suite_summary.csv", "w") as f:
+            f.write("metric,mode,setting,budget," + ",".join(envs) + ",mean\n")
+            for metric, mode, setting, budget, means, overall in summary_rows:
+                cells = ["" if env not in means else f"{means[env]:.6g}" for env in envs]
+                f.write(f"{metric},{mode},\"{setting}\",{budget}," + ",".join(cells) +
+                        f",{'' if overall is None else f'{overall:.6g}'}\n")
+        with open(out / "suite_summary.md", "w") as f:
+            for metric in METRICS:
+                rows = [r for r in summary_rows if r[0] == metric]
+                if not rows:
+                    continue
+                budgets = sorted({r[3] for r in rows})
+                f.write(f"Mean {metric} over the environments ({', '.join(envs)}), per budget:\n\n")
+                f.write("| setting | " + " | ".join(f"{b:,}".replace(",", " ") for b in budgets) + " |\n")
+                f.write("|---|" + "---:|" * len(budgets) + "\n")
+                for setting in dict.fromkeys(r[2] for r in rows):
+                    cells = {r[3]: r[5] for r in rows if r[2] == setting}
+                    f.write(f"| {setting} | " + " | ".join("" if cells.get(b) is None else f"{cells[b]:.3f}"
+                                                           for b in budgets) + " |\n")
+                f.write("\n")
+        written += [out / "suite_summary.csv", out / "suite_summary.md"]
     if not written:
         fail(f"DIR = {root} is invalid: no record has a score or a regret (a study on an environment with exact "
              "transitions writes them)")
