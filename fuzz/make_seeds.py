@@ -168,6 +168,8 @@ STUDY = {
     "malformed": '{"env": "sailing", "trials": 3,,}',
     "study_truth_gamma": '{"env": "grid_world", "env_config": {"size": 4}, "trials": 2, "mode": "decisions",'
                          ' "master_seed": 1, "gamma": 0.9, "planners": [{"planner": "uct", "sweep": {"budget": [10, 20]}}]}',
+    "study_truth_gambler": '{"env": "gambler", "env_config": {"goal": 8, "start": 3}, "trials": 2, "steps": 5,'
+                           ' "master_seed": 1, "gamma": 0.9, "planners": [{"planner": "aags", "sweep": {"alpha": [0, 1]}}]}',
     "study_bad_gamma": '{"env": "grid_world", "trials": 1, "master_seed": 1, "gamma": 1.0, "planners": [{"planner": "uct"}]}',
 }
 
