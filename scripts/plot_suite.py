@@ -17,6 +17,7 @@ or a single study directory. Writes into OUT/figures/ (or FIGDIR):
 * suite_summary.csv and suite_summary.md: per metric, setting and budget, the mean over the
   trials in each environment and the mean of those means over the environments (the
   "mean" column, only where every environment has the setting at that budget).
+* suite_optimal.png: the share of trials whose first action is optimal (regret 0), likewise.
 * with --split-alpha, suite_score_by_alpha.png and suite_regret_by_alpha.png: one row per
   environment, one column per AAGS alpha (UCT and GBOP in every column), for readability.
 
@@ -67,6 +68,9 @@ def series_of(config, records, metric):
     kinds = {}
     for record in records:
         value = record.get(metric)
+        if metric == "optimal":  # the share of trials whose first action is optimal (regret 0)
+            regret = record.get("regret")
+            value = None if not isinstance(regret, (int, float)) else float(regret == 0)
         if not isinstance(value, (int, float)):
             continue
         label = record["label"]
@@ -129,7 +133,8 @@ def draw(ax, data, kinds, colours, rng, keep):
 
 
 METRICS = {"score": ("episodes", "score (1 = optimal, 0 = random)"),
-           "regret": ("decisions", "simple regret of the first decision")}
+           "regret": ("decisions", "simple regret of the first decision"),
+           "optimal": ("decisions", "share of optimal first decisions")}
 
 
 def main():

@@ -71,9 +71,23 @@ def test_quick_suite_records_report_and_figures(tmp_path, cli):
                           check=False)
     assert plot.returncode == 0, plot.stderr
     names = sorted(pathlib.Path(line).name for line in plot.stdout.split())
-    assert names == ["suite_regret.png", "suite_regret_by_alpha.png", "suite_score.png", "suite_score_by_alpha.png"]
-    for name in names:
+    assert names == ["suite_optimal.png", "suite_optimal_by_alpha.png", "suite_regret.png", "suite_regret_by_alpha.png",
+                     "suite_score.png", "suite_score_by_alpha.png", "suite_summary.csv", "suite_summary.md"]
+    for name in [n for n in names if n.endswith(".png")]:
         assert (tmp_path / "figures" / name).stat().st_size > 10000
+
+    # The summary's overall mean is the mean of the per-environment means, computed here from the records.
+    summary = (tmp_path / "figures" / "suite_summary.csv").read_text().splitlines()
+    header = summary[0].split(",")
+    row = next(line for line in summary if line.startswith('regret,decisions,"UCT",100,'))
+    cells = dict(zip(header, row.replace('"UCT"', "UCT").split(",")))
+    per_env = []
+    for env in spec["environments"]:
+        values = [r["regret"] for r in records(tmp_path / f"{env}-decisions") if r["label"] == "UCT budget=100"]
+        per_env.append(sum(values) / len(values))
+        assert abs(float(cells[env]) - per_env[-1]) < 1e-5 * (1 + abs(per_env[-1]))
+    overall = sum(per_env) / len(per_env)
+    assert abs(float(cells["mean"]) - overall) < 1e-5 * (1 + abs(overall))
 
     # A filter that matches nothing is an error naming it.
     bad = subprocess.run([sys.executable, str(PLOT), str(tmp_path), "--labels", "^nothing$"], capture_output=True,
