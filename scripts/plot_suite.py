@@ -137,6 +137,52 @@ METRICS = {"score": ("episodes", "score (1 = optimal, 0 = random)"),
            "optimal": ("decisions", "share of optimal first decisions")}
 
 
+def difference_interval(low, high, rng, resamples=2000):
+    """Mean of high minus mean of low and its 95% bootstrap interval (independent samples)."""
+    low, high = np.asarray(low, dtype=float), np.asarray(high, dtype=float)
+    a = low[rng.integers(0, len(low), size=(resamples, len(low)))].mean(axis=1)
+    b = high[rng.integers(0, len(high), size=(resamples, len(high)))].mean(axis=1)
+    return high.mean() - low.mean(), np.quantile(b - a, 0.025), np.quantile(b - a, 0.975)
+
+
+def trend_table(found, keep):
+    """Does a setting get better with the budget? Per metric and setting, the change of the
+    mean from the smallest to the largest budget in each environment, with its 95% bootstrap
+    interval; "better" / "worse" count the environments whose interval excludes 0."""
+    rng = np.random.default_rng(20260102)
+    text = ""
+    for metric, (preferred, _) in METRICS.items():
+        rows = {}
+        for env, modes in sorted(found.items()):
+            mode = preferred if preferred in modes else next(iter(modes))
+            data, _ = series_of(*read_study(modes[mode]), metric)
+            for setting, by_budget in data.items():
+                if not keep(setting):
+                    continue
+                budgets = sorted(b for b in by_budget if b is not None)
+                if len(budgets) < 2:
+                    continue
+                change, lo, hi = difference_interval(by_budget[budgets[0]], by_budget[budgets[-1]], rng)
+                up, down = (hi < 0, lo > 0) if metric == "regret" else (lo > 0, hi < 0)  # lower regret is better
+                verdict = "better" if up else "worse" if down else "same"
+                rows.setdefault(setting, []).append((env, change, verdict, budgets[0], budgets[-1]))
+        if not rows:
+            continue
+        first = next(iter(rows.values()))[0]
+        text += (f"Change of the mean {metric} from budget {first[3]} to {first[4]} (95% bootstrap interval excluding 0: "
+                 "better / worse; else same), per environment:\n\n| setting | mean change | better | worse | envs |\n"
+                 "|---|---:|---:|---:|---|\n")
+        for setting, items in rows.items():
+            better = [e for e, _, v, _, _ in items if v == "better"]
+            worse = [e for e, _, v, _, _ in items if v == "worse"]
+            mean_change = np.mean([c for _, c, _, _, _ in items])
+            form = "{:+.2e}" if metric == "regret" else "{:+.3f}"
+            detail = ", ".join(f"{e} {form.format(c)}{'↑' if v == 'better' else '↓' if v == 'worse' else ''}" for e, c, v, _, _ in items)
+            text += f"| {setting} | {form.format(mean_change)} | {len(better)} | {len(worse)} | {detail} |\n"
+        text += "\n"
+    return text
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("dir")
@@ -260,9 +306,12 @@ def main():
                 f.write("|---|" + "---:|" * len(budgets) + "\n")
                 for setting in dict.fromkeys(r[2] for r in rows):
                     cells = {r[3]: r[5] for r in rows if r[2] == setting}
-                    f.write(f"| {setting} | " + " | ".join("" if cells.get(b) is None else f"{cells[b]:.3f}"
+                    form = "{:.2e}" if metric == "regret" else "{:.3f}"
+                    f.write(f"| {setting} | " + " | ".join("" if cells.get(b) is None else form.format(cells[b])
                                                            for b in budgets) + " |\n")
                 f.write("\n")
+        with open(out / "suite_summary.md", "a") as f:
+            f.write(trend_table(found, keep))
         written += [out / "suite_summary.csv", out / "suite_summary.md"]
     if not written:
         fail(f"DIR = {root} is invalid: no record has a score or a regret (a study on an environment with exact "
