@@ -2,7 +2,7 @@
 """Figures of the truth suite: score and regret against the budget (docs/EXPERIMENTS.md
 "Planning quality: the truth suite").
 
-    /usr/bin/python3 scripts/plot_suite.py OUT [--out FIGDIR] [--labels REGEX] [--split-alpha]
+    /usr/bin/python3 scripts/plot_suite.py OUT [--out FIGDIR] [--labels REGEX] [--split-alpha] [--dpi N]
 
 OUT is a directory written by scripts/run_suite.py (its <env>-<mode>/ study directories),
 or a single study directory. Writes into OUT/figures/ (or FIGDIR):
@@ -95,7 +95,7 @@ def studies(root):
 
 def colour_of(settings, kinds):
     """UCT black, GBOP grey, each AAGS family its colour map, darker for larger alpha."""
-    maps = ["Blues", "Reds", "Greens", "Purples", "Oranges", "YlOrBr", "PuRd", "BuGn", "Greys", "RdPu", "GnBu"]
+    maps = ["Blues", "Reds", "Greens", "Purples", "Oranges", "PuRd", "YlOrBr", "BuGn", "Greys", "RdPu", "GnBu"]
     families = []
     for s in settings:
         if kinds.get(s) == "aags":
@@ -189,6 +189,7 @@ def main():
     parser.add_argument("--out")
     parser.add_argument("--labels", help="keep the settings whose label matches (re.search)")
     parser.add_argument("--split-alpha", action="store_true")
+    parser.add_argument("--dpi", type=int, default=110)
     args = parser.parse_args()
     root = Path(args.dir)
     if not root.is_dir():
@@ -216,7 +217,8 @@ def main():
             continue
         if pattern and not any(keep(s) for data, _, _ in per_env.values() for s in data):
             fail(f"--labels = {args.labels} is invalid: matches no setting")
-        all_settings = sorted({s for data, _, _ in per_env.values() for s in data})
+        # The settings kept, in the studies' entry order, so that the colours go to what is drawn.
+        all_settings = [s for s in dict.fromkeys(s for data, _, _ in per_env.values() for s in data) if keep(s)]
         all_kinds = {s: k for _, kinds, _ in per_env.values() for s, k in kinds.items()}
         colours = colour_of(all_settings, all_kinds)
         envs = list(per_env)
@@ -237,7 +239,7 @@ def main():
         figure.legend(handles, labels, loc="center right", fontsize=7, frameon=False)
         figure.tight_layout(rect=(0, 0, 1 - 3.2 / (5.2 * columns + 3.2), 1))
         path = out / f"suite_{metric}.png"
-        figure.savefig(path, dpi=110)
+        figure.savefig(path, dpi=args.dpi)
         plt.close(figure)
         written.append(path)
 
@@ -266,7 +268,7 @@ def main():
                 figure.legend(handles, labels, loc="center right", fontsize=7, frameon=False)
                 figure.tight_layout(rect=(0, 0, 1 - 3 / (3.6 * len(alphas) + 3), 1))
                 path = out / f"suite_{metric}_by_alpha.png"
-                figure.savefig(path, dpi=100)
+                figure.savefig(path, dpi=args.dpi)
                 plt.close(figure)
                 written.append(path)
     summary_rows = []

@@ -264,6 +264,7 @@ TEST(TruthReport, TheCommandShowsTheScoreColumns) {
   for (int i = 0; i < 4; ++i) std::getline(table, row);  // AAGS budget=1000
   EXPECT_THAT(row, HasSubstr("1.000 [1.000, 1.000]"));
   EXPECT_THAT(row, HasSubstr("0.300 ["));
+  EXPECT_THAT(row, HasSubstr("  0 [0, 0]"));  // its regret, in %.3g (regrets are often ~1e-4)
   std::istringstream csv(read_text(dir / "summary.csv"));
   std::getline(csv, header);
   EXPECT_THAT(header, HasSubstr(",score_mean,score_low,score_high,score_diff_mean"));

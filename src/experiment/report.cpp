@@ -467,7 +467,9 @@ std::string format_table(const StudyReport& report) {
       out += line;
     }
     if (report.has_regret) {
-      std::snprintf(line, sizeof line, "  %-24s", optional_interval(e.regret).c_str());
+      // Regrets are shares of (R_max - R_min)/(1 - γ): often 1e-4 on the textbook models.
+      const std::string regret = e.regret ? interval_text(*e.regret, "%.3g [%.3g, %.3g]") : std::string("-");
+      std::snprintf(line, sizeof line, "  %-24s", regret.c_str());
       out += line;
     }
     if (report.reference) out += agreement_text(e.agreement, agreement_width);
