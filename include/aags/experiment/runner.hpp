@@ -18,7 +18,9 @@
 // and the decision statistics of decision_statistics_json (episode_runner.hpp): decisions,
 // decision_seconds {median, mean, max}, samples {total, per_decision_mean,
 // per_decision_max}; in a study of mode "decisions" (study.hpp) also "decision": the first
-// decision, to_json(Decision). Everything but decision_seconds (and decision.seconds) is a
+// decision, to_json(Decision); on an environment with exact transitions (ExplicitModel) also
+// the truth of truth.hpp: regret, v_star, q_star, random_value and, in mode "episodes",
+// discounted_return and score. Everything but decision_seconds (and decision.seconds) is a
 // function of the config alone.
 //
 // Resume: the jobs whose key (trial, label) is already in trials.jsonl are skipped; a
