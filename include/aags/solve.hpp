@@ -1,8 +1,7 @@
 #pragma once
 // Exact solution of an explicit model (aags/model.hpp, ExplicitModel) from one start state:
-// the truth the truth suite scores planners against (docs/ALGORITHMS.md §10,
-// docs/ENVIRONMENTS.md "Exact solutions (`aags solve`)"). `aags solve` and Python's
-// aags.solve call it.
+// the truth the truth suite scores planners against (docs/ENVIRONMENTS.md, "Exact solutions
+// (`aags solve`)"). `aags solve` and Python's aags.solve call it.
 //
 //   1. Enumerate the states reachable from `start` (breadth first over transitions();
 //      a terminal transition's successor is not expanded: its value is 0, and it is not
@@ -159,8 +158,8 @@ inline std::pair<int, double> iterate(const Table& t, std::vector<double>& v, co
   allowed << (optimal ? "value iteration" : "the uniform-random policy's evaluation") << " did not reach residual < "
           << options.tolerance << " (residual " << residual << " after " << sweep << " sweeps at gamma = "
           << options.gamma << ")"
-          << (options.gamma >= 1.0 ? "; at gamma = 1 some policy's episodes may not end (its return is unbounded): "
-                                     "use gamma < 1"
+          << (options.gamma >= 1.0 ? "; at gamma = 1 it converges only if every policy's episodes end, and slowly "
+                                     "where they take long: use gamma < 1 (or raise max_iterations)"
                                    : "; raise max_iterations or the tolerance");
   throw_invalid("max_iterations", options.max_iterations, allowed.str());
 }
@@ -181,12 +180,14 @@ Solution solve(const M& model, const typename M::State& start, const SolveOption
   std::vector<Action> start_actions;
   auto name = [&](std::size_t s) { return "state " + state_text(model, states[s], s); };
   for (std::size_t s = 0; s < states.size(); ++s) {
+    // A copy: `states` grows below, and an actions() range may refer to its argument.
+    const State state = states[s];
     std::size_t count = 0;
-    for (const Action action : model.actions(states[s])) {
+    for (const Action action : model.actions(state)) {
       if (s == 0) start_actions.push_back(action);
       ++count;
       // The outcomes are copied into a vector: transitions() may return a temporary.
-      const std::vector<Outcome<State>> outcomes = model.transitions(states[s], action);
+      const std::vector<Outcome<State>> outcomes = model.transitions(state, action);
       const auto where = [&](std::size_t i) {
         return "outcome " + std::to_string(i) + " of transitions(" + name(s) + ", action " + std::to_string(action) +
                ")";
@@ -215,7 +216,7 @@ Solution solve(const M& model, const typename M::State& start, const SolveOption
             if (states.size() >= options.max_states) {
               throw_invalid("max_states", options.max_states,
                             "more states are reachable from the start: " + std::to_string(states.size() + 1) +
-                                " found before the enumeration stopped; raise max_states (or give a smaller model)");
+                                " found before the enumeration stopped; raise the cap (or give a smaller model)");
             }
             states.push_back(o.next);
           }
