@@ -11,6 +11,7 @@
 
 #include "aags/env/sailing.hpp"
 #include "aags/error.hpp"
+#include "same_decision.hpp"
 #include "test_models.hpp"
 #include "value_iteration_oracle.hpp"
 
@@ -281,6 +282,80 @@ TEST(Gbop, EdgesOfManyOutcomesGiveTheDirectSolversBounds) {
   c.budget = 50000;
   c.horizon = 50;
   expect_moments_give_the_direct_bounds(env, c, std::vector<SailingState>{env.initial_state()});
+}
+
+
+// Keeping the KL problems whose inputs have not changed since the node's previous backup in
+// the same epoch of n (header: the clean rule) must leave the search exactly as solving every
+// problem at every backup: the same decisions, the same number of recomputations and every
+// node's and edge's bounds bit for bit, over consecutive decisions with and without
+// reuse_graph, on models with cycles and self-loops (stochastic), a node without actions
+// reached by a non-terminal step (the corridor variant below), a deterministic cyclic grid,
+// and sailing (a tree: nothing to keep beyond the root's re-backups).
+template <class Model, class State>
+void expect_keeping_clean_problems_changes_nothing(const Model& model, GbopConfig c, const std::vector<State>& starts) {
+  for (const bool reuse : {false, true}) {
+    c.reuse_graph = reuse;
+    GbopPlanner keeping(model, c), solving(model, c);
+    solving.set_keep_clean_edges(false);
+    std::uint64_t kept = 0;
+    for (const State& s : starts) {
+      const Decision a = keeping.plan(s), b = solving.plan(s);
+      testing::expect_same_decision(a, b);
+      kept += keeping.statistics().problems_kept;
+      EXPECT_EQ(solving.statistics().problems_kept, 0u);
+      EXPECT_EQ(keeping.statistics().recomputations, solving.statistics().recomputations);
+      EXPECT_EQ(keeping.statistics().final_sweeps, solving.statistics().final_sweeps);
+      const auto& g = keeping.graph();
+      ASSERT_EQ(g.size(), solving.graph().size());
+      for (NodeId n = 0; n < g.size(); ++n) {
+        ASSERT_EQ(keeping.node_bounds(n).lower, solving.node_bounds(n).lower) << "node " << n;
+        ASSERT_EQ(keeping.node_bounds(n).upper, solving.node_bounds(n).upper) << "node " << n;
+        for (std::size_t i = 0; i < g.num_actions(n); ++i) {
+          const EdgeId e = g.edge_id(n, i);
+          ASSERT_EQ(keeping.edge_bounds(e).lower, solving.edge_bounds(e).lower) << "edge " << e;
+          ASSERT_EQ(keeping.edge_bounds(e).upper, solving.edge_bounds(e).upper) << "edge " << e;
+        }
+      }
+    }
+    EXPECT_GT(kept, 0u) << "no problem was kept: the comparison would show nothing";
+  }
+}
+
+// A corridor whose goal is entered by a non-terminal step and has no actions: its bounds go
+// from [V_min, V_max] to [0, 0] outside GBOP's backups (the skeleton's recompute).
+class OpenGoalCorridor {
+ public:
+  using State = int;
+  std::vector<Action> actions(const State& s) const {
+    if (s == 5) return {};
+    return {0, 1};
+  }
+  Transition<State> step(const State& s, Action a, Rng& rng) const {
+    const int next = a == 1 && rng.uniform() < 0.7 ? s + 1 : std::max(0, s - 1);
+    return {next, next == 5 ? 1.0 : 0.1, false};
+  }
+  RewardBounds reward_bounds() const { return {0.0, 1.0}; }
+};
+
+TEST(Gbop, KeepingCleanProblemsChangesNoBound) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    GbopConfig c = small_config(600, 8, seed);
+    expect_keeping_clean_problems_changes_nothing(testing::make_stochastic(), c, std::vector<int>{0, 1, 2, 0});
+    expect_keeping_clean_problems_changes_nothing(OpenGoalCorridor{}, c, std::vector<int>{0, 3, 4});
+    expect_keeping_clean_problems_changes_nothing(testing::WindyCorridor(8), c, std::vector<int>{0, 2});
+    c.horizon = 20;
+    expect_keeping_clean_problems_changes_nothing(GridModel(5, 5, {4, 4}), c,
+                                                  std::vector<GridState>{{0, 0}, {2, 3}, {2, 3}});
+  }
+  SailingConfig sailing;  // the paper's 40 × 40
+  sailing.seed = 4;
+  const Sailing env(sailing);
+  GbopConfig c;
+  c.budget = 3000;
+  Rng rng(9);
+  const SailingState next = env.step(env.initial_state(), 0, rng).next;
+  expect_keeping_clean_problems_changes_nothing(env, c, std::vector<SailingState>{env.initial_state(), next});
 }
 
 }  // namespace

@@ -44,6 +44,21 @@
 // paper's budget of 500) the bounds are the direct solver's bit for bit.
 // set_incremental_large_edges(false) solves every edge directly (tests, measurements).
 //
+// Problems that are provably unchanged (docs/PLANNERS.md "Cost per sample", small models).
+// A KL problem of an edge (s, a) is a function of its inputs only: the counts n_i and N(s,a),
+// the mean rewards r̄_i and terminal flags, the successors' L (the lower problem) or U (the
+// upper one), V_min or V_max, γ, and the radius β_p/N(s,a) = log(n)/N(s,a). Within one
+// propagation pass, and within the final value iteration, n is fixed (n counts the samples,
+// and samples are only drawn between passes), and so is every count; so a backup of s whose
+// previous backup saw the same n re-solves the lower problem of an edge only if the L of one
+// of its non-terminal successors changed (bit for bit) since that previous backup, and the
+// upper problem only if a U did; otherwise it keeps the bound, which is what the solver
+// would return (clean_lower / clean_upper). The first backup of s after n changed solves
+// every problem (every radius changed). On a small model with cycles a pass recomputes each
+// node many times (the bounds contract by γ per round), and a node's L or U changes through
+// one of its edges while its other edges' inputs stay as they were. set_keep_clean_edges(false)
+// solves every problem at every backup (tests, measurements).
+//
 // The rules GBOP gives the skeleton: backup (the KL-ball bounds above, τ = tol),
 // end_search (the final value iteration), recommendation_value (Q⁻).
 //
@@ -51,10 +66,12 @@
 // derive_seed(seed, {d, 0}) (tie breaks) and derive_seed(seed, {d, 1}) (the model's steps).
 
 #include <algorithm>
+#include <bit>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <unordered_map>
@@ -66,6 +83,7 @@
 #include "aags/planners/decision.hpp"
 #include "aags/planners/gbop_config.hpp"
 #include "aags/planners/graph_search.hpp"
+#include "aags/planners/huge_page_allocator.hpp"
 #include "aags/planners/kl_ball.hpp"
 #include "aags/planners/search_graph.hpp"
 
@@ -78,6 +96,10 @@ struct GbopSearchStatistics : GraphSearchStatistics {
   // directly because the series did not apply.
   std::uint64_t moment_solves = 0;
   std::uint64_t moment_fallbacks = 0;
+  // KL problems (two per sampled edge and backup) kept by the clean rule of the header
+  // instead of solved again, and solved (directly or from moments).
+  std::uint64_t problems_kept = 0;
+  std::uint64_t problems_solved = 0;
 };
 
 template <GenerativeModel M>
@@ -101,6 +123,13 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
     forget_large_edges();
   }
   static constexpr std::size_t kIncrementalOutcomes = 256;
+  // Whether a backup keeps the KL problems whose inputs have not changed since the node's
+  // previous backup (header; default on; bounds bit for bit the same either way). Off: every
+  // problem is solved at every backup. For tests and measurements.
+  void set_keep_clean_edges(bool keep) {
+    keep_clean_edges_ = keep;
+    forget_backups();
+  }
   // The KL radius β_p / N(s,a) of a pair with `count` samples, at the current n.
   double radius(std::uint64_t count) const {
     return std::log(static_cast<double>(std::max<std::uint64_t>(graph_samples(), 1))) / static_cast<double>(count);
@@ -120,6 +149,7 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
     const auto& graph = this->graph_;
     auto& bounds = this->bounds_;
     const bool may_have_large = has_large_edge_[node] != 0;
+    const std::uint32_t previous = begin_backup(node);  // the node's previous backup (0: re-solve all)
     double lower = -INFINITY, upper = -INFINITY;
     for (std::size_t a = 0; a < graph.num_actions(node); ++a) {
       const EdgeId edge = graph.edge_id(node, a);
@@ -128,21 +158,100 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
         const auto large = may_have_large ? large_index_.find(edge) : large_index_.end();
         if (large != large_index_.end()) {
           backup_large_edge(large_edges_[large->second], e);
+          this->stats_.problems_solved += 2;
         } else {
-          backup_edge(node, edge, e);
+          const bool solve_lower = previous == 0 || !clean(e, previous, &NodeClocks::lower_changed_at);
+          const bool solve_upper = previous == 0 || !clean(e, previous, &NodeClocks::upper_changed_at);
+          if (solve_lower || solve_upper) backup_edge(node, edge, e, solve_lower, solve_upper);
+          const std::uint64_t solved = (solve_lower ? 1 : 0) + (solve_upper ? 1 : 0);
+          this->stats_.problems_solved += solved;
+          this->stats_.problems_kept += 2 - solved;
         }
       }
       lower = std::max(lower, bounds.edge_lower[edge]);
       upper = std::max(upper, bounds.edge_upper[edge]);
     }
-    bounds.set_node(node, lower, upper);
+    set_node_bounds(node, lower, upper);
     return this->tolerance_;
+  }
+
+  // ---- The clean rule (header) ------------------------------------------------------------
+  // Per node, on a clock that ticks once per backup: the tick of its last backup, and the
+  // ticks of the last backups that changed its L and its U (bit for bit).
+  struct NodeClocks {
+    std::uint32_t backed_up_at = 0;  // 0: none in the current epoch (or the rule is off)
+    std::uint32_t lower_changed_at = 0;
+    std::uint32_t upper_changed_at = 0;
+  };
+  // A node whose bounds change outside a backup (a node without actions goes from
+  // [V_min, V_max] to [0, 0] in the skeleton's recompute, which GBOP's clocks do not see)
+  // counts as changed at every tick. (In the skeleton's order that node is recomputed, as the
+  // deepest of its trajectory, before any backup reads it; this keeps the rule exact without
+  // relying on that order.)
+  static constexpr std::uint32_t kAlwaysChanged = std::numeric_limits<std::uint32_t>::max();
+
+  // Ticks the clock for a backup of `node` and returns the tick of the node's previous backup
+  // if the problems it solved had the same radii (the same n: an epoch), else 0.
+  std::uint32_t begin_backup(NodeId node) {
+    if (clock_ == kAlwaysChanged - 1) [[unlikely]] restart_clock();
+    ++clock_;
+    const std::uint64_t n = this->graph_.samples();
+    if (n != epoch_samples_) {  // every radius β_p/N(s,a) changed: a new epoch from this tick on
+      epoch_samples_ = n;
+      epoch_start_ = clock_;
+    }
+    NodeClocks& clocks = node_clocks_[node];
+    const std::uint32_t previous = clocks.backed_up_at;
+    clocks.backed_up_at = keep_clean_edges_ ? clock_ : 0;
+    return previous >= epoch_start_ ? previous : 0;
+  }
+
+  // Whether one problem of a sampled edge has the inputs it had at the node's previous backup
+  // (`previous`, in the current epoch): in an epoch no count changes (every record adds a
+  // sample), so the problem changed only if the L (`changed` = lower_changed_at) or the U of
+  // a non-terminal successor changed at or after that backup (a self-loop's change at that
+  // very tick came after its solve).
+  bool clean(const Edge& e, std::uint32_t previous, std::uint32_t NodeClocks::*changed) const {
+    for (const Successor& o : e.successors) {
+      if (!o.terminal && node_clocks_[o.node].*changed >= previous) return false;
+    }
+    return true;
+  }
+
+  // L(s), U(s) at the end of a backup, with the ticks of their changes.
+  void set_node_bounds(NodeId node, double lower, double upper) {
+    auto& bounds = this->bounds_;
+    NodeClocks& clocks = node_clocks_[node];
+    if (std::bit_cast<std::uint64_t>(lower) != std::bit_cast<std::uint64_t>(bounds.lower(node))) clocks.lower_changed_at = clock_;
+    if (std::bit_cast<std::uint64_t>(upper) != std::bit_cast<std::uint64_t>(bounds.upper(node))) clocks.upper_changed_at = clock_;
+    bounds.set_node(node, lower, upper);
+  }
+
+  // The next backup of every node solves all its problems (the rule switched, the large
+  // edges forgotten: their bounds came from the moments, not the direct solver).
+  void forget_backups() {
+    for (NodeClocks& clocks : node_clocks_) clocks.backed_up_at = 0;
+  }
+
+  // Before the 32-bit clock would reach kAlwaysChanged (once per 4·10⁹ backups): every node's
+  // next backup solves all its problems, and the clock starts again.
+  void restart_clock() {
+    for (NodeClocks& clocks : node_clocks_) {
+      clocks.backed_up_at = 0;
+      if (clocks.lower_changed_at != kAlwaysChanged) clocks.lower_changed_at = 0;
+      if (clocks.upper_changed_at != kAlwaysChanged) clocks.upper_changed_at = 0;
+    }
+    clock_ = 0;
+    epoch_start_ = 1;
   }
 
   // The bounds of one edge by the direct solver over its outcomes; an edge that has reached
   // kIncrementalOutcomes outcomes then starts keeping its moments.
-  void backup_edge(NodeId node, EdgeId edge, const Edge& e) {
+  // `lower`, `upper`: which problems to solve (the others are clean); an edge that starts
+  // keeping its moments solves both.
+  void backup_edge(NodeId node, EdgeId edge, const Edge& e, bool lower, bool upper) {
     const std::size_t k = e.successors.size();
+    if (incremental_large_edges_ && k >= kIncrementalOutcomes) lower = upper = true;
     grow_scratch(k);
     for (std::size_t i = 0; i < k; ++i) {
       const Successor& o = e.successors[i];
@@ -151,7 +260,7 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
       values_lower_[i] = v.lower;
       values_upper_[i] = v.upper;
     }
-    solve_directly(edge, e.count, k);
+    solve_directly(edge, e.count, k, lower, upper);
     if (incremental_large_edges_ && k >= kIncrementalOutcomes) start_large_edge(node, edge, e);
   }
 
@@ -313,16 +422,24 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
     return true;
   }
 
-  void on_new_node(NodeId) { has_large_edge_.push_back(0); }
+  void on_new_node(NodeId node) {
+    has_large_edge_.push_back(0);
+    node_clocks_.reserve(this->graph_.node_capacity());  // grow with the graph, not by doubling each
+    const std::uint32_t changed = this->graph_.num_actions(node) == 0 ? kAlwaysChanged : clock_;
+    node_clocks_.push_back({0, changed, changed});
+  }
   void on_clear() {
     forget_large_edges();
     has_large_edge_.clear();
+    node_clocks_.clear();
+    epoch_samples_ = std::numeric_limits<std::uint64_t>::max();
   }
   // Edges keep their bounds; each starts its moments again at its next direct backup.
   void forget_large_edges() {
     large_edges_.clear();
     large_index_.clear();
     std::fill(has_large_edge_.begin(), has_large_edge_.end(), std::uint8_t{0});
+    forget_backups();
   }
 
   void final_value_iteration() {
@@ -351,6 +468,11 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
   std::vector<LargeEdge> large_edges_;
   std::unordered_map<EdgeId, std::uint32_t> large_index_;  // edge -> large_edges_
   std::vector<std::uint8_t> has_large_edge_;                // per node: one of its edges is in large_edges_
+  bool keep_clean_edges_ = true;
+  HugePageVector<NodeClocks> node_clocks_;  // per node (the clean rule)
+  std::uint32_t clock_ = 0;                 // one tick per backup
+  std::uint32_t epoch_start_ = 1;           // the first tick at the current n
+  std::uint64_t epoch_samples_ = std::numeric_limits<std::uint64_t>::max();  // that n
 };
 
 }  // namespace aags
