@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "aags/env/sailing.hpp"
+#include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
 #include "same_decision.hpp"
 #include "test_models.hpp"
@@ -347,6 +348,20 @@ TEST(Gbop, KeepingCleanProblemsChangesNoBound) {
     c.horizon = 20;
     expect_keeping_clean_problems_changes_nothing(GridModel(5, 5, {4, 4}), c,
                                                   std::vector<GridState>{{0, 0}, {2, 3}, {2, 3}});
+  }
+  // The textbook environments at the paper's parameters and budget 10³ (their first decision
+  // is where the rule keeps most, docs/PLANNERS.md "Small models").
+  for (const auto& [name, config] : {std::pair<const char*, nlohmann::json>{"frozenlake", nlohmann::json::object()},
+                                     {"gambler", {{"goal", 16}, {"start", 5}}},
+                                     {"riverswim", nlohmann::json::object()},
+                                     {"sixarms", nlohmann::json::object()},
+                                     {"cliff", {{"slip", 0.1}}},
+                                     {"corridor", nlohmann::json::object()}}) {
+    SCOPED_TRACE(name);
+    const FiniteMdp env = make_textbook(name, config);
+    GbopConfig c;
+    c.budget = 1000;
+    expect_keeping_clean_problems_changes_nothing(env, c, std::vector<FiniteState>{env.initial_state(), env.initial_state()});
   }
   SailingConfig sailing;  // the paper's 40 × 40
   sailing.seed = 4;

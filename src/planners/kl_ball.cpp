@@ -12,6 +12,7 @@
 #include "aags/planners/kl_ball.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <cstddef>
@@ -62,9 +63,18 @@ struct Problem {
   // near-tied mass (KL = ∞). Treating them as ties moves the value by at most kTie · range.
   static constexpr double kTie = 1e-100;
   double d(std::size_t i) const {
+    if (offsets != nullptr) return offsets[i];
+    return offset(i);
+  }
+  double offset(std::size_t i) const {
     const double offset = (top - v(i)) / range;
     return offset < kTie ? 0.0 : offset;
   }
+  // Every d_i, computed once per solve (solve_ball: for up to kCachedOffsets outcomes) instead
+  // of at every evaluation of f and f' (a division each): the same values, so the same result
+  // bit for bit; nullptr computes them on the fly.
+  static constexpr std::size_t kCachedOffsets = 64;
+  const double* offsets = nullptr;
 
   // f(t) in the cancellation-free form (f_and_weight below).
   double f(double t) const { return f_and_weight(t).f; }
@@ -249,6 +259,7 @@ double solve_ball(std::span<const double> p_hat, std::span<const double> values,
   }
   problem.top = top;
   problem.range = top - bottom;
+  std::array<double, Problem::kCachedOffsets> offsets;  // d_i (Problem::offsets), once range > 0
 
   if (radius == 0.0) {  // KL(p̂‖p) = 0 only for p = p̂
     if (p_out != nullptr) {
@@ -275,6 +286,10 @@ double solve_ball(std::span<const double> p_hat, std::span<const double> values,
     return sign * (support_mass * top + (1.0 - support_mass) * unseen_value);
   }
 
+  if (k <= Problem::kCachedOffsets) {
+    for (std::size_t i = 0; i < k; ++i) offsets[i] = problem.offset(i);
+    problem.offsets = offsets.data();
+  }
   // Only the support: an unseen outcome far below it has d_i = ∞ (its offset overflows in
   // units of a tiny range), and 0 · ∞ would make d̄ NaN (found by fuzz/kl_ball_fuzz).
   for (std::size_t i = 0; i < k; ++i) {
