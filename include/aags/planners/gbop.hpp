@@ -44,7 +44,7 @@
 // paper's budget of 500) the bounds are the direct solver's bit for bit.
 // set_incremental_large_edges(false) solves every edge directly (tests, measurements).
 //
-// Problems that are provably unchanged (docs/PLANNERS.md "Cost per sample", small models).
+// Problems that are provably unchanged (docs/PLANNERS.md "Cost per sample", "Small models").
 // A KL problem of an edge (s, a) is a function of its inputs only: the counts n_i and N(s,a),
 // the mean rewards r̄_i and terminal flags, the successors' L (the lower problem) or U (the
 // upper one), V_min or V_max, γ, and the radius β_p/N(s,a) = log(n)/N(s,a). Within one
@@ -53,7 +53,7 @@
 // previous backup saw the same n re-solves the lower problem of an edge only if the L of one
 // of its non-terminal successors changed (bit for bit) since that previous backup, and the
 // upper problem only if a U did; otherwise it keeps the bound, which is what the solver
-// would return (clean_lower / clean_upper). The first backup of s after n changed solves
+// would return (clean(), below). The first backup of s after n changed solves
 // every problem (every radius changed). On a small model with cycles a pass recomputes each
 // node many times (the bounds contract by γ per round), and a node's L or U changes through
 // one of its edges while its other edges' inputs stay as they were. set_keep_clean_edges(false)
