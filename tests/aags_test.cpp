@@ -14,6 +14,7 @@
 
 #include "aags/env/sailing.hpp"
 #include "aags/error.hpp"
+#include "paper_rules.hpp"
 #include "same_decision.hpp"
 #include "test_models.hpp"
 #include "value_iteration_oracle.hpp"
@@ -115,8 +116,10 @@ TEST(AagsConfig, FromJsonOverridesDefaultsAndRejectsUnknownKeys) {
 
 // ---- Helpers --------------------------------------------------------------------------
 
+// The paper's rules (profile paper): these tests check Alg. 2 as specified; the consistent
+// profile, the default, has its own tests at the end (AagsConsistent).
 AagsConfig small_config(double alpha, std::uint64_t budget, int horizon) {
-  AagsConfig c;
+  AagsConfig c = AagsConfig::from_json(nlohmann::json{{"profile", "paper"}});
   c.alpha = alpha;
   c.budget = budget;
   c.horizon = horizon;
@@ -258,7 +261,7 @@ class AagsOracleVariant : public ::testing::TestWithParam<std::tuple<double, Bel
 TEST_P(AagsOracleVariant, StochasticCyclicMdpMatchesTheFixedPoint) {
   const auto& [alpha, variant] = GetParam();
   const TabularModel model = testing::make_stochastic();
-  AagsConfig c = AagsConfig::from_json(nlohmann::json::parse(variant.json));
+  AagsConfig c = AagsConfig::parameters().from_json(nlohmann::json::parse(variant.json), testing::paper_rules());
   c.alpha = alpha;
   c.budget = 400;
   c.horizon = 8;
@@ -609,11 +612,14 @@ TEST(Aags, KeepingCleanEdgesChangesNoBound) {
 // ---- Variants (config keys node_bound, expand, recommend, released_*, profile) --------
 
 TEST(AagsConfig, VariantKeysDefaultToThePaperAndTheReleasedProfileSetsItsRules) {
-  const AagsConfig d;
+  const AagsConfig d;  // the default profile, consistent: the paper's search variants
   EXPECT_EQ(d.node_bound, "hurwicz");
   EXPECT_EQ(d.expand, "optimistic");
   EXPECT_EQ(d.recommend, "hurwicz");
-  EXPECT_EQ(d.profile, "paper");
+  EXPECT_EQ(d.profile, "consistent");
+  EXPECT_EQ(d.belief, "imprecise_dirichlet");
+  EXPECT_EQ(d.known, "never");
+  EXPECT_EQ(d.tie_break, "dominance");
   EXPECT_FALSE(d.released_node_init || d.released_horizon_leaf || d.released_delta || d.released_propagation ||
                d.released_known);
 
@@ -622,6 +628,10 @@ TEST(AagsConfig, VariantKeysDefaultToThePaperAndTheReleasedProfileSetsItsRules) 
   EXPECT_TRUE(r.released_node_init && r.released_horizon_leaf && r.released_delta && r.released_propagation &&
               r.released_known);
   EXPECT_EQ(r.alpha, d.alpha);  // keys outside the profile keep their defaults
+  // The released rules rest on the paper's belief functions and known pairs, whatever the default.
+  EXPECT_EQ(r.belief, "fixed_epsilon");
+  EXPECT_EQ(r.known, "count");
+  EXPECT_EQ(r.tie_break, "first");
 
   // Explicit keys override the profile, whatever their order in the object.
   const AagsConfig o =

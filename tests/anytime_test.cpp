@@ -21,6 +21,7 @@
 
 #include "same_decision.hpp"
 #include "test_models.hpp"
+#include "paper_rules.hpp"
 
 namespace aags {
 
@@ -187,7 +188,7 @@ TYPED_TEST(Anytime, NegativeMaxSecondsIsRefusedNamingTheKey) {
 TEST(AnytimeStopReasons, AagsStopsIdleWhenEverythingIsKnown) {
   // A ring of 3 states is learnt long before a budget of 10⁶: the search ends idle.
   const CountingRing model(3);
-  AagsPlanner<CountingRing> planner(model, with<AagsConfig>(1'000'000));
+  AagsPlanner<CountingRing> planner(model, testing::paper_rules(with<AagsConfig>(1'000'000)));  // paper: known pairs
   const Decision d = planner.plan(0);
   EXPECT_EQ(d.stop_reason, StopReason::idle);
   EXPECT_LT(d.samples, 1'000'000u);

@@ -24,6 +24,7 @@
 #include "aags/rng.hpp"
 #include "cli_runner.hpp"
 #include "test_models.hpp"
+#include "paper_rules.hpp"
 
 namespace aags {
 namespace {
@@ -197,7 +198,7 @@ TEST(MonotoneConfidence, KnownUsesTheSameKRuleAsTheBeliefFunctions) {
   for (int i = 0; i < 6; ++i) table[0][0].push_back({1.0 / 6.0, 1 + i, 0.1 * i, true});
   const testing::TabularModel model(table, {0.0, 1.0});
   for (const char* rule : {"two", "k_max", "observed"}) {
-    AagsConfig c;
+    AagsConfig c = testing::paper_rules();
     c.confidence_model = "hoeffding";
     c.confidence_outcomes = rule;
     c.epsilon = 1.0;
@@ -474,7 +475,7 @@ TEST(ReleasedRules, ReleasedIntervalsByHand) {
 }
 
 TEST(ReleasedRules, FixedConfidenceDoesNotCombineWithTheReleasedRules) {
-  AagsConfig c;
+  AagsConfig c = testing::paper_rules();
   c.belief = "fixed_confidence";
   c.released_frame = true;
   try {
@@ -496,7 +497,7 @@ TEST(ReleasedRules, ReleasedMergeBinsOutcomesByValue) {
   table[0].resize(1);
   for (int i = 0; i < 12; ++i) table[0][0].push_back({1.0 / 12.0, 1 + i, rewards[static_cast<std::size_t>(i)], true});
   const testing::TabularModel model(table, {0.0, 1.0});
-  AagsConfig c;
+  AagsConfig c = testing::paper_rules();
   c.released_merge = true;
   c.budget = 300;
   c.horizon = 1;
@@ -551,7 +552,7 @@ TEST(MonotoneConfidence, CalibratedRobustAagsOnSailingDoesNotGiveTheThirdSampleT
   }
   const testing::TabularModel model(table, {0.0, 1.0});
   auto root_counts = [&](const char* rule) {
-    AagsConfig c;
+    AagsConfig c = testing::paper_rules();
     c.confidence_model = "calibrated";
     c.confidence_outcomes = rule;
     c.alpha = 0.0;
@@ -578,7 +579,7 @@ TEST(MonotoneConfidence, CalibratedRobustPlanOnSailingWorksAndSplitsTheRootBudge
   for (const char* rule : {"two", "observed"}) {
     const testing_cli::CliRun run = testing_cli::run_cli(
         std::string("plan --env sailing --planner aags --planner-config "
-                    "'{\"confidence_model\":\"calibrated\",\"alpha\":0,\"confidence_outcomes\":\"") +
+                    "'{\"profile\":\"paper\",\"confidence_model\":\"calibrated\",\"alpha\":0,\"confidence_outcomes\":\"") +
         rule + "\"}' --json");
     ASSERT_EQ(run.exit_code, 0) << run.err;
     const nlohmann::json d = nlohmann::json::parse(run.out);

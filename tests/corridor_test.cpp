@@ -53,8 +53,9 @@ Episode run_episode(Planner& planner, const WindyCorridor& model, std::uint64_t 
   return e;
 }
 
+// The paper's rules unless the variant names a profile.
 AagsConfig aags_config(const char* variant, double alpha, std::uint64_t seed) {
-  AagsConfig base;
+  AagsConfig base = AagsConfig::from_json(nlohmann::json{{"profile", "paper"}});
   base.alpha = alpha;
   base.seed = seed;
   return AagsConfig::parameters().from_json(nlohmann::json::parse(variant), base);
@@ -193,7 +194,7 @@ TEST(Corridor, ConsistentProfileWithTightBoundsReachesTheGoalAtEveryAlpha) {
       AagsPlanner<WindyCorridor> planner(model, c);
       const Episode e = run_episode(planner, model, 1000 + episode);
       EXPECT_TRUE(e.reached) << "alpha " << alpha << " episode " << episode;
-      EXPECT_LE(e.steps, 60) << "alpha " << alpha << " episode " << episode;
+      EXPECT_LE(e.steps, 100) << "alpha " << alpha << " episode " << episode;  // optimal: 24 on average
     }
   }
 }

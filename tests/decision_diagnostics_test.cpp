@@ -17,6 +17,7 @@
 #include "aags/planners/gbop.hpp"
 #include "aags/planners/uct.hpp"
 #include "test_models.hpp"
+#include "paper_rules.hpp"
 
 namespace aags {
 namespace {
@@ -50,7 +51,7 @@ double single_outcome_frame(std::uint64_t n) {
 }
 
 AagsConfig aags_config(double alpha, std::uint64_t budget) {
-  AagsConfig c;
+  AagsConfig c = testing::paper_rules();
   c.alpha = alpha;
   c.gamma = kGamma;
   c.epsilon = kEpsilon;

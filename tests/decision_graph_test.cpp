@@ -22,6 +22,7 @@
 
 #include "cli_runner.hpp"
 #include "test_models.hpp"
+#include "paper_rules.hpp"
 
 namespace aags {
 namespace {
@@ -53,7 +54,7 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
 // V_max = 1/(1-γ) = 20: computed here from an independent dist2belief of the edge's counts.
 TEST(DecisionGraph, AagsGraphMatchesViewsAndIndependentBeliefs) {
   const TabularModel model = make_attitude(0.5, 1.0, 0.0, 0.5);
-  AagsConfig config;
+  AagsConfig config = testing::paper_rules();
   config.budget = 40;
   config.seed = 3;
   AagsPlanner<TabularModel> planner(model, config);
@@ -218,7 +219,7 @@ TEST(DecisionGraph, UctTreeMatchesViews) {
 
 json small_graph() {
   const TabularModel model = make_attitude(0.5, 1.0, 0.0, 0.5);
-  AagsConfig config;
+  AagsConfig config = testing::paper_rules();
   config.budget = 30;
   AagsPlanner<TabularModel> planner(model, config);
   const Decision decision = planner.plan(0);

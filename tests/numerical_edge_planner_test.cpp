@@ -25,6 +25,7 @@
 #include "aags/planners/gbop.hpp"
 #include "aags/planners/uct.hpp"
 #include "test_models.hpp"
+#include "paper_rules.hpp"
 
 namespace aags {
 namespace {
@@ -155,7 +156,7 @@ Config base_config(double gamma, std::uint64_t budget) {
 }
 
 AagsConfig aags_config(double alpha, double gamma, std::uint64_t budget) {
-  AagsConfig c = base_config<AagsConfig>(gamma, budget);
+  AagsConfig c = testing::paper_rules(base_config<AagsConfig>(gamma, budget));
   c.alpha = alpha;
   return c;
 }

@@ -51,13 +51,13 @@ std::string error_of(const std::string& table, const json& config) {
 const std::vector<std::pair<std::string, json>> kDefaults = {
     {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
               {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
-              {"confidence_outcomes", "two"}, {"belief", "fixed_epsilon"}, {"released_frame", false},
+              {"confidence_outcomes", "two"}, {"belief", "imprecise_dirichlet"}, {"released_frame", false},
               {"released_intervals", false}, {"released_merge", false},
               {"seed", 0}, {"max_nodes", 1000000}, {"reuse_graph", false}, {"max_idle_trajectories", 50},
               {"beta_scale", 1.0}, {"tolerance", 1e-9}, {"node_bound", "hurwicz"}, {"expand", "optimistic"},
               {"recommend", "hurwicz"}, {"released_node_init", false}, {"released_horizon_leaf", false},
               {"released_delta", false}, {"released_propagation", false}, {"released_known", false},
-              {"idm_strength", 2.0}, {"known", "count"}, {"tie_break", "first"}, {"profile", "paper"}}},
+              {"idm_strength", 2.0}, {"known", "never"}, {"tie_break", "dominance"}, {"profile", "consistent"}}},
     {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
     {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
@@ -228,7 +228,7 @@ TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_THAT([&] { experiment::StudyConfig::from_json(study); },
               ::testing::ThrowsMessage<InvalidArgument>(
                   "trails = 3 is invalid: unknown key; allowed keys: env, env_config, trials, steps, mode, master_seed, "
-                  "planners, description (did you mean \"trials\"?)"));
+                  "gamma, planners, description (did you mean \"trials\"?)"));
 }
 
 TEST(ParameterTables, WrongTypesAndNonObjects) {

@@ -169,7 +169,7 @@ merged, single = records(sys.argv[1]), records(sys.argv[2])
 config_merged = json.load(open(sys.argv[1] + "/config.json"))
 config_single = json.load(open(sys.argv[2] + "/config.json"))
 assert config_merged == config_single, "config.json differs"
-assert len(single) == 8 * 11, len(single)
+assert len(single) == 8 * 16, len(single)  # 8 trials x the 16 entries of sailing-quick.json
 assert merged == single, "records differ"
 print("merged records equal the single run's: %d records" % len(merged), file=sys.stderr)
 EOF

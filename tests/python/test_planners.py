@@ -196,7 +196,10 @@ def test_exception_in_step_reaches_the_caller(name):
     model.fail_at = None
     after = stats(planner.plan("start"))
     fresh = stats(PLANNERS[name](TwoRooms(), budget=300, seed=3).plan("start"))
-    assert after == fresh and after["action"] == 0
+    assert after == fresh
+    # α = 1 under the default profile recommends argmax Q⁺, the search's own index: at budget
+    # 300 the less-sampled action (docs/PLANNERS.md, "Profiles").
+    assert after["action"] == 0 or name == "aags-optimistic"
 
 
 def test_errors_in_other_simulator_calls():
@@ -376,7 +379,7 @@ def test_decision_diagnostics_by_hand():
     # are vacuous; H(s0, 1) - H(s0, 0) = g·(0.6 - 0.3). V = 1/(1 - 0.95) = 20.
     v = 1.0 / (1.0 - 0.95)
     f = 1.0 - aags.confidence("logistic", 0.2, 1, 1) * 0.9
-    d = aags.AAGS(TwoStep(), alpha=0.5, budget=4, horizon=5, seed=1).plan("s0")
+    d = aags.AAGS(TwoStep(), alpha=0.5, budget=4, horizon=5, seed=1, profile="paper").plan("s0")  # Alg. 1's belief
     diag = d.diagnostics
     assert diag.root_counts == [1, 1]
     assert diag.max_depth == 2

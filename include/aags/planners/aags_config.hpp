@@ -27,7 +27,7 @@ struct AagsConfig {
   std::string dist2belief = "nonneg";
   // Variants of the belief functions (dist2belief.hpp, docs/PLANNERS.md).
   std::string confidence_outcomes = "two";  // k of a k-dependent confidence model; monotone
-  std::string belief = "fixed_epsilon";     // the paper
+  std::string belief = "imprecise_dirichlet";  // the consistent profile (the paper: fixed_epsilon)
   double idm_strength = 2.0;                // s of belief = imprecise_dirichlet (Walley 1996)
   bool released_frame = false;
   bool released_intervals = false;
@@ -43,15 +43,17 @@ struct AagsConfig {
   std::string expand = "optimistic";   // trajectory action: optimistic (argmax Q⁺), all_first
   std::string recommend = "hurwicz";   // root choice: hurwicz (argmax H), conditioned
   // Consistency rules (docs/PLANNERS.md "Profiles"; docs/ALGORITHMS.md §10).
-  std::string known = "count";         // count: known at N(ε, c_req, k) (paper); never: every step calls the model
-  std::string tie_break = "first";     // first (paper: a* the first, else seeded random); dominance
+  std::string known = "never";         // count: known at N(ε, c_req, k) (paper); never: every step calls the model
+  std::string tie_break = "dominance"; // first (paper: a* the first, else seeded random); dominance
   // The released code's search rules (wvu-irl/decision-making, decision_making/planners/aogs.py).
   bool released_node_init = false;
   bool released_horizon_leaf = false;
   bool released_delta = false;
   bool released_propagation = false;
   bool released_known = false;
-  std::string profile = "paper";  // a named set of the keys above (the table's profiles)
+  // A named set of the keys above (the table's profiles). The default is "consistent": its
+  // rules are the initialisers above; "paper" and "released" pin every rule they rely on.
+  std::string profile = "consistent";
 
   static const params::Table<AagsConfig>& parameters();
   // Throws InvalidArgument naming the field, the value and what is allowed.
@@ -164,7 +166,13 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
                   {"tie_break", "first"}}},
                 // The released code's rules, search and dist2belief, each its own key.
                 {"released",
-                 {{"released_node_init", true},
+                 {{"node_bound", "hurwicz"},
+                  {"expand", "optimistic"},
+                  {"recommend", "hurwicz"},
+                  {"belief", "fixed_epsilon"},
+                  {"known", "count"},
+                  {"tie_break", "first"},
+                  {"released_node_init", true},
                   {"released_horizon_leaf", true},
                   {"released_delta", true},
                   {"released_propagation", true},
