@@ -28,36 +28,7 @@
 #include "aags/parameter_catalogue.hpp"
 #include "graph.hpp"
 #include "planners.hpp"
-
-namespace aags::python {
-
-struct PyState {
-  py::object value;
-  std::size_t hash = 0;  // the Python hash, mixed (small ints hash to themselves)
-
-  static PyState from(py::handle value) {
-    const Py_hash_t h = PyObject_Hash(value.ptr());
-    if (h == -1 && PyErr_Occurred()) throw py::error_already_set();
-    std::uint64_t word = static_cast<std::uint64_t>(h);
-    return {py::reinterpret_borrow<py::object>(value), static_cast<std::size_t>(splitmix64(word))};
-  }
-
-  // Python's ==; equal objects have equal hashes (Python's rule), so unequal hashes decide.
-  friend bool operator==(const PyState& a, const PyState& b) {
-    if (a.value.ptr() == b.value.ptr()) return true;
-    if (a.hash != b.hash) return false;
-    const int equal = PyObject_RichCompareBool(a.value.ptr(), b.value.ptr(), Py_EQ);
-    if (equal < 0) throw py::error_already_set();
-    return equal == 1;
-  }
-};
-
-}  // namespace aags::python
-
-template <>
-struct std::hash<aags::python::PyState> {
-  std::size_t operator()(const aags::python::PyState& s) const noexcept { return s.hash; }
-};
+#include "py_state.hpp"
 
 namespace aags::python {
 namespace {

@@ -23,48 +23,16 @@
 #include "aags/error.hpp"
 #include "aags/solve.hpp"
 #include "bindings.hpp"
+#include "py_state.hpp"
 
 namespace aags::python {
 namespace {
 
 std::string repr_of(py::handle value) { return py::repr(value).cast<std::string>(); }
 
-// A Python state: the object and its (mixed) hash, Python's == for equality.
-struct SolveState {
-  py::object value;
-  std::size_t hash = 0;
-
-  static SolveState from(py::handle value) {
-    const Py_hash_t h = PyObject_Hash(value.ptr());
-    if (h == -1 && PyErr_Occurred()) throw py::error_already_set();
-    std::uint64_t word = static_cast<std::uint64_t>(h);
-    return {py::reinterpret_borrow<py::object>(value), static_cast<std::size_t>(splitmix64(word))};
-  }
-  friend bool operator==(const SolveState& a, const SolveState& b) {
-    if (a.value.ptr() == b.value.ptr()) return true;
-    if (a.hash != b.hash) return false;
-    const int equal = PyObject_RichCompareBool(a.value.ptr(), b.value.ptr(), Py_EQ);
-    if (equal < 0) throw py::error_already_set();
-    return equal == 1;
-  }
-  // aags::solve names states by operator<<: the repr.
-  friend std::ostream& operator<<(std::ostream& out, const SolveState& s) { return out << repr_of(s.value); }
-};
-
-}  // namespace
-}  // namespace aags::python
-
-template <>
-struct std::hash<aags::python::SolveState> {
-  std::size_t operator()(const aags::python::SolveState& s) const noexcept { return s.hash; }
-};
-
-namespace aags::python {
-namespace {
-
 class PyExplicitModel {
  public:
-  using State = SolveState;
+  using State = PyState;
 
   explicit PyExplicitModel(py::object model) : model_(std::move(model)) {
     std::string missing;
@@ -141,7 +109,7 @@ class PyExplicitModel {
         throw py::type_error(field + " = " + repr_of(item) + ": its next_state " + repr_of(next) +
                              " is not hashable (states must be hashable values)");
       }
-      o.next = SolveState::from(next);
+      o.next = PyState::from(next);
       const int terminal = PyObject_IsTrue(tuple[3].ptr());
       if (terminal < 0) throw py::error_already_set();
       o.terminal = terminal == 1;
@@ -298,7 +266,7 @@ void bind_solve(py::module_& m) {
         if (state.is_none()) {
           throw py::type_error("aags.solve: state is required for a Python model (the state to solve from)");
         }
-        return PySolution{solve(explicit_model, SolveState::from(state), options), options};
+        return PySolution{solve(explicit_model, PyState::from(state), options), options};
       },
       py::arg("model"), py::arg("state") = py::none(), py::arg("gamma") = 0.95,
       py::arg("max_states") = 1'000'000, py::arg("tolerance") = 1e-10, py::arg("max_iterations") = 100'000, py::arg("env_config") = py::none(),
