@@ -58,7 +58,7 @@
 // Recommendation: argmax_a H(s_0, a) (Eq. 3; [R] Alg. 2's last line swaps α and 1-α),
 // exact ties broken by the seeded RNG.
 //
-// Variants (config keys; docs/PLANNERS.md "AAGS variants"; the defaults are the rules above):
+// Variants (config keys; docs/PLANNERS.md "AAGS variants"; their defaults are the rules above):
 //   node_bound  hurwicz: L, U of a* (above); sampled: a* among the actions with N(s,a) > 0
 //               when there is one; max: L(s) = max_a Q⁻(s,a), U(s) = max_a Q⁺(s,a) (GBOP's).
 //   expand      optimistic: argmax Q⁺ (above); all_first: while the node has an unsampled
@@ -103,6 +103,17 @@
 //   released_known         AOGS.simulate calls the model while N(s,a) <= t_, t_ =
 //                          AOGS.num_samples(ε, δ) = 17.64 at the defaults
 //                          (AagsConfig::released_known_threshold), whatever k.
+//
+// The consistency rules (docs/ALGORITHMS.md §10; profile "consistent", the default; the
+// paper's rules are profile "paper"), each its own key:
+//   known = never        every step calls the model (known() is never true): a belief is
+//                        updated only by samples, so none is frozen while the budget lasts.
+//   belief =             Walley's imprecise Dirichlet model with strength s = idm_strength:
+//     imprecise_dirichlet  Q⁻ = (Σ n_i (r̄_i + γ·L(s'_i)) + s·V_min)/(N + s), Q⁺ likewise with U
+//                        and V_max (backup_edge_idm: closed form, any k, no merging); the
+//                        frame mass s/(N + s) -> 0.
+//   tie_break =          actions within tol of the best H (a*, the recommendation) or of the
+//     dominance          best Q⁺ (select): the greatest Q⁻ + Q⁺ (dominance_argmax).
 //
 // Randomness: the planners' one contract (decision_rng.hpp): decision d reseeds from
 // derive_seed(seed, {d, 0}) (tie breaks, empirical draws) and derive_seed(seed, {d, 1}) (the

@@ -38,7 +38,7 @@ struct AagsConfig {
   std::uint64_t max_idle_trajectories = 50;
   double beta_scale = 1.0;  // τ = max(beta_scale·(1-γ)/γ·Δ, tolerance)
   double tolerance = 1e-9;
-  // Variants (docs/PLANNERS.md, "AAGS variants"); the defaults are the paper's rules.
+  // Variants (docs/PLANNERS.md, "AAGS variants"); these default to the paper's rules.
   std::string node_bound = "hurwicz";  // L(s), U(s): hurwicz (a*), sampled (a* among sampled), max
   std::string expand = "optimistic";   // trajectory action: optimistic (argmax Q⁺), all_first
   std::string recommend = "hurwicz";   // root choice: hurwicz (argmax H), conditioned
