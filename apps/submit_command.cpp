@@ -279,7 +279,8 @@ void add_submit_command(CLI::App& app) {
   command->add_option("--trials", args->trials, "Override the config's number of trials (passed to every task)");
   command->add_option("--scheduler", args->scheduler, "slurm (sbatch, default) or pbs (PBS Pro qsub)");
   command->add_option("--partition", args->partition, "Partition (PBS: queue) of every job");
-  command->add_option("--time", args->time, "Time limit of every job, HH:MM:SS");
+  command->add_option("--time", args->time,
+                      "Time limit of every job: Slurm MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS; PBS HH:MM:SS");
   command->add_option("--mem", args->mem, "Memory of every job (Slurm --mem, e.g. 4G; PBS mem, e.g. 4gb)");
   command->add_option("--account", args->account, "Account charged for every job");
   command->add_option("--sbatch-arg,--qsub-arg", args->scheduler_args,

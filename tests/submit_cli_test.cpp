@@ -270,6 +270,35 @@ TEST_F(SubmitCli, PbsDryRunWritesQsubArrayScripts) {
   EXPECT_EQ(record_set(out).size(), 12u);
 }
 
+// sbatch(1) accepts "minutes", "minutes:seconds", "hours:minutes:seconds", "days-hours",
+// "days-hours:minutes" and "days-hours:minutes:seconds"; PBS Pro's walltime is HH:MM:SS.
+TEST(ClusterSubmission, TimeLimitsInEveryFormatTheSchedulerAccepts) {
+  const auto error_for = [](aags::experiment::Scheduler scheduler, const std::string& time) -> std::string {
+    aags::experiment::ClusterSubmission s;
+    s.scheduler = scheduler;
+    s.time = time;
+    try {
+      aags::experiment::check_submission(s);
+    } catch (const aags::InvalidArgument& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const char* ok : {"30", "90:00", "01:30:00", "100:00:00", "1-00", "2-12:30", "1-00:00:00", "7-0:5:9"}) {
+    EXPECT_EQ(error_for(aags::experiment::Scheduler::slurm, ok), "") << ok;
+  }
+  for (const char* bad : {"1h", "1:2:3:4", "-1", "1-", "1-2:3:4:5", "00:60:00", "1-00:00:60", "", " 30"}) {
+    if (std::string(bad).empty()) continue;  // empty: the scheduler's default
+    const std::string message = error_for(aags::experiment::Scheduler::slurm, bad);
+    EXPECT_NE(message.find("--time"), std::string::npos) << bad;
+    EXPECT_NE(message.find("D-HH:MM:SS"), std::string::npos) << bad;
+  }
+  EXPECT_EQ(error_for(aags::experiment::Scheduler::pbs, "01:30:00"), "");
+  for (const char* bad : {"30", "1-00:00:00", "90:00"}) {
+    EXPECT_NE(error_for(aags::experiment::Scheduler::pbs, bad).find("PBS walltime HH:MM:SS"), std::string::npos) << bad;
+  }
+}
+
 TEST(ClusterJobId, ParsedFromTheSubmissionOutput) {
   using aags::experiment::parse_job_id;
   using aags::experiment::Scheduler;

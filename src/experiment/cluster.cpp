@@ -119,11 +119,22 @@ void check_submission(const ClusterSubmission& s) {
   }
   if (!s.partition.empty()) check_name("--partition", s.partition);
   if (!s.account.empty()) check_name("--account", s.account);
-  static const std::regex kTime("[0-9]{1,4}:[0-5][0-9]:[0-5][0-9]");
+  // PBS Pro's walltime: HH:MM:SS. Slurm's --time (sbatch(1)): minutes, minutes:seconds,
+  // hours:minutes:seconds, days-hours, days-hours:minutes, days-hours:minutes:seconds.
+  static const std::regex kPbsTime("[0-9]{1,4}:[0-5][0-9]:[0-5][0-9]");
+  static const std::regex kSlurmTime(
+      "[0-9]{1,7}(:[0-5]?[0-9])?|[0-9]{1,5}:[0-5]?[0-9]:[0-5]?[0-9]|[0-9]{1,4}-[0-9]{1,2}(:[0-5]?[0-9](:[0-5]?[0-9])?)?");
   static const std::regex kSlurmMemory("[0-9]{1,12}[KMGT]?");
   static const std::regex kPbsMemory("[0-9]{1,12}([kmgt]?b)?");
-  if (!s.time.empty() && !std::regex_match(s.time, kTime)) {
-    throw_invalid("--time", for_message(s.time), "expected a time limit HH:MM:SS (e.g. 01:30:00)");
+  if (!s.time.empty()) {
+    if (s.scheduler == Scheduler::pbs && !std::regex_match(s.time, kPbsTime)) {
+      throw_invalid("--time", for_message(s.time), "expected a PBS walltime HH:MM:SS (e.g. 01:30:00)");
+    }
+    if (s.scheduler == Scheduler::slurm && !std::regex_match(s.time, kSlurmTime)) {
+      throw_invalid("--time", for_message(s.time),
+                    "expected a Slurm time limit MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM or D-HH:MM:SS (e.g. 01:30:00, "
+                    "1-00:00:00)");
+    }
   }
   if (!s.mem.empty()) {
     const bool slurm = s.scheduler == Scheduler::slurm;

@@ -52,7 +52,7 @@ struct ClusterSubmission {
   int threads = 1;
   std::optional<int> trials;  // passed to every shard as --trials
   std::string partition;      // empty: the scheduler's default (also time, mem, account)
-  std::string time;           // HH:MM:SS
+  std::string time;           // Slurm: any sbatch --time format (MM … D-HH:MM:SS); PBS: HH:MM:SS
   std::string mem;            // Slurm: 4000, 4G ...; PBS: 4gb ...
   std::string account;
   std::vector<std::string> scheduler_args;  // --sbatch-arg: each passed on as it is
