@@ -65,33 +65,20 @@ class PyActions {
   mutable std::vector<Action> heap_;  // more than kInline actions
 };
 
-std::string text_of(py::handle value) { return py::repr(value).cast<std::string>(); }
-
 class PyModel {
  public:
   using State = PyState;
 
   explicit PyModel(py::object model) : model_(std::move(model)) {
-    std::string missing;
-    for (const char* name : {"actions", "step", "reward_bounds"}) {
-      if (!py::hasattr(model_, name)) missing += std::string(missing.empty() ? "" : ", ") + name;
-    }
+    const std::string missing = missing_members(model_, {"actions", "step", "reward_bounds"});
     if (!missing.empty()) {
-      throw py::type_error("model " + text_of(model_) +
+      throw py::type_error("model " + repr_of(model_) +
                            " is not a simulator: it needs actions(state), step(state, action, rng) and "
                            "reward_bounds = (R_min, R_max); missing: " + missing);
     }
     actions_ = model_.attr("actions");
     step_ = model_.attr("step");
-    py::object bounds = model_.attr("reward_bounds");
-    if (PyCallable_Check(bounds.ptr())) bounds = bounds();
-    bool ok = py::isinstance<py::sequence>(bounds) && !py::isinstance<py::str>(bounds) && py::len(bounds) == 2;
-    if (ok) {
-      bounds_.min = py::cast<double>(bounds[py::int_(0)]);
-      bounds_.max = py::cast<double>(bounds[py::int_(1)]);
-      ok = std::isfinite(bounds_.min) && std::isfinite(bounds_.max) && bounds_.min <= bounds_.max;
-    }
-    if (!ok) throw_invalid("reward_bounds", text_of(bounds), "expected (R_min, R_max), finite numbers with R_min <= R_max");
+    bounds_ = reward_bounds_of(model_);
     rng_object_ = py::cast(PyRng(0));
     rng_ = rng_object_.cast<PyRng*>();
   }
@@ -114,7 +101,7 @@ class PyModel {
       const long a = PyLong_AsLong(items[i]);
       if (a == -1 && PyErr_Occurred()) {
         PyErr_Clear();
-        throw py::type_error("actions(" + text_of(state.value) + ") must return a sequence of ints, got " + text_of(result));
+        throw py::type_error("actions(" + repr_of(state.value) + ") must return a sequence of ints, got " + repr_of(result));
       }
       if (a < INT_MIN || a > INT_MAX) throw_invalid("action", a, "actions must fit in a C int");
       actions[static_cast<std::size_t>(i)] = static_cast<Action>(a);
@@ -144,12 +131,12 @@ class PyModel {
       reward = PyList_GET_ITEM(raw, 1);
       terminal = PyList_GET_ITEM(raw, 2);
     } else {
-      throw py::type_error("step(state, action, rng) must return (next_state, reward, terminal), got " + text_of(result));
+      throw py::type_error("step(state, action, rng) must return (next_state, reward, terminal), got " + repr_of(result));
     }
     const double r = PyFloat_AsDouble(reward);
     if (r == -1.0 && PyErr_Occurred()) {
       PyErr_Clear();
-      throw py::type_error("step(state, action, rng) returned reward " + text_of(reward) + ", expected a number");
+      throw py::type_error("step(state, action, rng) returned reward " + repr_of(reward) + ", expected a number");
     }
     // The bounds V_min, V_max of every planner assume R_min <= r <= R_max (Lemma 1).
     if (!(r >= bounds_.min && r <= bounds_.max)) {

@@ -1,17 +1,52 @@
 #pragma once
-// A Python object as a planner's or the solver's state (planners.cpp, solve.cpp): the object
-// and its hash, mixed (small ints hash to themselves), with Python's == for equality. Equal
-// objects have equal hashes (Python's rule), so unequal hashes decide without a call.
+// What the two adapters of a user's Python model share, the planners' simulator (PyModel,
+// planners.cpp) and the solver's explicit model (PyExplicitModel, solve.cpp): its states, its
+// repr in messages, the check of its members and its reward bounds.
+//
+// PyState: a Python object as a state, the object and its hash, mixed (small ints hash to
+// themselves), with Python's == for equality. Equal objects have equal hashes (Python's
+// rule), so unequal hashes decide without a call.
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <ostream>
+#include <initializer_list>
 #include <string>
 
+#include "aags/error.hpp"
+#include "aags/model.hpp"
 #include "aags/rng.hpp"
 #include "bindings.hpp"
 
 namespace aags::python {
+
+inline std::string repr_of(py::handle value) { return py::repr(value).cast<std::string>(); }
+
+// The names among `members` that `model` lacks, comma-separated ("" when it has them all).
+inline std::string missing_members(py::handle model, std::initializer_list<const char*> members) {
+  std::string missing;
+  for (const char* name : members) {
+    if (!py::hasattr(model, name)) missing += std::string(missing.empty() ? "" : ", ") + name;
+  }
+  return missing;
+}
+
+// model.reward_bounds, an attribute or a method: (R_min, R_max), finite, R_min <= R_max;
+// otherwise InvalidArgument naming reward_bounds.
+inline RewardBounds reward_bounds_of(const py::object& model) {
+  py::object bounds = model.attr("reward_bounds");
+  if (PyCallable_Check(bounds.ptr())) bounds = bounds();
+  RewardBounds result;
+  bool ok = py::isinstance<py::sequence>(bounds) && !py::isinstance<py::str>(bounds) && py::len(bounds) == 2;
+  if (ok) {
+    result.min = py::cast<double>(bounds[py::int_(0)]);
+    result.max = py::cast<double>(bounds[py::int_(1)]);
+    ok = std::isfinite(result.min) && std::isfinite(result.max) && result.min <= result.max;
+  }
+  if (!ok) throw_invalid("reward_bounds", repr_of(bounds), "expected (R_min, R_max), finite numbers with R_min <= R_max");
+  return result;
+}
 
 struct PyState {
   py::object value;
@@ -32,9 +67,7 @@ struct PyState {
     return equal == 1;
   }
   // aags::solve names states in its messages by operator<<: the repr.
-  friend std::ostream& operator<<(std::ostream& out, const PyState& s) {
-    return out << py::repr(s.value).cast<std::string>();
-  }
+  friend std::ostream& operator<<(std::ostream& out, const PyState& s) { return out << repr_of(s.value); }
 };
 
 }  // namespace aags::python

@@ -28,17 +28,12 @@
 namespace aags::python {
 namespace {
 
-std::string repr_of(py::handle value) { return py::repr(value).cast<std::string>(); }
-
 class PyExplicitModel {
  public:
   using State = PyState;
 
   explicit PyExplicitModel(py::object model) : model_(std::move(model)) {
-    std::string missing;
-    for (const char* name : {"actions", "transitions", "reward_bounds"}) {
-      if (!py::hasattr(model_, name)) missing += std::string(missing.empty() ? "" : ", ") + name;
-    }
+    const std::string missing = missing_members(model_, {"actions", "transitions", "reward_bounds"});
     if (!missing.empty()) {
       throw py::type_error("aags.solve: model " + repr_of(model_) +
                            " has no exact transitions: it needs actions(state), transitions(state, action) -> "
@@ -49,15 +44,7 @@ class PyExplicitModel {
     }
     actions_ = model_.attr("actions");
     transitions_ = model_.attr("transitions");
-    py::object bounds = model_.attr("reward_bounds");
-    if (PyCallable_Check(bounds.ptr())) bounds = bounds();
-    bool ok = py::isinstance<py::sequence>(bounds) && !py::isinstance<py::str>(bounds) && py::len(bounds) == 2;
-    if (ok) {
-      bounds_.min = py::cast<double>(bounds[py::int_(0)]);
-      bounds_.max = py::cast<double>(bounds[py::int_(1)]);
-      ok = std::isfinite(bounds_.min) && std::isfinite(bounds_.max) && bounds_.min <= bounds_.max;
-    }
-    if (!ok) throw_invalid("reward_bounds", repr_of(bounds), "expected (R_min, R_max), finite numbers with R_min <= R_max");
+    bounds_ = reward_bounds_of(model_);
   }
 
   std::vector<Action> actions(const State& state) const {
