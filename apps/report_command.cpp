@@ -72,6 +72,7 @@ void add_report_command(CLI::App& app) {
         if (e.reef_difference) item["reef_difference"] = interval_json(*e.reef_difference);
         item["h_margin"] = e.h_margin ? nlohmann::json(*e.h_margin) : nlohmann::json();
         item["vacuous_fraction"] = e.vacuous_fraction ? nlohmann::json(*e.vacuous_fraction) : nlohmann::json();
+        item["interval_width"] = e.interval_width ? nlohmann::json(*e.interval_width) : nlohmann::json();
         item["baseline"] = e.baseline ? nlohmann::json(*e.baseline) : nlohmann::json();
         // Planning quality (truth.hpp): only in studies whose records have it.
         const auto optional_interval = [](const std::optional<experiment::Interval>& i) {

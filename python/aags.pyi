@@ -318,6 +318,7 @@ class DecisionDiagnostics:
     root_counts: list[int]
     max_depth: int
     vacuous_fraction: float
+    interval_width: float
     known_edges: int
     h_margin: float
     frame_mass_root: list[float]

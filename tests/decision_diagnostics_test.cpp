@@ -81,6 +81,9 @@ TEST(DecisionDiagnostics, AagsTwoStepAtAlphaHalfHandComputed) {
   // is s2. The root picks between two sampled actions: not vacuous. Expanded nodes: s0,
   // s1, s2 (s3, s4 have no actions). So 2 of 3.
   EXPECT_DOUBLE_EQ(diag.vacuous_fraction, 2.0 / 3.0);
+  // Widths (U - L)/V: s1, s2 vacuous, 1 each; the root's [L, U] is a1's [Q⁻, Q⁺] (a* = a1,
+  // below) = [g·r_b, g·(r_b + γV) + f·V], width (g·γ + f)·V.
+  EXPECT_NEAR(diag.interval_width, (2.0 + g * kGamma + f) / 3.0, 1e-12);
   // logistic c(0.2, N, 1) >= 0.9 needs N = 16: nothing is known.
   EXPECT_EQ(diag.known_edges, 0u);
   // Root: Q⁻(a) = g·r_a (L(s_a) = 0), Q⁺(a) = g·(r_a + γV) + f·V, H = (Q⁻ + Q⁺)/2, so
@@ -106,6 +109,10 @@ TEST(DecisionDiagnostics, AagsTwoStepAtAlphaZeroHandComputed) {
   // At α = 0, H = Q⁻: the sampled action of s1 has g·q1 > 0, so a*(s1) is sampled and
   // L(s1) = g·q1: no expanded node is vacuous.
   EXPECT_DOUBLE_EQ(diag.vacuous_fraction, 0.0);
+  // ... yet no bound is narrow: [L, U](s_i) = [g·q_i, g·q_i + f·V], width f·V; the root's is
+  // a1's (h1 > h0 below) [g·(r_b + γ·L(s2)), g·(r_b + γ·U(s2)) + f·V], width (γ·g·f + f)·V.
+  EXPECT_NEAR(diag.interval_width, (2.0 * f + f * (1.0 + kGamma * g)) / 3.0, 1e-12);
+  EXPECT_GT(diag.interval_width, 0.7);
   EXPECT_EQ(diag.known_edges, 0u);
   // H(a) = Q⁻(s0, a) = g·(r_a + γ·g·q_a).
   const double h0 = g * (kRa + kGamma * g * kQ1), h1 = g * (kRb + kGamma * g * kQ2);
@@ -243,6 +250,7 @@ TEST(DecisionDiagnostics, UctTwoStepHandComputed) {
   EXPECT_EQ(diag.root_counts, (std::vector<std::uint64_t>{1, 1}));
   EXPECT_EQ(diag.max_depth, 1);
   EXPECT_TRUE(std::isnan(diag.vacuous_fraction));  // UCT keeps no bounds
+  EXPECT_TRUE(std::isnan(diag.interval_width));
   EXPECT_EQ(diag.known_edges, 0u);
   const double h0 = kRa + kGamma * kQ1, h1 = kRb + kGamma * kQ2;
   EXPECT_EQ(d.action, 0);
@@ -306,10 +314,12 @@ TEST(DecisionDiagnostics, JsonHasTheDiagnosticsObject) {
   EXPECT_EQ(da.at("known_edges"), 0);
   EXPECT_DOUBLE_EQ(da.at("h_margin").get<double>(), a.diagnostics.h_margin);
   EXPECT_EQ(da.at("frame_mass_root").size(), 2u);
-  EXPECT_EQ(da.size(), 6u);
+  EXPECT_DOUBLE_EQ(da.at("interval_width").get<double>(), a.diagnostics.interval_width);
+  EXPECT_EQ(da.size(), 7u);
   // Absent quantities: null (NaN) and an empty list.
   const nlohmann::json ju = nlohmann::json::parse(to_json(u).dump());
   EXPECT_TRUE(ju.at("diagnostics").at("vacuous_fraction").is_null());
+  EXPECT_TRUE(ju.at("diagnostics").at("interval_width").is_null());
   EXPECT_EQ(ju.at("diagnostics").at("frame_mass_root"), nlohmann::json::array());
   // The decision-graph file keeps its schema: its "decision" object has no diagnostics.
   EXPECT_FALSE(decision_summary_json(a).contains("diagnostics"));

@@ -49,7 +49,7 @@ std::string error_of(const std::string& table, const json& config) {
 // The defaults: paper Table I / §V and docs/PLANNERS.md, docs/ENVIRONMENTS.md, written
 // out by hand (every key, so a key added without a default here fails).
 const std::vector<std::pair<std::string, json>> kDefaults = {
-    {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
+    {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"value_bounds", nullptr}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
               {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
               {"confidence_outcomes", "two"}, {"belief", "imprecise_dirichlet"}, {"released_frame", false},
               {"released_intervals", false}, {"released_merge", false},
@@ -58,9 +58,9 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
               {"recommend", "hurwicz"}, {"released_node_init", false}, {"released_horizon_leaf", false},
               {"released_delta", false}, {"released_propagation", false}, {"released_known", false},
               {"idm_strength", 2.0}, {"known", "never"}, {"tie_break", "dominance"}, {"profile", "consistent"}}},
-    {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
+    {"gbop", {{"gamma", 0.95}, {"value_bounds", nullptr}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
-    {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
+    {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"value_bounds", nullptr}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
              {"max_nodes", 1000000}}},
     {"sailing", {{"size", {40, 40}}, {"wind_change_prob", 0.1}, {"initial_wind", "random"}, {"rudder", "broken"},
                  {"heading_wrap", "mod8"}, {"goal_terminal", false}, {"time_limit", 100}, {"start", nullptr}, {"goal", nullptr},
@@ -94,8 +94,9 @@ TEST(ParameterTables, KeysInTableOrder) {
     return out;
   };
   EXPECT_THAT(names("uct"),
-              ::testing::ElementsAre("c", "gamma", "budget", "max_seconds", "rollout", "horizon", "seed", "max_nodes"));
-  EXPECT_THAT(names("gbop"), ::testing::ElementsAre("gamma", "budget", "max_seconds", "horizon", "seed", "max_nodes",
+              ::testing::ElementsAre("c", "gamma", "value_bounds", "budget", "max_seconds", "rollout", "horizon", "seed",
+                                     "max_nodes"));
+  EXPECT_THAT(names("gbop"), ::testing::ElementsAre("gamma", "value_bounds", "budget", "max_seconds", "horizon", "seed", "max_nodes",
                                                     "reuse_graph", "tolerance"));
   EXPECT_THAT(names("grid_world"), ::testing::ElementsAre("size", "slip_prob", "start", "goal", "trap", "trap_radius",
                                                           "goal_radius", "step_cost", "goal_terminal", "time_limit", "seed"));
@@ -211,13 +212,13 @@ TEST(ParameterTables, ValidateOnTheStructNamesTheField) {
 
 TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_EQ(error_of("aags", {{"alpah", 0.5}}),
-            "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, epsilon, confidence, budget, "
+            "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, value_bounds, epsilon, confidence, budget, "
             "max_seconds, horizon, confidence_model, k_max, dist2belief, confidence_outcomes, belief, idm_strength, "
             "released_frame, released_intervals, released_merge, seed, max_nodes, reuse_graph, max_idle_trajectories, "
             "beta_scale, tolerance, node_bound, expand, recommend, known, tie_break, released_node_init, "
             "released_horizon_leaf, released_delta, released_propagation, released_known, profile (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
-            "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, max_seconds, rollout, "
+            "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, value_bounds, budget, max_seconds, rollout, "
             "horizon, seed, max_nodes (did you mean \"rollout\"?)");
   EXPECT_EQ(error_of("grid_tunnel", {{"zzzzzzzz", 1}}),
             "grid_tunnel env-config: zzzzzzzz = 1 is invalid: unknown key; allowed keys: size, slip_prob, start, goal, "
@@ -251,7 +252,7 @@ TEST(ParameterTables, WrongTypesAndNonObjects) {
 // Every key set to a value other than its default survives from_json -> to_json.
 TEST(ParameterTables, RoundTrip) {
   const std::vector<std::pair<std::string, json>> cases = {
-      {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
+      {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"value_bounds", {-1.0, 2.0}}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
                 {"max_seconds", 1.5}, {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"},
                 {"confidence_outcomes", "observed"}, {"belief", "fixed_confidence"}, {"released_frame", false},
                 {"released_intervals", false}, {"released_merge", true}, {"seed", 42},
@@ -261,7 +262,7 @@ TEST(ParameterTables, RoundTrip) {
                 {"released_propagation", true}, {"released_known", true}, {"idm_strength", 0.5}, {"known", "never"},
                 {"tie_break", "dominance"}, {"profile", "released"}}},
       // fixed_confidence excludes the released frame and intervals: those set here.
-      {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
+      {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"value_bounds", {-3.0, 4.5}}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
                 {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
                 {"confidence_outcomes", "k_max"}, {"belief", "fixed_epsilon"}, {"released_frame", true},
                 {"released_intervals", true}, {"released_merge", false}, {"seed", 0}, {"max_nodes", 1000000},
@@ -270,9 +271,9 @@ TEST(ParameterTables, RoundTrip) {
                 {"released_node_init", false}, {"released_horizon_leaf", false}, {"released_delta", false},
                 {"released_propagation", false}, {"released_known", false}, {"idm_strength", 2.0}, {"known", "count"},
                 {"tie_break", "first"}, {"profile", "paper"}}},
-      {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
+      {"gbop", {{"gamma", 0.5}, {"value_bounds", nullptr}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
-      {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
+      {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"value_bounds", {0.0, 1.0}}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
       {"sailing", {{"size", {12, 10}}, {"wind_change_prob", 0.5}, {"initial_wind", 3}, {"rudder", "symmetric"},
                    {"heading_wrap", "released"}, {"goal_terminal", true}, {"time_limit", 7}, {"start", {1, 2, 3}}, {"goal", {4, 5}},
                    {"reef_reward", -1.0}, {"goal_reward", 2.0}, {"step_cost", 0.5}, {"wind_penalty", 0.0}, {"shoal_penalty", 0.25},

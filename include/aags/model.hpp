@@ -13,6 +13,14 @@
 // The RNG is the caller's, passed to every step: a model holds no generator, so one model
 // object can serve many threads and a seed fixes a result.
 //
+// Optional: `aags::ValueBounds value_bounds() const;` declares the range [V_min, V_max] of
+// the discounted values (returns) the planners will see, when the model knows it better
+// than R/(1-γ) from its reward bounds: a one-off terminal penalty of -20 with step rewards
+// in [-1, 0] makes R_min/(1-γ) = -400 at γ = 0.95, while no return falls below -39.
+// Every planner then uses the overlap of the two ranges (value_bounds.hpp); a planner
+// config's "value_bounds" key overrides the model's declaration. It may also return
+// std::optional<aags::ValueBounds> (nullopt: none declared).
+//
 // Optional: `static constexpr bool kReplayableStep = true;` promises that step() is a pure
 // function of (state, action, the generator's state), e.g. it reads no global or mutable
 // member. The planners then store a sampled node as the sample that created it (parent,
@@ -38,6 +46,13 @@ using Action = int;
 struct RewardBounds {
   double min = 0.0;
   double max = 0.0;
+};
+
+// The range of discounted values a model declares (optional; see value_bounds() above).
+struct ValueBounds {
+  double min = 0.0;
+  double max = 0.0;
+  friend bool operator==(const ValueBounds&, const ValueBounds&) = default;
 };
 
 template <class State>

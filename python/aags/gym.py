@@ -70,17 +70,27 @@ class Snapshot:
         return f"Snapshot(observation={self.observation!r})"
 
 
-def _reward_bounds(value):
-    message = ("GymModel: reward_bounds = {!r} is invalid: required, a pair (R_min, R_max) of finite numbers "
-               "with R_min <= R_max bounding every reward of the environment (the planners' value bounds "
-               "R/(1-gamma) rely on it)")
+def _bounds_pair(name, value, strict, what):
+    """(low, high) from a pair of finite numbers with low <= high (low < high if strict)."""
+    message = f"GymModel: {name} = {{!r}} is invalid: {what}"
     try:
-        low, high = (float(v) for v in value)
+        low, high = (float(x) for x in value)
     except (TypeError, ValueError):
         raise ValueError(message.format(value)) from None
-    if not (math.isfinite(low) and math.isfinite(high) and low <= high):
+    if not (math.isfinite(low) and math.isfinite(high) and (low < high if strict else low <= high)):
         raise ValueError(message.format(value))
     return (low, high)
+
+
+def _reward_bounds(value):
+    return _bounds_pair("reward_bounds", value, False,
+                        "required, a pair (R_min, R_max) of finite numbers with R_min <= R_max bounding every "
+                        "reward of the environment (the planners' value bounds R/(1-gamma) rely on it)")
+
+
+def _value_bounds(value):
+    return _bounds_pair("value_bounds", value, True,
+                        "None or a pair (V_min, V_max) of finite numbers with V_min < V_max")
 
 
 def _action_list(env, actions):
@@ -106,9 +116,11 @@ class GymModel:
     """A Gymnasium-style environment as a model of aags.AAGS, aags.GBOP and aags.UCT.
 
     GymModel(env, reward_bounds=(lo, hi), key=None, get_state=None, set_state=None,
-    actions=None)
+    actions=None, value_bounds=None)
 
-    reward_bounds: (R_min, R_max) bounding every reward (required). key(observation): the
+    reward_bounds: (R_min, R_max) bounding every reward (required). value_bounds: optional
+    (V_min, V_max) bounding every discounted return, when tighter than R/(1-gamma) (a
+    one-off terminal reward or penalty; docs/PLANNERS.md "value_bounds"). key(observation): the
     search graph's identity of a state (default: hashable(observation)). get_state(env) ->
     data and set_state(env, data): a cheaper snapshot than copy.deepcopy(env.unwrapped)
     (both or neither; get_state must return an independent copy). actions: the int actions
@@ -122,7 +134,8 @@ class GymModel:
     terminated or truncated.
     """
 
-    def __init__(self, env, reward_bounds=None, key=None, get_state=None, set_state=None, actions=None):
+    def __init__(self, env, reward_bounds=None, key=None, get_state=None, set_state=None, actions=None,
+                 value_bounds=None):
         if reward_bounds is None:
             raise ValueError("GymModel: reward_bounds is required: pass reward_bounds=(R_min, R_max) bounding every "
                              "reward of the environment (the planners' value bounds R/(1-gamma) rely on it)")
@@ -130,6 +143,7 @@ class GymModel:
             raise ValueError("GymModel: get_state and set_state go together: give both or neither")
         self.env = env
         self.reward_bounds = _reward_bounds(reward_bounds)
+        self.value_bounds = None if value_bounds is None else _value_bounds(value_bounds)
         self.key = hashable if key is None else key
         self._get_state = get_state
         self._set_state = set_state

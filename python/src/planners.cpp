@@ -5,6 +5,7 @@
 //   actions(state) -> sequence of ints
 //   step(state, action, rng) -> (next_state, reward, terminal)
 //   reward_bounds = (R_min, R_max)          (an attribute, or a method returning the pair)
+//   value_bounds = (V_min, V_max) or None   (optional: the range of the discounted values)
 // where states are hashable Python values. PyModel adapts it to aags::GenerativeModel
 // (aags/model.hpp): PyState holds the Python object and its hash (computed once), equality
 // is Python's ==; step() lends the planner's aags::Rng to the aags.Rng object passed to
@@ -79,6 +80,7 @@ class PyModel {
     actions_ = model_.attr("actions");
     step_ = model_.attr("step");
     bounds_ = reward_bounds_of(model_);
+    value_bounds_ = value_bounds_of(model_);
     rng_object_ = py::cast(PyRng(0));
     rng_ = rng_object_.cast<PyRng*>();
   }
@@ -151,6 +153,7 @@ class PyModel {
   }
 
   RewardBounds reward_bounds() const noexcept { return bounds_; }
+  std::optional<ValueBounds> value_bounds() const noexcept { return value_bounds_; }
   const py::object& object() const noexcept { return model_; }
 
  private:
@@ -160,6 +163,7 @@ class PyModel {
   py::object rng_object_;  // the aags.Rng handed to step
   PyRng* rng_ = nullptr;
   RewardBounds bounds_;
+  std::optional<ValueBounds> value_bounds_;  // the model's own, if it declares one
 };
 
 void PyActions::fetch() const {
@@ -370,6 +374,8 @@ void bind_decision(py::module_& m) {
                     "Steps of the deepest trajectory (UCT: tree steps, rollouts not counted).")
       .def_readonly("vacuous_fraction", &DecisionDiagnostics::vacuous_fraction,
                     "Share of expanded nodes whose bounds are still [V_min, V_max] (AAGS, GBOP; UCT: NaN).")
+      .def_readonly("interval_width", &DecisionDiagnostics::interval_width,
+                    "Mean (U - L) / (V_max - V_min) of the expanded nodes (AAGS, GBOP; UCT: NaN).")
       .def_readonly("known_edges", &DecisionDiagnostics::known_edges, "Edges that count as known (AAGS; else 0).")
       .def_readonly("h_margin", &DecisionDiagnostics::h_margin,
                     "(best - second-best root value) / (V_max - V_min); 1 with one root action.")

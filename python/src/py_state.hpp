@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <ostream>
 #include <initializer_list>
+#include <optional>
 #include <string>
 
 #include "aags/error.hpp"
@@ -45,6 +46,24 @@ inline RewardBounds reward_bounds_of(const py::object& model) {
     ok = std::isfinite(result.min) && std::isfinite(result.max) && result.min <= result.max;
   }
   if (!ok) throw_invalid("reward_bounds", repr_of(bounds), "expected (R_min, R_max), finite numbers with R_min <= R_max");
+  return result;
+}
+
+// model.value_bounds, optional, an attribute or a method: None, or (V_min, V_max) finite with
+// V_min < V_max (aags/model.hpp); otherwise InvalidArgument naming value_bounds.
+inline std::optional<ValueBounds> value_bounds_of(const py::object& model) {
+  if (!py::hasattr(model, "value_bounds")) return std::nullopt;
+  py::object bounds = model.attr("value_bounds");
+  if (PyCallable_Check(bounds.ptr())) bounds = bounds();
+  if (bounds.is_none()) return std::nullopt;
+  const bool pair = py::isinstance<py::sequence>(bounds) && !py::isinstance<py::str>(bounds) && py::len(bounds) == 2;
+  ValueBounds result{std::nan(""), std::nan("")};
+  if (pair) {
+    result.min = py::cast<double>(bounds[py::int_(0)]);
+    result.max = py::cast<double>(bounds[py::int_(1)]);
+  }
+  if (!(pair && std::isfinite(result.min) && std::isfinite(result.max) && result.min < result.max))
+    throw_invalid("value_bounds", repr_of(bounds), "expected None or (V_min, V_max), finite numbers with V_min < V_max");
   return result;
 }
 

@@ -31,6 +31,7 @@ nlohmann::json mean_of_present(const std::vector<DiagnosticsRow>& rows, double D
 nlohmann::json diagnostics_json(const std::vector<DiagnosticsRow>& rows) {
   return {{"max_depth", mean_of_present(rows, &DiagnosticsRow::max_depth)},
           {"vacuous_fraction", mean_of_present(rows, &DiagnosticsRow::vacuous_fraction)},
+          {"interval_width", mean_of_present(rows, &DiagnosticsRow::interval_width)},
           {"known_edges", mean_of_present(rows, &DiagnosticsRow::known_edges)},
           {"h_margin", mean_of_present(rows, &DiagnosticsRow::h_margin)},
           {"chosen_root_count", mean_of_present(rows, &DiagnosticsRow::chosen_root_count)},
@@ -44,6 +45,7 @@ DiagnosticsRow diagnostics_row(const Decision& decision) {
   DiagnosticsRow row;
   row.max_depth = d.max_depth;
   row.vacuous_fraction = d.vacuous_fraction;
+  row.interval_width = d.interval_width;
   row.known_edges = static_cast<double>(d.known_edges);
   row.h_margin = d.h_margin;
   for (std::size_t a = 0; a < decision.actions.size(); ++a) {

@@ -334,6 +334,7 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
     summary.samples_per_decision = samples / static_cast<double>(trials.size());
     summary.h_margin = diagnostics_mean(trials, "h_margin");
     summary.vacuous_fraction = diagnostics_mean(trials, "vacuous_fraction");
+    summary.interval_width = diagnostics_mean(trials, "interval_width");
     if (summary.baseline) {
       std::vector<double> reward_diff, reef_diff;
       const auto& base = by_label[*summary.baseline];
@@ -425,10 +426,10 @@ std::string format_table(const StudyReport& report) {
   if (report.pair_by && report.baseline) base += " (same " + *report.pair_by + ")";
   const std::string agreement_header = report.reference ? "agreement with " + *report.reference + " [95% CI]" : "";
   const std::size_t agreement_width = std::max<std::size_t>(agreement_header.size(), 34);
-  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s %8s %8s", static_cast<int>(width),
+  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s %8s %8s %8s", static_cast<int>(width),
                 "entry", "trials", "total reward [95% CI]", "reef steps [95% CI]",
                 ("reward - " + base).substr(0, 30).c_str(), ("reef - " + base).substr(0, 24).c_str(), "ms/dec", "samples",
-                "h_margin", "vacuous");
+                "h_margin", "vacuous", "width");
   out += line;
   if (report.has_score) {
     std::snprintf(line, sizeof line, "  %-24s %-26s", "score [95% CI]", ("score - " + base).substr(0, 26).c_str());
@@ -452,11 +453,11 @@ std::string format_table(const StudyReport& report) {
     }
     const std::string rd = e.reward_difference ? interval_text(*e.reward_difference, "%.1f [%.1f, %.1f]") : "-";
     const std::string fd = e.reef_difference ? interval_text(*e.reef_difference, "%.2f [%.2f, %.2f]") : "-";
-    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f %8s %8s", static_cast<int>(width),
+    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f %8s %8s %8s", static_cast<int>(width),
                   e.label.c_str(), e.trials, interval_text(e.reward, "%.1f [%.1f, %.1f]").c_str(),
                   interval_text(e.reef_steps, "%.2f [%.2f, %.2f]").c_str(), rd.c_str(), fd.c_str(),
                   1000.0 * e.median_decision_seconds, e.samples_per_decision, optional_text(e.h_margin).c_str(),
-                  optional_text(e.vacuous_fraction).c_str());
+                  optional_text(e.vacuous_fraction).c_str(), optional_text(e.interval_width).c_str());
     out += line;
     const auto optional_interval = [](const std::optional<Interval>& i) {
       return i ? interval_text(*i, "%.3f [%.3f, %.3f]") : std::string("-");
@@ -482,7 +483,7 @@ std::string format_csv(const StudyReport& report) {
   std::string out =
       "label,planner,trials,reward_mean,reward_low,reward_high,reef_mean,reef_low,reef_high,baseline,paired,"
       "reward_diff_mean,reward_diff_low,reward_diff_high,reef_diff_mean,reef_diff_low,reef_diff_high,"
-      "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction";
+      "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction,interval_width";
   if (report.has_score) out += ",score_mean,score_low,score_high,score_diff_mean,score_diff_low,score_diff_high";
   if (report.has_regret) out += ",regret_mean,regret_low,regret_high,regret_diff_mean,regret_diff_low,regret_diff_high";
   if (report.reference) out += ",reference,compared,agreed,agreement,agreement_low,agreement_high,chance,kappa";
@@ -508,7 +509,8 @@ std::string format_csv(const StudyReport& report) {
            (e.baseline ? quoted(*e.baseline) : std::string()) + "," + std::to_string(e.paired) + "," +
            interval(e.reward_difference) + "," + interval(e.reef_difference) + "," +
            (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
-           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "");
+           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "") +
+           "," + (e.interval_width ? number(*e.interval_width) : "");
     if (report.has_score) out += "," + interval(e.score) + "," + interval(e.score_difference);
     if (report.has_regret) out += "," + interval(e.regret) + "," + interval(e.regret_difference);
     if (report.reference) {

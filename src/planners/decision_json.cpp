@@ -31,6 +31,7 @@ nlohmann::ordered_json to_json(const DecisionDiagnostics& diagnostics) {
   return nlohmann::ordered_json{{"root_counts", diagnostics.root_counts},
                                 {"max_depth", diagnostics.max_depth},
                                 {"vacuous_fraction", number_or_null(diagnostics.vacuous_fraction)},
+                                {"interval_width", number_or_null(diagnostics.interval_width)},
                                 {"known_edges", diagnostics.known_edges},
                                 {"h_margin", number_or_null(diagnostics.h_margin)},
                                 {"frame_mass_root", diagnostics.frame_mass_root}};

@@ -45,6 +45,7 @@ struct EpisodeOptions {
 struct DiagnosticsRow {
   double max_depth = 0.0;
   double vacuous_fraction = DecisionDiagnostics::kAbsent;
+  double interval_width = DecisionDiagnostics::kAbsent;
   double known_edges = 0.0;
   double h_margin = DecisionDiagnostics::kAbsent;
   double chosen_root_count = DecisionDiagnostics::kAbsent;
@@ -68,7 +69,7 @@ struct EpisodeResult {
 // The per-decision statistics of an episode, the one schema of study records and of
 // `aags run --json`: {"decisions": n, "decision_seconds": {"median", "mean", "max"},
 // "samples": {"total", "per_decision_mean", "per_decision_max"}} (zeros when n = 0),
-// "diagnostics": {"max_depth", "vacuous_fraction", "known_edges", "h_margin",
+// "diagnostics": {"max_depth", "vacuous_fraction", "interval_width", "known_edges", "h_margin",
 // "chosen_root_count", "chosen_frame_mass"}: each the mean over the decisions that have it
 // (DiagnosticsRow not NaN), null when none has.
 nlohmann::json decision_statistics_json(const EpisodeResult& result);

@@ -83,11 +83,12 @@ struct EntrySummary {
   double median_decision_seconds = 0.0;  // median over trials of the per-episode median
   double samples_per_decision = 0.0;     // mean over trials
   // Decision diagnostics (docs/PLANNERS.md): the mean over trials of each episode's mean
-  // h_margin and vacuous_fraction (trials.jsonl "diagnostics"), over the trials that have
-  // it; none when no trial has (records written before the diagnostics existed, or UCT's
-  // vacuous_fraction).
+  // h_margin, vacuous_fraction and interval_width (trials.jsonl "diagnostics"), over the
+  // trials that have it; none when no trial has (records written before the diagnostic
+  // existed, or UCT's vacuous_fraction and interval_width).
   std::optional<double> h_margin;
   std::optional<double> vacuous_fraction;
+  std::optional<double> interval_width;
   std::optional<Agreement> agreement;  // with ReportOptions::reference
   // Planning quality (truth.hpp; studies on environments with exact transitions): the mean
   // and bootstrap CI of the records' "score" (mode "episodes"; records with a null score

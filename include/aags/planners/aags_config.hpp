@@ -4,6 +4,7 @@
 // and meaning; validation, JSON, the Python keywords and the docs all come from it.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -11,12 +12,14 @@
 #include "aags/confidence.hpp"
 #include "aags/dist2belief.hpp"
 #include "aags/params.hpp"
+#include "aags/planners/value_bounds.hpp"
 
 namespace aags {
 
 struct AagsConfig {
   double alpha = 0.5;
   double gamma = 0.95;
+  std::optional<ValueBounds> value_bounds;  // null: R/(1-γ) (value_bounds.hpp)
   double epsilon = 0.2;
   double confidence = 0.9;  // paper δ = 0.1
   std::uint64_t budget = 500;
@@ -83,6 +86,7 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
       "aags config",
       {number("alpha", &C::alpha, closed(0, 1), "ambiguity attitude α (Eq. 3): 0 robust, 1 optimistic"),
        number("gamma", &C::gamma, open(0, 1), "discount γ"),
+       value_bounds_entry(&C::value_bounds),
        number("epsilon", &C::epsilon, open_closed(0, 1), "accuracy ε of dist2belief (released code: 0.2)"),
        number("confidence", &C::confidence, open(0, 1), "required confidence c_req of \"known\" (s, a)"),
        number("budget", &C::budget, at_least(1), "generative-model calls per decision (paper: 500)"),

@@ -38,6 +38,13 @@ struct DecisionDiagnostics {
   // share whose bounds still equal [V_min, V_max] within the propagation tolerance tol
   // (|L - V_min| <= tol and |U - V_max| <= tol). NaN: no expanded node; UCT (no bounds).
   double vacuous_fraction = kAbsent;
+  // AAGS, GBOP: the mean over the same expanded nodes of (U - L) / (V_max - V_min), the
+  // width of their bounds as a share of the value range: 1 for a vacuous node, 0 for a node
+  // whose value is pinned. Read with vacuous_fraction: a node that has learnt anything at
+  // all is not vacuous, however wide its bounds still are, so vacuous_fraction 0 with
+  // interval_width 0.7 means bounds still 70% of the range wide. NaN: no expanded node;
+  // UCT (no bounds); V_max = V_min.
+  double interval_width = kAbsent;
   // Edges of the graph that count as known (AAGS: N(s,a) >= N(ε, c_req, k), stepped from
   // the empirical distribution without a model call). GBOP and UCT never know a pair: 0.
   std::uint64_t known_edges = 0;

@@ -248,7 +248,7 @@ nlohmann::ordered_json decision_graph_json(const M& model, const Planner& planne
                                            nlohmann::ordered_json environment = nullptr) {
   using decision_graph_detail::Json;
   Json search = decision_graph_detail::export_search(planner, summary);
-  const Interval values = value_bounds(model.reward_bounds(), planner.config().gamma);
+  const Interval values = value_range(model, planner.config().gamma, planner.config().value_bounds);
   return Json{{"schema_version", kDecisionGraphSchemaVersion},
               {"planner", search["planner"]},
               {"structure", search["structure"]},

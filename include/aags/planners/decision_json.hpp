@@ -12,7 +12,7 @@ namespace aags {
 //  "diagnostics": to_json(decision.diagnostics)}, keys in that order.
 nlohmann::ordered_json to_json(const Decision& decision);
 
-// {"root_counts": [...], "max_depth", "vacuous_fraction", "known_edges", "h_margin",
+// {"root_counts": [...], "max_depth", "vacuous_fraction", "interval_width", "known_edges", "h_margin",
 //  "frame_mass_root": [...]}; a NaN (absent) number is null.
 nlohmann::ordered_json to_json(const DecisionDiagnostics& diagnostics);
 

@@ -4,15 +4,18 @@
 // and meaning.
 
 #include <cstdint>
+#include <optional>
 
 #include <nlohmann/json_fwd.hpp>
 
 #include "aags/params.hpp"
+#include "aags/planners/value_bounds.hpp"
 
 namespace aags {
 
 struct GbopConfig {
   double gamma = 0.95;
+  std::optional<ValueBounds> value_bounds;  // null: R/(1-γ) (value_bounds.hpp)
   std::uint64_t budget = 500;
   double max_seconds = 0.0;  // time limit per decision; 0 = none (search_clock.hpp)
   int horizon = 50;
@@ -35,6 +38,7 @@ inline const params::Table<GbopConfig>& GbopConfig::parameters() {
   static const Table<C> table(
       "gbop config",
       {number("gamma", &C::gamma, open(0, 1), "discount γ"),
+       value_bounds_entry(&C::value_bounds),
        number("budget", &C::budget, at_least(1), "generative-model calls per decision"),
        number("max_seconds", &C::max_seconds, at_least(0),
               "time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search"),

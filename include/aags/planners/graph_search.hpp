@@ -159,7 +159,7 @@ class GraphSearch {
         config_((config.validate(), std::move(config))),
         rngs_(config_.seed),
         graph_(static_cast<std::size_t>(config_.max_nodes), make_state_storage(model)) {
-    const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
+    const Interval values = value_range(model, config_.gamma, config_.value_bounds);
     v_min_ = values.lower;
     v_max_ = values.upper;
     tolerance_ = propagation_tolerance(config_.tolerance, values);
@@ -392,6 +392,7 @@ class GraphSearch {
     for (const ActionStatistics& a : decision.actions) diagnostics.root_counts.push_back(a.count);
     diagnostics.h_margin = recommendation_margin(decision.actions, v_min_, v_max_);
     std::uint64_t expanded = 0, vacuous = 0;
+    double width_sum = 0.0;
     for (NodeId node = 0; node < graph_.size(); ++node) {
       const EdgeId first = graph_.first_edge(node);
       const EdgeId end = first + static_cast<EdgeId>(graph_.num_actions(node));
@@ -403,11 +404,15 @@ class GraphSearch {
       }
       if (!sampled) continue;
       ++expanded;
+      width_sum += bounds_.upper(node) - bounds_.lower(node);
       if (std::abs(bounds_.lower(node) - v_min_) <= tolerance_ && std::abs(bounds_.upper(node) - v_max_) <= tolerance_) {
         ++vacuous;
       }
     }
-    if (expanded > 0) diagnostics.vacuous_fraction = static_cast<double>(vacuous) / static_cast<double>(expanded);
+    if (expanded > 0) {
+      diagnostics.vacuous_fraction = static_cast<double>(vacuous) / static_cast<double>(expanded);
+      if (v_max_ > v_min_) diagnostics.interval_width = width_sum / static_cast<double>(expanded) / (v_max_ - v_min_);
+    }
     self().diagnose_root(diagnostics);
   }
 

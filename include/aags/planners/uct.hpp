@@ -84,7 +84,7 @@ class UctPlanner {
         config_((config.validate(), std::move(config))),
         rngs_(config_.seed),
         tree_(static_cast<std::size_t>(config_.max_nodes), make_state_storage(model)) {
-    const Interval values = value_bounds(model.reward_bounds(), config_.gamma);
+    const Interval values = value_range(model, config_.gamma, config_.value_bounds);
     v_min_ = values.lower;
     v_max_ = values.upper;
   }
