@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# The project's test command (README, .ci/run): installs missing packages, builds Release
+# The project's test command (README, .ci/run): installs the missing packages of the main job
+# and of the tests (scripts/setup.sh --test-deps: GoogleTest, Google Benchmark, pytest,
+# clang-14, Slurm, Chromium and its driver, Selenium), builds Release
 # into build/ and runs the whole suite through ctest; then the hardening pass
 # (docs/HARDENING.md): every C++ test again, built with clang-14 under AddressSanitizer and
 # UndefinedBehaviorSanitizer in build-sanitize/ (the CLI tests run the sanitized `aags`),
@@ -8,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-scripts/setup.sh --deps-only
+scripts/setup.sh --test-deps
 # The same build/ as scripts/setup.sh, with the tests and benchmarks turned on (setup.sh
 # configures a fresh build/ without them); on a build/ that has them this changes nothing.
 if [ -f build/CMakeCache.txt ]; then
