@@ -10,6 +10,7 @@
 //   doc-table      a markdown table: key | default | allowed | meaning
 //   doc-grid-table the grid table with both defaults (grid_world, grid_tunnel)
 //   pyi-init       the keyword arguments of a planner's or environment's __init__
+//   doc-keys       the keyword arguments as a markdown paragraph: `key=default`, ... (docs/PYTHON.md)
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -30,7 +31,7 @@ using nlohmann::json;
 constexpr std::string_view kBegin = "BEGIN GENERATED aags params: ";
 constexpr std::string_view kEnd = "END GENERATED";
 constexpr std::string_view kRegenerate =
-    "build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md";
+    "build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md";
 
 std::string escape_cell(std::string text) {
   for (std::size_t at = text.find('|'); at != std::string::npos; at = text.find('|', at + 2)) text.replace(at, 1, "\\|");
@@ -84,6 +85,27 @@ std::string pyi_init(const TableDescription& table) {
   return out + "    ) -> None: ...\n";
 }
 
+// Every keyword with its default, `key=default`, wrapped at 92 columns (a paragraph of the
+// Python docs; the meanings are in the doc-tables and the stub).
+std::string doc_keys(const json& parameters) {
+  std::string out;
+  std::size_t column = 0;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    std::string item = "`" + parameters[i]["name"].get<std::string>() + "=" + python_literal(parameters[i]["default"]) + "`";
+    item += i + 1 < parameters.size() ? "," : ".";
+    if (column > 0 && column + 1 + item.size() > 92) {
+      out += "\n";
+      column = 0;
+    } else if (column > 0) {
+      out += " ";
+      ++column;
+    }
+    out += item;
+    column += item.size();
+  }
+  return out + "\n";
+}
+
 std::string render(const std::string& spec) {
   std::istringstream words(spec);
   std::string what;
@@ -92,7 +114,8 @@ std::string render(const std::string& spec) {
   if (what == "doc-table") return doc_table(parameter_table(name).parameters);
   if (what == "doc-grid-table") return doc_grid_table();
   if (what == "pyi-init") return pyi_init(parameter_table(name));
-  throw_invalid("generated region", spec, "expected doc-table <table>, doc-grid-table or pyi-init <table>");
+  if (what == "doc-keys") return doc_keys(parameter_table(name).parameters);
+  throw_invalid("generated region", spec, "expected doc-table <table>, doc-grid-table, pyi-init <table> or doc-keys <table>");
 }
 
 std::string read_text(const std::string& path) {

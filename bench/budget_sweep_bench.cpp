@@ -1,4 +1,4 @@
-// Cost per sample against the budget (docs/PLANNERS.md "Cost per sample"): one decision of
+// Cost per sample against the budget (docs/BENCHMARKS.md "Cost per sample"): one decision of
 // AAGS, GBOP and UCT on sailing 40×40 from a fixed start (the seeded problem of
 // bench/planner_bench.cpp; horizon 50, γ = 0.95, the paper's parameters otherwise) at budgets
 // 500, 5 000, 50 000, 10⁶ and, for UCT, 10⁷, each in two modes:

@@ -1,4 +1,4 @@
-// Planner speed on sailing 40×40 (docs/PLANNERS.md "Speed"): one AAGS / GBOP decision from a fixed
+// Planner speed on sailing 40×40 (docs/BENCHMARKS.md "Speed"): one AAGS / GBOP decision from a fixed
 // start at budgets 100, 500, 5 000, 50 000 (horizon 50, γ = 0.95, ε = 0.2, c_req = 0.9,
 // α = 0.5), against 500 bare environment steps measured in the same run. Counters: nodes of
 // the final graph and the graph's bytes per node (state + bookkeeping, SearchGraph::

@@ -1,4 +1,4 @@
-// Cost per sample of the planners on small models (docs/PLANNERS.md "Cost per sample",
+// Cost per sample of the planners on small models (docs/BENCHMARKS.md "Cost per sample",
 // "Small models"): one decision from the start of each textbook environment
 // (aags/env/textbook.hpp) by UCT, GBOP and AAGS at budgets 10³ and 10⁴, the paper's
 // parameters otherwise (γ = 0.95, horizon 50; UCT c = 8, rollout 25; AAGS α = 0.5). The

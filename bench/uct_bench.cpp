@@ -1,4 +1,4 @@
-// UCT speed on sailing 40×40 (docs/PLANNERS.md "Speed"): one UCT decision from a fixed start at
+// UCT speed on sailing 40×40 (docs/BENCHMARKS.md "Speed"): one UCT decision from a fixed start at
 // budgets 100, 500, 5 000, 50 000 (the paper's c = 8, rollout 25, γ = 0.95; tree depth limit
 // 50), against 500 bare environment steps with random actions measured in the same run (the
 // same seeded problem as bench/planner_bench.cpp). Counters: tree nodes, samples spent,

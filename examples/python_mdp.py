@@ -2,7 +2,7 @@
 """A small stochastic MDP written in pure Python, planned on by AAGS (several ambiguity
 attitudes α), GBOP and UCT through the aags module (docs/PYTHON.md).
 
-    PYTHONPATH=build/python /usr/bin/python3 examples/python_mdp.py [--episodes 20] [--budget 500]
+    PYTHONPATH=build/python /usr/bin/python3 examples/python_mdp.py [--episodes 10] [--budget 500]
 
 The river path: positions 0..8, the goal at 8 (reward 1, terminal), -0.02 per other step.
   walk (0): one step forward, surely.
@@ -10,20 +10,25 @@ The river path: positions 0..8, the goal at 8 (reward 1, terminal), -0.02 per ot
             river and is washed back to position 0.
 Jumping is optimal where the expected gain beats the risk (value iteration below prints
 the optimal policy, close to a tie at position 0); whether a planner jumps depends on how it
-treats the ambiguity of what it has only sampled a few times. Note what dist2belief makes of
-the sure walk: one observed outcome (k = 1) keeps ε/2 of its mass on the frame (docs/ALGORITHMS.md §3
-step 5), more ambiguity than the two-outcome jump has once both outcomes are seen, so here
-robust AAGS (α = 0) tends to jump and optimistic AAGS (α = 1) to walk. A run (budget 500,
-10 episodes) printed:
+treats the ambiguity of what it has only sampled a few times: here robust AAGS (α = 0) jumps
+more often than optimistic AAGS (α = 1). The command above, with its defaults (budget 500,
+10 episodes), prints exactly this (tests/python/test_examples.py checks it):
+
+    optimal policy by position 0..7 (w walk, J jump): JJJJJJww
+    Q*(0, walk) = 0.715, Q*(0, jump) = 0.738
 
     planner        first action  mean return  mean steps  jump share
-    AAGS α=0.0             jump        0.912         5.4        0.93
-    AAGS α=0.25            walk        0.828         9.6        0.06
-    AAGS α=0.5             walk        0.814        10.3        0.09
-    AAGS α=0.75            walk        0.812        10.4        0.09
-    AAGS α=1.0             walk        0.782        11.9        0.13
+    AAGS α=0.0             jump        0.900         6.0        0.77
+    AAGS α=0.25            walk        0.890         6.5        0.62
+    AAGS α=0.5             jump        0.900         6.0        0.50
+    AAGS α=0.75            walk        0.844         8.8        0.44
+    AAGS α=1.0             walk        0.804        10.8        0.32
     GBOP                   jump        0.906         5.7        0.65
-    UCT                    jump        0.896         6.2        0.74
+    UCT                    jump        0.904         5.8        0.64
+
+    Per-action statistics of one AAGS α=0.5 decision at position 0:
+      walk: Q- =    0.297  Q+ =    6.554  H =    3.425  samples = 82
+      jump: Q- =    0.333  Q+ =    6.589  H =    3.461  samples = 32
 """
 import argparse
 import statistics
@@ -89,7 +94,7 @@ def run_episodes(make_planner, episodes, max_steps=40):
 
 def main():
     parser = argparse.ArgumentParser(description="AAGS, GBOP and UCT on a Python MDP")
-    parser.add_argument("--episodes", type=int, default=20)
+    parser.add_argument("--episodes", type=int, default=10)
     parser.add_argument("--budget", type=int, default=500)
     parser.add_argument("--gamma", type=float, default=0.95)
     args = parser.parse_args()

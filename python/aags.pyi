@@ -3,7 +3,8 @@ block, the pure-Python parts (python/aags/*.py); docs/PYTHON.md.
 
 The __init__ keywords of the planners and environments are generated from the parameter
 tables (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md
-docs/ENVIRONMENTS.md; tests/params_test.cpp checks they are current).
+docs/ENVIRONMENTS.md docs/PYTHON.md; tests/params_test.cpp checks they are current and
+that every key of every table is here).
 
 Planner keyword arguments are the keys of the command line's JSON planner configs; a bad key
 or value raises InvalidArgument (a ValueError) with the command line's message.
@@ -117,7 +118,7 @@ class _Environment:
     def on_reef(self, state: Any) -> bool: ...
 
 class Sailing(_Environment):
-    # BEGIN GENERATED aags params: pyi-init sailing (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init sailing (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -147,7 +148,7 @@ class Sailing(_Environment):
     def wind_field(self, state: SailingState) -> npt.NDArray[np.int32]: ...
 
 class GridWorld(_Environment):
-    # BEGIN GENERATED aags params: pyi-init grid_world (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init grid_world (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -168,7 +169,7 @@ class GridWorld(_Environment):
     def reset(self) -> GridState: ...
 
 class GridTunnel(GridWorld):
-    # BEGIN GENERATED aags params: pyi-init grid_tunnel (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init grid_tunnel (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -195,7 +196,7 @@ class FiniteMdp(_Environment):
     def transitions(self, state: int, action: int) -> list[Tuple[float, int, float, bool]]: ...
 
 class FrozenLake(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init frozenlake (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init frozenlake (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -207,7 +208,7 @@ class FrozenLake(FiniteMdp):
     # END GENERATED
 
 class Gambler(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init gambler (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init gambler (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -220,7 +221,7 @@ class Gambler(FiniteMdp):
     # END GENERATED
 
 class RiverSwim(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init riverswim (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init riverswim (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -231,7 +232,7 @@ class RiverSwim(FiniteMdp):
     # END GENERATED
 
 class SixArms(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init sixarms (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init sixarms (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -241,7 +242,7 @@ class SixArms(FiniteMdp):
     # END GENERATED
 
 class CliffWalking(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init cliff (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init cliff (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -252,7 +253,7 @@ class CliffWalking(FiniteMdp):
     # END GENERATED
 
 class WindyCorridor(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init corridor (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init corridor (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -344,7 +345,7 @@ class Planner:
     def run_episode(self, seed: int = 0, max_steps: Optional[int] = None) -> dict: ...
 
 class AAGS(Planner):
-    # BEGIN GENERATED aags params: pyi-init aags (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init aags (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         model: Model,
@@ -387,7 +388,7 @@ class AAGS(Planner):
     # END GENERATED
 
 class UCT(Planner):
-    # BEGIN GENERATED aags params: pyi-init uct (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init uct (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         model: Model,
@@ -405,7 +406,7 @@ class UCT(Planner):
     # END GENERATED
 
 class GBOP(Planner):
-    # BEGIN GENERATED aags params: pyi-init gbop (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init gbop (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         model: Model,

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Cost per sample of UCT, GBOP and AAGS on the textbook environments through Python
-(docs/PLANNERS.md, "Cost per sample", "Small models").
+(docs/BENCHMARKS.md, "Cost per sample", "Small models").
 
     PYTHONPATH=build/python /usr/bin/python3 python/bench_textbook.py [--budgets 1000 10000] [--repeats 5]
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Cost per sample against the budget: runs bench/budget_sweep_bench.cpp one configuration
 (planner, budget, warm/cold) per process, so that each one's peak RSS is its own, and plots
-a log-log figure of the time per sample (docs/PLANNERS.md "Cost per sample").
+a log-log figure of the time per sample (docs/BENCHMARKS.md "Cost per sample").
 
     /usr/bin/python3 scripts/budget_sweep.py build/bench/budget_sweep_bench \
         --json docs/figures/budget_sweep.json --figure docs/figures/budget_sweep.png \

@@ -1,7 +1,7 @@
 // GBOP's decision, root bounds (hex) and a hash of the bits of every node's and edge's bounds,
 // on every textbook environment at budgets 10³ and 10⁴ (without reuse_graph, and with it over
 // three decisions) and on sailing at 20 000: a change to GBOP that must leave its searches as
-// they were (docs/PLANNERS.md "Small models") is checked by building this against the code
+// they were (docs/BENCHMARKS.md "Small models") is checked by building this against the code
 // before and after and comparing the outputs, e.g. for the previous gbop.hpp and kl_ball.cpp
 // of commit OLD (the rest of the tree the same):
 //

@@ -2,7 +2,7 @@
 """Cost per sample of UCT, GBOP and AAGS on the textbook environments: runs
 bench/textbook_bench.cpp once (all planners in the same process, interleaved by Google
 Benchmark's order) and prints, per environment and budget, the median CPU time per sample of
-each planner and the ratios GBOP / UCT and AAGS / UCT of those medians (docs/PLANNERS.md
+each planner and the ratios GBOP / UCT and AAGS / UCT of those medians (docs/BENCHMARKS.md
 "Cost per sample", "Small models").
 
     /usr/bin/python3 scripts/textbook_cost.py build/bench/textbook_bench [--repetitions 5] [--json OUT]

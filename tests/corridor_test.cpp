@@ -3,7 +3,7 @@
 // +10 on the terminal goal. Whole episodes from cell 0 with fixed seeds.
 //
 // CorridorReport (disabled; run with --gtest_also_run_disabled_tests) prints the table of
-// docs/PLANNERS.md: goal reached per planner setting over a few seeds.
+// docs/BENCHMARKS.md "The windy corridor": goal reached per planner setting over a few seeds.
 #include <gtest/gtest.h>
 
 #include <cstdint>

@@ -350,7 +350,7 @@ TEST(Gbop, KeepingCleanProblemsChangesNoBound) {
                                                   std::vector<GridState>{{0, 0}, {2, 3}, {2, 3}});
   }
   // The textbook environments at the paper's parameters and budget 10³ (their first decision
-  // is where the rule keeps most, docs/PLANNERS.md "Small models").
+  // is where the rule keeps most, docs/BENCHMARKS.md "Small models").
   for (const auto& [name, config] : {std::pair<const char*, nlohmann::json>{"frozenlake", nlohmann::json::object()},
                                      {"gambler", {{"goal", 16}, {"start", 5}}},
                                      {"riverswim", nlohmann::json::object()},

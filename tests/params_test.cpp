@@ -4,6 +4,7 @@
 // generated .pyi stub and doc tables being current.
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -353,7 +354,8 @@ TEST(ParameterTables, EnvironmentToJsonKeepsTheRecordFormat) {
 
 // ---- The generated regions of the .pyi stub and the docs -------------------------------
 
-const std::vector<std::string> kGeneratedFiles = {"python/aags.pyi", "docs/PLANNERS.md", "docs/ENVIRONMENTS.md"};
+const std::vector<std::string> kGeneratedFiles = {"python/aags.pyi", "docs/PLANNERS.md", "docs/ENVIRONMENTS.md",
+                                                  "docs/PYTHON.md"};
 
 TEST(GeneratedParameterDocs, AreCurrent) {
   std::string files;
@@ -362,12 +364,72 @@ TEST(GeneratedParameterDocs, AreCurrent) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
 }
 
-TEST(GeneratedParameterDocs, AStaleRegionFailsWithTheRegenerationCommand) {
-  const std::filesystem::path copy = std::filesystem::path(::testing::TempDir()) / "params_test_PLANNERS.md";
-  std::ifstream in(std::string(AAGS_SOURCE_DIR) + "/docs/PLANNERS.md");
+std::string read_source_file(const std::string& path) {
+  std::ifstream in(std::string(AAGS_SOURCE_DIR) + "/" + path);
   std::stringstream text;
   text << in.rdbuf();
-  std::string doc = text.str();
+  return text.str();
+}
+
+// The lines of `text` between the line naming the generated region `spec` ("pyi-init aags")
+// and the next "END GENERATED"; nullopt when there is no such region.
+std::optional<std::string> generated_region(const std::string& text, const std::string& spec) {
+  const std::string begin = "BEGIN GENERATED aags params: " + spec + " ";
+  const auto at = text.find(begin);
+  if (at == std::string::npos) return std::nullopt;
+  const auto body = text.find('\n', at);
+  const auto end = text.find("END GENERATED", body);
+  if (body == std::string::npos || end == std::string::npos) return std::nullopt;
+  return text.substr(body, end - body);
+}
+
+// What is missing from `text` for `table`: its region `<what> <table>`, or the keys the region
+// does not name (each key written as `prefix key suffix`). Empty when every key is there.
+std::vector<std::string> undocumented_keys(const TableDescription& table, const std::string& text, const std::string& what,
+                                           const std::string& prefix, const std::string& suffix) {
+  const std::optional<std::string> region = generated_region(text, what + " " + table.name);
+  if (!region) return {"no region \"" + what + " " + table.name + "\""};
+  std::vector<std::string> missing;
+  for (const json& p : table.parameters) {
+    const std::string key = p["name"].get<std::string>();
+    if (region->find(prefix + key + suffix) == std::string::npos) missing.push_back(key);
+  }
+  return missing;
+}
+
+// Every key of every parameter table (the tables themselves, not the generator's output) is
+// in the Python docs and in the stub's __init__ of its class: a key added to a table fails
+// here until both are regenerated, and a table without a region in either fails too.
+TEST(GeneratedParameterDocs, EveryKeyIsInThePythonDocsAndTheStub) {
+  const std::string python_doc = read_source_file("docs/PYTHON.md");
+  const std::string stub = read_source_file("python/aags.pyi");
+  const std::vector<TableDescription> tables = parameter_catalogue();
+  ASSERT_EQ(tables.size(), 12U);  // 3 planners, sailing, the two grids, 6 textbook environments
+  for (const TableDescription& table : tables) {
+    EXPECT_THAT(undocumented_keys(table, python_doc, "doc-keys", "`", "="), ::testing::IsEmpty())
+        << table.name << " in docs/PYTHON.md";
+    EXPECT_THAT(undocumented_keys(table, stub, "pyi-init", "\n        ", ": "), ::testing::IsEmpty())
+        << table.name << " in python/aags.pyi";
+  }
+}
+
+TEST(GeneratedParameterDocs, AKeyMissingFromTheDocsIsFound) {
+  const TableDescription& uct = parameter_table("uct");
+  const std::string python_doc = read_source_file("docs/PYTHON.md");
+  ASSERT_THAT(undocumented_keys(uct, python_doc, "doc-keys", "`", "="), ::testing::IsEmpty());
+  std::string without_rollout = python_doc;
+  const auto region = python_doc.find("doc-keys uct ");
+  const auto at = python_doc.find("`rollout=", region);
+  ASSERT_NE(at, std::string::npos);
+  without_rollout.replace(at, 9, "`rollouts=");
+  EXPECT_THAT(undocumented_keys(uct, without_rollout, "doc-keys", "`", "="), ::testing::ElementsAre("rollout"));
+  EXPECT_THAT(undocumented_keys(uct, "no regions at all", "doc-keys", "`", "="),
+              ::testing::ElementsAre("no region \"doc-keys uct\""));
+}
+
+TEST(GeneratedParameterDocs, AStaleRegionFailsWithTheRegenerationCommand) {
+  const std::filesystem::path copy = std::filesystem::path(::testing::TempDir()) / "params_test_PLANNERS.md";
+  std::string doc = read_source_file("docs/PLANNERS.md");
   const std::string row = "| `alpha` | `0.5` |";
   const auto at = doc.find(row);
   ASSERT_NE(at, std::string::npos) << "the generated AAGS table of docs/PLANNERS.md has no alpha row";
@@ -377,7 +439,7 @@ TEST(GeneratedParameterDocs, AStaleRegionFailsWithTheRegenerationCommand) {
   const testing_cli::CliRun stale = testing_cli::run_cli("params --check " + copy.string());
   EXPECT_EQ(stale.exit_code, 2);
   EXPECT_THAT(stale.err, ::testing::HasSubstr("out of date; regenerate with: build/aags params --update python/aags.pyi "
-                                              "docs/PLANNERS.md docs/ENVIRONMENTS.md"));
+                                              "docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md"));
   const testing_cli::CliRun update = testing_cli::run_cli("params --update " + copy.string());
   EXPECT_EQ(update.exit_code, 0) << update.err;
   EXPECT_EQ(testing_cli::run_cli("params --check " + copy.string()).exit_code, 0);

@@ -19,7 +19,7 @@ wait_seconds="${AAGS_SLURM_TEST_TIMEOUT:-240}"
 skip() { echo "SKIPPED: $*" >&2; exit 77; }
 [ "$(id -u)" -eq 0 ] || skip "needs root to start munged, slurmctld and slurmd (CI runs as root)"
 for program in munged slurmctld slurmd sbatch squeue scontrol sinfo setpriv; do
-  command -v "$program" >/dev/null || skip "$program not found (scripts/setup.sh installs the Debian packages slurm-wlm and munge)"
+  command -v "$program" >/dev/null || skip "$program not found (scripts/test.sh installs the Debian packages slurm-wlm and munge)"
 done
 for user in munge slurm; do
   getent passwd "$user" >/dev/null || skip "no user $user (created by the Debian packages munge and slurm-wlm)"

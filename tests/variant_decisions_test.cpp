@@ -1,7 +1,7 @@
 // A measurement, not a check (disabled; run with --gtest_also_run_disabled_tests): on 60
 // seeded sailing start states (the paper's 40x40 setting) away from the goal, how often the
 // first decision of AAGS takes the root action with the best immediate reward, per α and
-// variant (docs/PLANNERS.md, "AAGS variants"). Sailing's reward is a function of the state
+// variant (docs/BENCHMARKS.md, "AAGS search variants on sailing"). Sailing's reward is a function of the state
 // and the action (the departure cell's wind before it changes), so each action's immediate
 // reward is one step of the model.
 #include <gtest/gtest.h>

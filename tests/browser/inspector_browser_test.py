@@ -55,10 +55,10 @@ def start_browser(profile):
         from selenium import webdriver
         from selenium.webdriver.chrome.service import Service
     except ImportError:
-        skip("python3-selenium is not installed (scripts/setup.sh installs it)")
+        skip("python3-selenium is not installed (scripts/test.sh installs it)")
     for path in (CHROMIUM, CHROMEDRIVER):
         if not os.access(path, os.X_OK):
-            skip(f"{path} is missing (Debian packages chromium, chromium-driver; scripts/setup.sh)")
+            skip(f"{path} is missing (Debian packages chromium, chromium-driver; scripts/test.sh installs them)")
     options = webdriver.ChromeOptions()
     options.binary_location = CHROMIUM
     for flag in ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",

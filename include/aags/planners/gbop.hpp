@@ -28,7 +28,7 @@
 // before the recommendation argmax_a Q⁻(s_0, a) (exact ties broken by the seeded RNG). A
 // root without actions is not searched (no sample, no action statistics).
 //
-// Edges of many outcomes (docs/PLANNERS.md "Cost per sample"). On sailing every sample of a
+// Edges of many outcomes (docs/BENCHMARKS.md "Cost per sample"). On sailing every sample of a
 // root edge is a new successor: at a budget of 10⁶ a root edge has thousands of outcomes, and
 // since β_p changes with every sample its two KL problems are solved again after every
 // trajectory, O(outcomes) each. An edge with at least kIncrementalOutcomes outcomes therefore
@@ -44,7 +44,7 @@
 // paper's budget of 500) the bounds are the direct solver's bit for bit.
 // set_incremental_large_edges(false) solves every edge directly (tests, measurements).
 //
-// Problems that are provably unchanged (docs/PLANNERS.md "Cost per sample", "Small models").
+// Problems that are provably unchanged (docs/BENCHMARKS.md "Cost per sample", "Small models").
 // A KL problem of an edge (s, a) is a function of its inputs only: the counts n_i and N(s,a),
 // the mean rewards r̄_i and terminal flags, the successors' L (the lower problem) or U (the
 // upper one), V_min or V_max, γ, and the radius β_p/N(s,a) = log(n)/N(s,a). Within one

@@ -8,7 +8,7 @@
 //
 // Why: a decision at a budget of 10⁶ writes ~0.3 GB of fresh memory. With 4 kB pages that
 // is ~10⁵ page faults, and on a virtual machine a fault can cost 10 µs (measured here: as
-// much as the search itself, docs/PLANNERS.md "Cost per sample"); with 2 MB pages it is a
+// much as the search itself, docs/BENCHMARKS.md "Cost per sample"); with 2 MB pages it is a
 // few hundred, and the TLB covers the whole graph. The kernel's default THP mode, `madvise`,
 // gives huge pages only to memory advised so, which glibc's malloc does not do unless told
 // (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, a setting of the user's environment). Where THP is

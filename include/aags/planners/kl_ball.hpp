@@ -65,7 +65,7 @@ KlBallSolution kl_ball_argmin(std::span<const double> p_hat, std::span<const dou
 
 // The same optimum for an outcome set that changes a little at a time, in O(1) per change
 // instead of O(k) per solve: GBOP's bounds of an edge with thousands of outcomes, whose
-// problem changes by one outcome (and the radius) between two solves (docs/PLANNERS.md
+// problem changes by one outcome (and the radius) between two solves (docs/BENCHMARKS.md
 // "Cost per sample").
 //
 // The set is kept as count-weighted moment sums of its values about a centre m, in units of

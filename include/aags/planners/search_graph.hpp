@@ -29,7 +29,7 @@
 //   a callable and calls it for a new node only): model.actions(s) once per state.
 // * Parents of each node (distinct nodes with an edge into it) for backpropagation. Cycles
 //   and self-loops are allowed (NodePerState); a tree node has at most one parent.
-// * Layout (docs/PLANNERS.md "Cost per sample"): no heap block per node or edge. An edge is
+// * Layout (docs/BENCHMARKS.md "Cost per sample"): no heap block per node or edge. An edge is
 //   16 bytes (N(s, a) and where its outcome list lies); every edge's outcomes share one
 //   pool, and the parent lists of the nodes that have more than one share another
 //   (ListPool: a list in a power-of-two block, moved to one twice the size when full); a
