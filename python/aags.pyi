@@ -354,6 +354,7 @@ class AAGS(Planner):
         *,
         alpha: float = 0.5,  # ambiguity attitude α (Eq. 3): 0 robust, 1 optimistic
         gamma: float = 0.95,  # discount γ
+        value_bounds: Optional[Tuple[float, float]] = None,  # range of the discounted values; null = R/(1-γ) from the model's reward bounds (or the model's own value_bounds); else overlapped with R/(1-γ)
         epsilon: float = 0.2,  # accuracy ε of dist2belief (released code: 0.2)
         confidence: float = 0.9,  # required confidence c_req of "known" (s, a)
         budget: int = 500,  # generative-model calls per decision (paper: 500)
@@ -397,6 +398,7 @@ class UCT(Planner):
         *,
         c: float = 8.0,  # exploration constant of UCB1 (paper: 8)
         gamma: float = 0.95,  # discount γ (paper: 0.95)
+        value_bounds: Optional[Tuple[float, float]] = None,  # range of the discounted values; null = R/(1-γ) from the model's reward bounds (or the model's own value_bounds); else overlapped with R/(1-γ)
         budget: int = 500,  # generative-model calls per decision, tree and rollouts (paper: 500)
         max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         rollout: int = 25,  # random rollout length (paper: 25)
@@ -414,6 +416,7 @@ class GBOP(Planner):
         config: Optional[dict] = None,
         *,
         gamma: float = 0.95,  # discount γ
+        value_bounds: Optional[Tuple[float, float]] = None,  # range of the discounted values; null = R/(1-γ) from the model's reward bounds (or the model's own value_bounds); else overlapped with R/(1-γ)
         budget: int = 500,  # generative-model calls per decision
         max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         horizon: int = 50,  # trajectory depth D

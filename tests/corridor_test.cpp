@@ -139,6 +139,9 @@ TEST(Corridor, DISABLED_Report) {
       {&loose, R"({"node_bound": "max", "recommend": "conditioned"})"},
       {&model, R"({"belief": "fixed_confidence"})"},
       {&loose, R"({"belief": "fixed_confidence"})"},
+      {&model, R"({"value_bounds": [-20, 10]})"},
+      {&model, R"({"profile": "consistent"})"},
+      {&model, R"({"profile": "consistent", "value_bounds": [-20, 10]})"},
   };
   const char* skip = std::getenv("AAGS_CORRIDOR_SKIP");  // rows to skip (already printed)
   int row = 0;
@@ -155,16 +158,19 @@ TEST(Corridor, DISABLED_Report) {
             runs);
     }
   }
-  for (std::uint64_t budget : {500u, 2000u}) {
-    std::vector<Episode> runs;
-    for (int i = 0; i < episodes; ++i) {
-      GbopConfig c;
-      c.budget = budget;
-      c.seed = 100 + static_cast<std::uint64_t>(i);
-      GbopPlanner planner(model, c);
-      runs.push_back(run_episode(planner, model, 1000 + static_cast<std::uint64_t>(i)));
+  for (const bool declared : {false, true}) {
+    for (std::uint64_t budget : {500u, 2000u}) {
+      std::vector<Episode> runs;
+      for (int i = 0; i < episodes; ++i) {
+        GbopConfig c;
+        c.budget = budget;
+        c.seed = 100 + static_cast<std::uint64_t>(i);
+        if (declared) c.value_bounds = ValueBounds{-20.0, 10.0};
+        GbopPlanner planner(model, c);
+        runs.push_back(run_episode(planner, model, 1000 + static_cast<std::uint64_t>(i)));
+      }
+      print("GBOP budget " + std::to_string(budget) + (declared ? " value_bounds [-20, 10]" : ""), runs);
     }
-    print("GBOP budget " + std::to_string(budget), runs);
   }
   std::vector<Episode> runs;
   for (int i = 0; i < episodes; ++i) {
@@ -196,6 +202,30 @@ TEST(Corridor, ConsistentProfileWithTightBoundsReachesTheGoalAtEveryAlpha) {
       EXPECT_TRUE(e.reached) << "alpha " << alpha << " episode " << episode;
       EXPECT_LE(e.steps, 100) << "alpha " << alpha << " episode " << episode;  // optimal: 24 on average
     }
+  }
+}
+
+// The corridor's values lie in [−20, 10]: −1 per step is at worst −1/(1 − γ) = −20, and the
+// goal's +10 comes once, at the end, so no return exceeds 10; R/(1 − γ) says [−20, 200].
+// Declared (value_bounds, docs/ALGORITHMS.md §2), the frame mass is no longer valued at an
+// upper bound twenty times any real value, and every attitude reaches the goal at the
+// budget where the undeclared range reaches it at α = 0 only. (Measured, 6 episodes per α
+// at budget 500: 6 6 6 6 5 goals for α = 0, .25, .5, .75, 1; without the declaration
+// 6 1 0 0 0.)
+TEST(Corridor, DeclaredValueBoundsReachTheGoalAtEveryAlphaAtBudget500) {
+  const WindyCorridor model(20, 0.2, -1.0);
+  for (double alpha : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    int reached = 0, undeclared = 0;
+    for (std::uint64_t episode = 0; episode < 6; ++episode) {
+      AagsConfig c = aags_config(R"({"profile": "consistent", "value_bounds": [-20, 10]})", alpha, 100 + episode);
+      AagsPlanner<WindyCorridor> planner(model, c);
+      reached += run_episode(planner, model, 1000 + episode).reached ? 1 : 0;
+      c.value_bounds.reset();
+      AagsPlanner<WindyCorridor> wide(model, c);
+      undeclared += run_episode(wide, model, 1000 + episode).reached ? 1 : 0;
+    }
+    EXPECT_GE(reached, 5) << "alpha " << alpha;
+    if (alpha >= 0.5) EXPECT_EQ(undeclared, 0) << "alpha " << alpha;  // what the declaration changes
   }
 }
 

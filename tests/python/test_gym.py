@@ -113,6 +113,10 @@ def test_reward_bounds_are_required_and_checked():
         aags.GymModel(Corridor())
     with pytest.raises(ValueError, match=r"reward_bounds = \(1, 0\) is invalid"):
         aags.GymModel(Corridor(), reward_bounds=(1, 0))
+    with pytest.raises(ValueError, match=r"value_bounds = \(1, 0\) is invalid: None or a pair"):
+        aags.GymModel(Corridor(), reward_bounds=(0, 1), value_bounds=(1, 0))
+    assert aags.GymModel(Corridor(), reward_bounds=(0, 1)).value_bounds is None
+    assert aags.GymModel(Corridor(), reward_bounds=(0, 1), value_bounds=(0, 2)).value_bounds == (0.0, 2.0)
     with pytest.raises(ValueError, match="get_state and set_state go together"):
         aags.GymModel(Corridor(), reward_bounds=(0, 1), get_state=lambda env: env.position)
 

@@ -384,6 +384,8 @@ def test_decision_diagnostics_by_hand():
     assert diag.root_counts == [1, 1]
     assert diag.max_depth == 2
     assert diag.vacuous_fraction == pytest.approx(2.0 / 3.0, abs=1e-15)
+    # Widths (U - L)/V: s1, s2 vacuous (1); the root's is a1's [g·0.6, g·(0.6 + γV) + f·V].
+    assert diag.interval_width == pytest.approx((2.0 + (1.0 - f) * 0.95 + f) / 3.0, abs=1e-12)
     assert diag.known_edges == 0
     assert diag.h_margin == pytest.approx((1.0 - f) * 0.3 / v, abs=1e-12)
     assert diag.frame_mass_root == pytest.approx([f, f], abs=1e-12)
@@ -393,7 +395,45 @@ def test_decision_diagnostics_by_hand():
     u = aags.UCT(TwoStep(), budget=4, seed=1).plan("s0").diagnostics
     assert math.isnan(u.vacuous_fraction)
     assert u.to_dict()["vacuous_fraction"] is None
+    assert math.isnan(u.interval_width) and u.to_dict()["interval_width"] is None
     assert u.frame_mass_root == []
     assert u.h_margin == pytest.approx(((0.3 + 0.95 * 0.8) - (0.6 + 0.95 * 0.2)) / v, abs=1e-12)
     g = aags.GBOP(TwoStep(), budget=4, horizon=5, seed=1).plan("s0").diagnostics
     assert g.root_counts == [1, 1] and g.known_edges == 0 and g.frame_mass_root == []
+
+
+class DeclaredRange(TwoRooms):
+    """TwoRooms declaring the range of its values: one reward in [0, 1], at the end, so every
+    return lies in [0, 1] where R/(1 - gamma) says [0, 20]."""
+
+    value_bounds = (0.0, 1.0)
+
+
+def unsampled_bounds(planner):
+    decision = planner.plan("start")
+    unsampled = [a for a in decision.actions if a.count == 0]
+    assert len(unsampled) == 1
+    return unsampled[0].lower, unsampled[0].upper
+
+
+@pytest.mark.parametrize("cls", [aags.AAGS, aags.GBOP])
+def test_value_bounds_from_the_model_or_the_config(cls):
+    # Budget 1: one root action is sampled, the other starts from the value range in use.
+    assert unsampled_bounds(cls(TwoRooms(), budget=1)) == pytest.approx((0.0, 20.0))
+    assert unsampled_bounds(cls(DeclaredRange(), budget=1)) == pytest.approx((0.0, 1.0))
+    # The keyword overrides the model's declaration; both are overlapped with R/(1 - gamma).
+    assert unsampled_bounds(cls(DeclaredRange(), budget=1, value_bounds=(-5.0, 2.0))) == pytest.approx((0.0, 2.0))
+    assert cls(TwoRooms(), value_bounds=(0, 3)).config["value_bounds"] == [0.0, 3.0]
+
+
+def test_value_bounds_errors_name_the_key():
+    with pytest.raises(ValueError, match=r"value_bounds = \[1, 0\] is invalid: must be finite numbers"):
+        aags.AAGS(TwoRooms(), value_bounds=(1, 0))
+    with pytest.raises(ValueError, match=r"value_bounds = \[30, 40\] is invalid: must overlap R/\(1-gamma\) = \[0, 20\]"):
+        aags.UCT(TwoRooms(), value_bounds=(30, 40))
+    bad = DeclaredRange()
+    bad.value_bounds = (2.0, 1.0)
+    with pytest.raises(ValueError, match=r"value_bounds = \(2.0, 1.0\) is invalid: expected None or \(V_min, V_max\)"):
+        aags.AAGS(bad)
+    bad.value_bounds = None  # declared as none: R/(1 - gamma)
+    assert unsampled_bounds(aags.AAGS(bad, budget=1)) == pytest.approx((0.0, 20.0))
