@@ -169,12 +169,13 @@ TEST(EpisodeRunner, DecisionStatisticsByHand) {
 TEST(EpisodeRunner, DiagnosticsMeansByHand) {
   // Three decisions; NaN (a quantity the planner lacks) is left out of its mean:
   // max_depth (2 + 4 + 6)/3 = 4, vacuous (0.5 + 1)/2 = 0.75, known (0 + 3 + 6)/3 = 3,
-  // h_margin (0.1 + 0.2 + 0.6)/3 = 0.3, chosen count (1 + 2 + 6)/3 = 3, frame all NaN: null.
+  // h_margin (0.1 + 0.2 + 0.6)/3 = 0.3, chosen count (1 + 2 + 6)/3 = 3, frame all NaN: null,
+  // interval width (0.25 + 0.75)/2 = 0.5.
   EpisodeResult episode;
   episode.decision_seconds = {0.0, 0.0, 0.0};
   episode.decision_samples = {1, 1, 1};
   const double nan = DecisionDiagnostics::kAbsent;
-  episode.decision_diagnostics = {{2, 0.5, 0, 0.1, 1, nan}, {4, nan, 3, 0.2, 2, nan}, {6, 1.0, 6, 0.6, 6, nan}};
+  episode.decision_diagnostics = {{2, 0.5, 0, 0.1, 1, nan, 0.25}, {4, nan, 3, 0.2, 2, nan, nan}, {6, 1.0, 6, 0.6, 6, nan, 0.75}};
   const json d = decision_statistics_json(episode).at("diagnostics");
   EXPECT_DOUBLE_EQ(d.at("max_depth").get<double>(), 4.0);
   EXPECT_DOUBLE_EQ(d.at("vacuous_fraction").get<double>(), 0.75);
@@ -182,7 +183,8 @@ TEST(EpisodeRunner, DiagnosticsMeansByHand) {
   EXPECT_NEAR(d.at("h_margin").get<double>(), 0.3, 1e-15);
   EXPECT_DOUBLE_EQ(d.at("chosen_root_count").get<double>(), 3.0);
   EXPECT_TRUE(d.at("chosen_frame_mass").is_null());
-  EXPECT_EQ(d.size(), 6u);
+  EXPECT_DOUBLE_EQ(d.at("interval_width").get<double>(), 0.5);
+  EXPECT_EQ(d.size(), 7u);
 }
 
 TEST(EpisodeRunner, DiagnosticsRowTakesTheChosenActionsEntries) {

@@ -62,7 +62,7 @@ TEST(PlanCli, JsonShapeForEveryPlanner) {
 }
 
 TEST(PlanCli, JsonHasTheDiagnosticsObject) {
-  // Every planner's decision carries "diagnostics" with the six keys of DecisionDiagnostics;
+  // Every planner's decision carries "diagnostics" with the seven keys of DecisionDiagnostics;
   // what a planner lacks is null (a number) or [] (a list).
   for (const char* planner : {"aags", "gbop", "uct"}) {
     const CliRun run = run_cli("plan " + kGrid + " --planner " + planner + " --budget 300 --json");
@@ -72,8 +72,8 @@ TEST(PlanCli, JsonHasTheDiagnosticsObject) {
     const json& diag = d.at("diagnostics");
     std::vector<std::string> keys;
     for (const auto& [key, value] : diag.items()) keys.push_back(key);
-    EXPECT_THAT(keys, ::testing::UnorderedElementsAre("root_counts", "max_depth", "vacuous_fraction", "known_edges",
-                                                      "h_margin", "frame_mass_root"))
+    EXPECT_THAT(keys, ::testing::UnorderedElementsAre("root_counts", "max_depth", "vacuous_fraction", "interval_width",
+                                                      "known_edges", "h_margin", "frame_mass_root"))
         << planner;
     ASSERT_EQ(diag.at("root_counts").size(), 5u);
     std::uint64_t root_samples = 0;

@@ -121,7 +121,7 @@ TEST(Agreement, EqualsTheHandComputation) {
 
   // The CSV gets the agreement columns after the others; the table its three columns.
   const std::string csv = aags::experiment::format_csv(report);
-  EXPECT_THAT(csv, HasSubstr(",h_margin,vacuous_fraction,reference,compared,agreed,agreement,agreement_low,"
+  EXPECT_THAT(csv, HasSubstr(",h_margin,vacuous_fraction,interval_width,reference,compared,agreed,agreement,agreement_low,"
                              "agreement_high,chance,kappa\n"));
   EXPECT_THAT(csv, HasSubstr(",\"REF\",5,3,0.59999999999999998,0.2307242812760"));
   EXPECT_THAT(csv, HasSubstr(",\"REF\",4,1,0.25,0.04558726080970"));
@@ -131,7 +131,7 @@ TEST(Agreement, EqualsTheHandComputation) {
   EXPECT_THAT(table, testing::ContainsRegex(R"(0\.250 \[0\.046, 0\.699\] \(1/4\) +0\.250 +0\.000)"));
   // Without a reference the CSV keeps its columns.
   const std::string plain = aags::experiment::format_csv(summarize(decisions_config(), decision_records(), ReportOptions{}));
-  EXPECT_THAT(plain.substr(0, plain.find('\n')), testing::EndsWith(",h_margin,vacuous_fraction"));
+  EXPECT_THAT(plain.substr(0, plain.find('\n')), testing::EndsWith(",h_margin,vacuous_fraction,interval_width"));
 }
 
 TEST(Agreement, ErrorsNameTheValueAndWhatIsAllowed) {

@@ -144,12 +144,15 @@ std::vector<json> records_with_diagnostics() {
   std::vector<json> records = hand_records();
   const double margins[3] = {0.1, 0.2, 0.0};
   const double vacuous[3] = {0.5, 1.0, 0.75};
+  const double widths[3] = {0.5, 1.0, 0.0};
   for (json& r : records) {
     const int trial = r.at("trial").get<int>();
     if (r.at("label") == "AAGS") {
-      r["diagnostics"] = {{"h_margin", trial == 2 ? json() : json(margins[trial])}, {"vacuous_fraction", vacuous[trial]}};
+      r["diagnostics"] = {{"h_margin", trial == 2 ? json() : json(margins[trial])},
+                          {"vacuous_fraction", vacuous[trial]},
+                          {"interval_width", widths[trial]}};
     } else if (trial == 0) {
-      r["diagnostics"] = {{"h_margin", 0.4}, {"vacuous_fraction", nullptr}};
+      r["diagnostics"] = {{"h_margin", 0.4}, {"vacuous_fraction", nullptr}, {"interval_width", nullptr}};
     }
   }
   return records;
@@ -162,6 +165,9 @@ TEST(Summarize, DiagnosticsMeansOverTheRecordsThatHaveThem) {
   ASSERT_TRUE(aags_entry.h_margin && aags_entry.vacuous_fraction);
   EXPECT_NEAR(*aags_entry.h_margin, 0.15, 1e-15);  // (0.1 + 0.2)/2: trial 2's null is left out
   EXPECT_DOUBLE_EQ(*aags_entry.vacuous_fraction, 0.75);  // (0.5 + 1 + 0.75)/3
+  ASSERT_TRUE(aags_entry.interval_width);
+  EXPECT_DOUBLE_EQ(*aags_entry.interval_width, 0.5);  // (0.5 + 1 + 0)/3
+  EXPECT_FALSE(uct.interval_width);
   ASSERT_TRUE(uct.h_margin);
   EXPECT_DOUBLE_EQ(*uct.h_margin, 0.4);  // trial 0 only: the others are old records
   EXPECT_FALSE(uct.vacuous_fraction);
@@ -205,9 +211,9 @@ TEST(ReportCommand, TableAndCsvFromAHandMadeStudyDirectory) {
   EXPECT_THAT(uct, testing::StartsWith("\"UCT\",uct,4,25,"));
   EXPECT_THAT(aags_row, testing::StartsWith("\"AAGS\",aags,3,24.66666666666666"));
   EXPECT_THAT(aags_row, testing::HasSubstr(",\"UCT\",3,4.666666666666667"));
-  // Records without diagnostics: the last two columns are empty, the table shows "-".
-  EXPECT_THAT(header, testing::EndsWith(",samples_per_decision,h_margin,vacuous_fraction"));
-  EXPECT_THAT(aags_row, testing::EndsWith(",,"));
+  // Records without diagnostics: the last three columns are empty, the table shows "-".
+  EXPECT_THAT(header, testing::EndsWith(",samples_per_decision,h_margin,vacuous_fraction,interval_width"));
+  EXPECT_THAT(aags_row, testing::EndsWith(",,,"));
   EXPECT_THAT(table, testing::HasSubstr("h_margin"));
 
   // An unknown baseline: exit 2, nothing on stdout.
@@ -237,29 +243,34 @@ TEST(ReportCommand, ShowsTheDiagnosticsMeans) {
   std::getline(table_rows, table_header);
   std::getline(table_rows, table_uct);
   std::getline(table_rows, table_aags);
-  EXPECT_THAT(table_header, testing::EndsWith("h_margin  vacuous"));
-  EXPECT_THAT(table_aags, testing::EndsWith(" 0.15     0.75"));
-  EXPECT_THAT(table_uct, testing::EndsWith(" 0.4        -"));
+  EXPECT_THAT(table_header, testing::EndsWith("h_margin  vacuous    width"));
+  EXPECT_THAT(table_aags, testing::EndsWith(" 0.15     0.75      0.5"));
+  EXPECT_THAT(table_uct, testing::EndsWith(" 0.4        -        -"));
   std::istringstream csv(read_file(dir / "summary.csv"));
   std::string header, uct, aags_row;
   std::getline(csv, header);
   std::getline(csv, uct);
   std::getline(csv, aags_row);
-  // The last two fields: h_margin, vacuous_fraction (empty when absent).
-  const auto last_two = [](const std::string& row) {
-    const std::size_t second = row.rfind(',');
-    const std::size_t first = row.rfind(',', second - 1);
-    return std::pair{row.substr(first + 1, second - first - 1), row.substr(second + 1)};
+  // The last three fields: h_margin, vacuous_fraction, interval_width (empty when absent).
+  const auto from_end = [](const std::string& row, std::size_t k) {  // k = 1: the last field
+    std::size_t end = row.size();
+    for (std::size_t i = 1; i < k; ++i) end = row.rfind(',', end - 1);
+    const std::size_t begin = row.rfind(',', end - 1) + 1;
+    return row.substr(begin, end - begin);
   };
-  EXPECT_NEAR(std::stod(last_two(aags_row).first), 0.15, 1e-15);
-  EXPECT_EQ(std::stod(last_two(aags_row).second), 0.75);
-  EXPECT_EQ(std::stod(last_two(uct).first), 0.4);
-  EXPECT_EQ(last_two(uct).second, "");
+  EXPECT_NEAR(std::stod(from_end(aags_row, 3)), 0.15, 1e-15);
+  EXPECT_EQ(std::stod(from_end(aags_row, 2)), 0.75);
+  EXPECT_EQ(std::stod(from_end(aags_row, 1)), 0.5);
+  EXPECT_EQ(std::stod(from_end(uct, 3)), 0.4);
+  EXPECT_EQ(from_end(uct, 2), "");
+  EXPECT_EQ(from_end(uct, 1), "");
   ASSERT_EQ(std::system((base + " --json > " + (dir / "out.json").string()).c_str()), 0);
   const json summary = json::parse(read_file(dir / "out.json"));
   EXPECT_NEAR(summary.at("entries")[1].at("h_margin").get<double>(), 0.15, 1e-15);
   EXPECT_DOUBLE_EQ(summary.at("entries")[1].at("vacuous_fraction").get<double>(), 0.75);
   EXPECT_TRUE(summary.at("entries")[0].at("vacuous_fraction").is_null());
+  EXPECT_DOUBLE_EQ(summary.at("entries")[1].at("interval_width").get<double>(), 0.5);
+  EXPECT_TRUE(summary.at("entries")[0].at("interval_width").is_null());
   fs::remove_all(dir);
 }
 

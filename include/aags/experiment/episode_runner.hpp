@@ -45,11 +45,11 @@ struct EpisodeOptions {
 struct DiagnosticsRow {
   double max_depth = 0.0;
   double vacuous_fraction = DecisionDiagnostics::kAbsent;
-  double interval_width = DecisionDiagnostics::kAbsent;
   double known_edges = 0.0;
   double h_margin = DecisionDiagnostics::kAbsent;
   double chosen_root_count = DecisionDiagnostics::kAbsent;
   double chosen_frame_mass = DecisionDiagnostics::kAbsent;
+  double interval_width = DecisionDiagnostics::kAbsent;
 };
 DiagnosticsRow diagnostics_row(const Decision& decision);
 
