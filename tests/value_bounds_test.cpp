@@ -2,6 +2,7 @@
 // the reward bounds, overlapped with a range declared by the model (value_bounds()) or by
 // the planner's config (the key "value_bounds"); the messages of every refusal; and that
 // AAGS, GBOP and UCT start every unsampled action from the range in use.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <optional>
@@ -39,14 +40,8 @@ struct PlainDeclaringCorridor : WindyCorridor {
   ValueBounds value_bounds() const { return {-20.0, 10.0}; }
 };
 
-std::string message_of(const auto& call) {
-  try {
-    call();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+// Throws InvalidArgument with exactly `message`.
+auto throws(const std::string& message) { return ::testing::ThrowsMessage<InvalidArgument>(::testing::StrEq(message)); }
 
 TEST(ValueBounds, WithoutADeclarationTheRangeIsRewardsOverOneMinusGamma) {
   const Interval v = value_range(RewardBounds{-1.0, 10.0}, 0.95, std::nullopt);
@@ -70,12 +65,13 @@ TEST(ValueBounds, ADeclarationIsOverlappedWithTheRewardRange) {
 }
 
 TEST(ValueBounds, RefusalsNameTheKeyTheValueAndWhatIsAllowed) {
-  EXPECT_EQ(message_of([] { value_range(RewardBounds{0.0, 1.0}, 0.5, ValueBounds{3.0, 4.0}); }),
-            "value_bounds = [3, 4] is invalid: must overlap R/(1-gamma) = [0, 2] of reward_bounds (0, 1) at gamma 0.5");
-  EXPECT_EQ(message_of([] { value_range(RewardBounds{0.0, 1.0}, 0.5, ValueBounds{1.0, 1.0}); }),
-            "value_bounds = [1, 1] is invalid: must be finite numbers [V_min, V_max] with V_min < V_max");
-  EXPECT_EQ(message_of([] { value_range(RewardBounds{0.0, 1.0}, 0.5, ValueBounds{0.0, INFINITY}); }),
-            "value_bounds = [0, inf] is invalid: must be finite numbers [V_min, V_max] with V_min < V_max");
+  EXPECT_THAT([] { value_range(RewardBounds{0.0, 1.0}, 0.5, ValueBounds{3.0, 4.0}); },
+      throws("value_bounds = [3, 4] is invalid: must overlap R/(1-gamma) = [0, 2] of reward_bounds (0, 1) "
+             "at gamma 0.5"));
+  EXPECT_THAT([] { value_range(RewardBounds{0.0, 1.0}, 0.5, ValueBounds{1.0, 1.0}); },
+      throws("value_bounds = [1, 1] is invalid: must be finite numbers [V_min, V_max] with V_min < V_max"));
+  EXPECT_THAT([] { value_range(RewardBounds{0.0, 1.0}, 0.5, ValueBounds{0.0, INFINITY}); },
+      throws("value_bounds = [0, inf] is invalid: must be finite numbers [V_min, V_max] with V_min < V_max"));
 }
 
 TEST(ValueBounds, TheConfigKeyReadsNullOrAPairAndRefusesAnythingElse) {
@@ -86,12 +82,13 @@ TEST(ValueBounds, TheConfigKeyReadsNullOrAPairAndRefusesAnythingElse) {
   EXPECT_EQ(*gbop.value_bounds, (ValueBounds{-20.0, 10.0}));
   EXPECT_EQ(gbop.to_json().at("value_bounds"), nlohmann::json({-20.0, 10.0}));
   EXPECT_TRUE(AagsConfig{}.to_json().at("value_bounds").is_null());
-  EXPECT_EQ(message_of([] { AagsConfig::from_json({{"value_bounds", {10, -20}}}); }),
-            "aags config: value_bounds = [10, -20] is invalid: must be finite numbers [V_min, V_max] with V_min < V_max");
-  EXPECT_EQ(message_of([] { UctConfig::from_json({{"value_bounds", "wide"}}); }),
-            "uct config: value_bounds = \"wide\" is invalid: expected null or [V_min, V_max], two numbers");
-  EXPECT_EQ(message_of([] { GbopConfig::from_json({{"value_bounds", {1, 2, 3}}}); }),
-            "gbop config: value_bounds = [1,2,3] is invalid: expected null or [V_min, V_max], two numbers");
+  EXPECT_THAT([] { AagsConfig::from_json({{"value_bounds", {10, -20}}}); },
+      throws("aags config: value_bounds = [10, -20] is invalid: must be finite numbers [V_min, V_max] "
+             "with V_min < V_max"));
+  EXPECT_THAT([] { UctConfig::from_json({{"value_bounds", "wide"}}); },
+      throws("uct config: value_bounds = \"wide\" is invalid: expected null or [V_min, V_max], two numbers"));
+  EXPECT_THAT([] { GbopConfig::from_json({{"value_bounds", {1, 2, 3}}}); },
+      throws("gbop config: value_bounds = [1,2,3] is invalid: expected null or [V_min, V_max], two numbers"));
 }
 
 // Budget 1 samples one root action; the other is unsampled, so its [Q⁻, Q⁺] is the range in
@@ -143,9 +140,9 @@ TEST(ValueBounds, EveryPlannerStartsFromTheDeclaredRange) {
 
 TEST(ValueBounds, AModelDeclaringARangeThatContradictsItsRewardsIsRefused) {
   const DeclaringCorridor contradicts(ValueBounds{300.0, 400.0});
-  EXPECT_EQ(message_of([&] { AagsPlanner<DeclaringCorridor>(contradicts, AagsConfig{}); }),
-            "value_bounds = [300, 400] is invalid: must overlap R/(1-gamma) = [-20, 200] of reward_bounds (-1, 10) "
-            "at gamma 0.95");
+  EXPECT_THAT([&] { AagsPlanner<DeclaringCorridor>(contradicts, AagsConfig{}); },
+      throws("value_bounds = [300, 400] is invalid: must overlap R/(1-gamma) = [-20, 200] of reward_bounds (-1, 10) "
+             "at gamma 0.95"));
 }
 
 }  // namespace
