@@ -98,10 +98,17 @@ add_library(aags_version INTERFACE)
 target_include_directories(aags_version INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated/include>)
 
 # --- The command-line tool: build/aags ----------------------------------------------------
+# Every subcommand (apps/*_command.cpp) and aags::cli::run (apps/cli.cpp) in one object
+# library, linked into build/aags (with apps/main.cpp) and into the Python extension (its
+# `aags` command, python/aags/_cli.py), so that both are the same program.
 file(GLOB AAGS_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/apps/*.cpp)
-add_executable(aags_cli ${AAGS_CLI_SOURCES})
+list(REMOVE_ITEM AAGS_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/apps/main.cpp)
+add_library(aags_cli_commands OBJECT ${AAGS_CLI_SOURCES})
+set_target_properties(aags_cli_commands PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(aags_cli_commands PUBLIC aags::aags aags_version CLI11::CLI11)
+add_executable(aags_cli apps/main.cpp)
 set_target_properties(aags_cli PROPERTIES OUTPUT_NAME aags RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(aags_cli PRIVATE aags::aags aags_version CLI11::CLI11)
+target_link_libraries(aags_cli PRIVATE aags_cli_commands)
 
 # --- Tests and benchmarks ---------------------------------------------------------------
 if(AAGS_BUILD_TESTS)

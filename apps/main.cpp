@@ -1,125 +1,84 @@
-// The `aags` command-line tool. Each subcommand is in apps/<name>_command.cpp.
-// Exit codes: 0 success; 2 a user error (a bad argument or config, an unreadable input, an
-// unwritable output, a full disk, standard output that cannot be written), one line
-// "aags: error: ..." on stderr; 3 an internal error; 130 interrupted by Ctrl-C after writing
-// what is consistent (apps/interrupt.hpp). Never killed by SIGPIPE (a closed pipe
-// on stdout is reported as a write error).
+// build/aags: the command line (aags::cli::run, apps/cli.cpp) as a C++ program that never
+// loads Python. A study of a Python model ("env": "python:MODULE:FACTORY",
+// include/aags/experiment/external_model.hpp) needs the interpreter, so build/aags hands
+// such a command over whole: it replaces itself (execv: same process, same signals and exit
+// code) by the Python package's aags, `python -m aags ARGS...`, the same command line
+// compiled into the extension with the provider of Python models (python/src/
+// study_models.cpp). It does so before anything is written (the config is checked first).
+// The interpreter: $AAGS_PYTHON, else the active virtual environment's ($VIRTUAL_ENV), else
+// the one the package was built for; the package: this build's (or this installation's)
+// directory, put first on PYTHONPATH. The job scripts of `aags submit` run this program again
+// ($AAGS_SELF).
 #include <unistd.h>
 
-#include <csignal>
 #include <cerrno>
-#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
-#include <new>
+#include <memory>
 #include <string>
-#include <string_view>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
-#include "aags/error.hpp"
-#include "aags/version.hpp"
+#include "aags/experiment/external_model.hpp"
+#include "aags/experiment/study.hpp"
 #include "commands.hpp"
-#include "interrupt.hpp"
 
 namespace {
+namespace fs = std::filesystem;
 
-// The output is only good once it has reached standard output (e.g. not /dev/full): 0, or
-// 2 with a message when it could not be written.
-int finish_output() {
-  errno = 0;
-  std::cout.flush();  // flushes stdout's buffer too (cout is synchronised with stdio)
-  int flush_error = std::cout ? 0 : errno;
-  if (std::fflush(stdout) != 0) flush_error = errno;
-  if (flush_error == 0 && (std::ferror(stdout) || !std::cout)) {
-    // An earlier write failed and its errno is gone: one more byte on the broken output
-    // tells why (EPIPE, ENOSPC, ...).
-    if (::write(STDOUT_FILENO, "\n", 1) < 0) flush_error = errno;
+class HandToPython final : public aags::experiment::ExternalModels {
+ public:
+  std::optional<int> check(const aags::experiment::StudyConfig&) const override {
+    throw aags::cli::PythonModelRequested{};
   }
-  if (flush_error != 0 || std::ferror(stdout) || !std::cout) {
-    std::cerr << "aags: error: cannot write to standard output"
-              << (flush_error != 0 ? std::string(": ") + std::strerror(flush_error) : std::string()) << '\n';
-    return 2;
+  nlohmann::json run_job(const aags::experiment::StudyConfig&, int, std::size_t, bool, nlohmann::json*, bool) const override {
+    throw aags::cli::PythonModelRequested{};  // not reached: check() comes first
   }
-  return 0;
-}
+};
 
-// CLI11 answers an unknown first word with "A subcommand is required", which does not name
-// the word: this names it and suggests the nearest subcommand.
-void check_subcommand(const CLI::App& app, int argc, char** argv) {
-  if (argc < 2 || argv[1][0] == '-') return;
-  std::vector<std::string> names;  // the listed ones (hidden subcommands have no group)
-  for (const CLI::App* sub : app.get_subcommands({})) {
-    if (sub->get_name() == argv[1]) return;
-    if (!sub->get_group().empty()) names.push_back(sub->get_name());
+int hand_to_python(int argc, char** argv) {
+#ifndef AAGS_PYTHON_EXECUTABLE
+  (void)argc, (void)argv;
+  std::cerr << "aags: error: env = python:... is invalid: this aags was built without its Python package "
+               "(AAGS_BUILD_PYTHON=OFF); Python models run in the package's aags command (pip install .)\n";
+  return 2;
+#else
+  const fs::path self = fs::read_symlink("/proc/self/exe");
+  std::string python = AAGS_PYTHON_EXECUTABLE;
+  if (const char* chosen = std::getenv("AAGS_PYTHON"); chosen && *chosen) {
+    python = chosen;
+  } else if (const char* venv = std::getenv("VIRTUAL_ENV"); venv && *venv && fs::exists(fs::path(venv) / "bin" / "python")) {
+    python = (fs::path(venv) / "bin" / "python").string();
   }
-  std::string list;
-  for (const std::string& name : names) list += (list.empty() ? "" : ", ") + name;
-  const std::vector<std::string_view> views(names.begin(), names.end());
-  aags::throw_invalid("subcommand", argv[1], "expected one of " + list + aags::did_you_mean(argv[1], views));
+  // This build's package beside this build's binary; an installed binary's in its prefix.
+  const fs::path package = self.parent_path() == fs::path(AAGS_BUILD_DIR) ? fs::path(AAGS_BUILD_DIR) / "python"
+                                                                         : fs::path(AAGS_PYTHON_INSTALLED_PACKAGE_DIR);
+  if (fs::exists(package / "aags" / "__init__.py")) {
+    const char* old = std::getenv("PYTHONPATH");
+    const std::string path = package.string() + (old && *old ? ":" + std::string(old) : std::string());
+    ::setenv("PYTHONPATH", path.c_str(), 1);
+  }
+  ::setenv("AAGS_SELF", self.c_str(), 1);
+  std::vector<std::string> words{python, "-m", "aags"};
+  for (int i = 1; i < argc; ++i) words.emplace_back(argv[i]);
+  std::vector<char*> args;
+  for (std::string& word : words) args.push_back(word.data());
+  args.push_back(nullptr);
+  ::execvp(python.c_str(), args.data());
+  std::cerr << "aags: error: env = python:... is invalid: a Python model needs the Python interpreter " << python
+            << ", which cannot be run: " << std::strerror(errno) << " (set AAGS_PYTHON)\n";
+  return 2;
+#endif
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"aags: ambiguity-aware online planning (AAGS, GBOP, UCT)"};
-  app.require_subcommand(1);
-  app.set_version_flag("--version", std::string("aags ") + aags::kVersion);
-  aags::cli::add_belief_command(app);
-  aags::cli::add_confidence_command(app);
-  aags::cli::add_calibrate_command(app);
-  aags::cli::add_experiment_command(app);
-  aags::cli::add_report_command(app);
-  aags::cli::add_merge_command(app);
-  aags::cli::add_simulate_command(app);
-  aags::cli::add_plan_command(app);
-  aags::cli::add_run_command(app);
-  aags::cli::add_submit_command(app);
-  aags::cli::add_params_command(app);  // hidden: regenerates the parameter docs
-  aags::cli::add_inspect_command(app);
-  aags::cli::add_solve_command(app);
-  // Further subcommands register here.
-
-  std::signal(SIGPIPE, SIG_IGN);
+  aags::experiment::register_external_models("python", std::make_shared<HandToPython>());
   try {
-    check_subcommand(app, argc, argv);
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    app.exit(e);
-    return finish_output();
-  } catch (const CLI::CallForAllHelp& e) {
-    app.exit(e);
-    return finish_output();
-  } catch (const CLI::CallForVersion& e) {
-    app.exit(e);
-    return finish_output();
-  } catch (const aags::cli::Interrupted&) {
-    // Ctrl-C: what the command wrote is complete (apps/interrupt.hpp).
-    const int output = finish_output();
-    return output != 0 ? output : aags::cli::kInterruptedExitCode;
-  } catch (const CLI::ParseError& e) {
-    std::cerr << "aags: error: " << e.what() << " (see aags --help)\n";
-    return 2;
-  } catch (const aags::InvalidArgument& e) {
-    std::cerr << "aags: error: " << e.what() << '\n';
-    return 2;
-  } catch (const aags::IoError& e) {
-    std::cerr << "aags: error: " << e.what() << '\n';  // a full disk, an unwritable output
-    return 2;
-  } catch (const std::filesystem::filesystem_error& e) {
-    std::cerr << "aags: error: " << e.what() << '\n';  // a path the user gave
-    return 2;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "aags: error: out of memory\n";
-    return 3;
-  } catch (const std::exception& e) {
-    std::cerr << "aags: internal error: " << e.what() << '\n';
-    return 3;
-  } catch (...) {
-    std::cerr << "aags: internal error: unknown exception\n";
-    return 3;
+    return aags::cli::run(argc, argv);
+  } catch (const aags::cli::PythonModelRequested&) {
+    return hand_to_python(argc, argv);
   }
-  return finish_output();
 }

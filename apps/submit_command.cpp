@@ -186,7 +186,7 @@ std::string submit(Scheduler scheduler, const fs::path& program, const std::vect
 ClusterSubmission make_submission(const SubmitArguments& args) {
   ClusterSubmission s;
   s.scheduler = experiment::parse_scheduler(args.scheduler);
-  s.aags = fs::read_symlink("/proc/self/exe");
+  s.aags = self_executable();
   s.config = is_inline_json(args.config) ? args.config : fs::absolute(args.config).string();
   if (args.out.empty()) throw_invalid("--out", "\"\"", "expected a directory path");
   s.out_dir = fs::absolute(args.out).lexically_normal();

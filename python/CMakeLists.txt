@@ -30,8 +30,10 @@ pybind11_add_module(aags_python MODULE NO_EXTRAS
   src/environments.cpp
   src/planners.cpp
   src/planners_env.cpp
-  src/solve.cpp)
-target_link_libraries(aags_python PRIVATE aags::aags aags_version)
+  src/solve.cpp
+  src/study_models.cpp
+  src/cli.cpp)
+target_link_libraries(aags_python PRIVATE aags::aags aags_version aags_cli_commands)
 set_target_properties(aags_python PROPERTIES
   OUTPUT_NAME _aags
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/aags
@@ -59,6 +61,11 @@ execute_process(
   OUTPUT_VARIABLE AAGS_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE)
 set(AAGS_PYTHON_INSTALL_DIR lib/python${AAGS_PYTHON_VERSION}/site-packages
   CACHE STRING "Where `cmake --install` puts the aags module, relative to the prefix")
+# build/aags hands a study of a Python model to this package (apps/main.cpp).
+target_compile_definitions(aags_cli PRIVATE
+  AAGS_PYTHON_EXECUTABLE="${PYTHON_EXECUTABLE}"
+  AAGS_BUILD_DIR="${PROJECT_BINARY_DIR}"
+  AAGS_PYTHON_INSTALLED_PACKAGE_DIR="${CMAKE_INSTALL_PREFIX}/${AAGS_PYTHON_INSTALL_DIR}")
 install(TARGETS aags_python LIBRARY DESTINATION ${AAGS_PYTHON_INSTALL_DIR}/aags)
 install(FILES ${AAGS_PYTHON_PACKAGE_FILES} DESTINATION ${AAGS_PYTHON_INSTALL_DIR}/aags)
 install(FILES aags.pyi DESTINATION ${AAGS_PYTHON_INSTALL_DIR}/aags RENAME __init__.pyi)

@@ -27,6 +27,15 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A user's own model failed while a study ran it (a Python exception in its step, say):
+// the message names the trial and the entry and carries the model's own report (a Python
+// traceback), so it may span several lines. The CLI prints it and exits 2; Python raises
+// aags.ModelError (a RuntimeError). Nothing is written for that job.
+class ModelError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 // "<field> = <value> is invalid: <allowed>", the one form of every user-facing message.
 template <class Value>
 std::string error_message(std::string_view field, const Value& value, std::string_view allowed) {

@@ -2,8 +2,9 @@
 
 The compiled extension aags._aags holds the planners, the built-in environments and the
 belief-function tools; this package re-exports all of it and adds, in pure Python,
-GymModel (planning on Gymnasium-style environments, aags/gym.py) and run_episode (an
-episode of any model with its per-step trace, aags/episodes.py).
+GymModel (planning on Gymnasium-style environments, aags/gym.py), run_episode (an
+episode of any model with its per-step trace, aags/episodes.py), run_experiment's
+acceptance of a model factory (aags/experiments.py) and the `aags` command (aags/_cli.py).
 """
 from . import _aags
 from ._aags import *  # noqa: F401,F403  (the extension's public names)
@@ -21,5 +22,6 @@ del _name, _value
 
 from .episodes import run_episode  # noqa: E402,F401  (replaces the extension's built-in-only one)
 from .gym import GymModel  # noqa: E402,F401
+from .experiments import run_experiment  # noqa: E402,F401  (takes a model factory too)
 
 __doc__ = _aags.__doc__

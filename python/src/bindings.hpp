@@ -118,5 +118,7 @@ void bind_environments(py::module_& m);  // environments.cpp
 void bind_planners(py::module_& m);      // planners.cpp
 void bind_experiment(py::module_& m);    // planners_env.cpp: run_experiment (if the runner is built)
 void bind_solve(py::module_& m);         // solve.cpp: aags.solve, aags.Solution
+void bind_cli(py::module_& m);           // cli.cpp: _cli_main, the command line
+void register_study_models();            // study_models.cpp: "env": "python:MODULE:FACTORY"
 
 }  // namespace aags::python

@@ -31,11 +31,15 @@ OSError). See docs/PYTHON.md.)doc";
   // that cannot be written (aags::IoError: a full disk, permissions) are OSErrors.
   py::register_exception<aags::InvalidArgument>(m, "InvalidArgument", PyExc_ValueError);
   py::register_exception<aags::IoError>(m, "IoError", PyExc_OSError);
+  // A user's model failed in a study (its traceback in the message).
+  py::register_exception<aags::ModelError>(m, "ModelError", PyExc_RuntimeError);
 
   aags::python::bind_core(m);
   aags::python::bind_environments(m);
   aags::python::bind_planners(m);
   aags::python::bind_experiment(m);
   aags::python::bind_solve(m);
+  aags::python::bind_cli(m);
+  aags::python::register_study_models();
   m.attr("__version__") = aags::kVersion;  // the VERSION file
 }

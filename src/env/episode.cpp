@@ -3,6 +3,9 @@
 namespace aags {
 
 nlohmann::json to_json(const EpisodeMetrics& metrics) {
+  if (!metrics.positional) {
+    return {{"total_reward", metrics.total_reward}, {"steps", metrics.steps}, {"terminal", metrics.terminal}};
+  }
   nlohmann::json out = {
       {"total_reward", metrics.total_reward},
       {"steps", metrics.steps},

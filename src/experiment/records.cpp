@@ -27,6 +27,39 @@ std::string label_slug(const std::string& label) {
   return slug.empty() ? "entry" : slug;
 }
 
+json job_record(const StudyConfig& config, int trial, std::size_t entry_index, const json& resolved, const json& env_config,
+                EpisodeResult& episode, const json& first_decision, const json& extra, json* trace_out) {
+  const PlannerEntry& entry = config.entries.at(entry_index);
+  const TrialSeeds seeds = trial_seeds(config.master_seed, trial, entry.label);
+  json record = {{"label", entry.label},
+                 {"planner", entry.planner},
+                 {"params", resolved},
+                 {"trial", trial},
+                 {"seeds", {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}}},
+                 {"start", episode.start},
+                 {"goal", episode.goal}};
+  // (each JSON object named: items() of a temporary would dangle in the range-for)
+  const json metrics = to_json(episode.metrics);
+  for (const auto& [key, value] : metrics.items()) record[key] = value;
+  const json statistics = decision_statistics_json(episode);
+  for (const auto& [key, value] : statistics.items()) record[key] = value;
+  if (config.mode == StudyMode::decisions) record["decision"] = first_decision;
+  for (const auto& [key, value] : extra.items()) record[key] = value;
+  if (trace_out) {
+    // Everything `aags plan --from-trace` needs to rebuild the problem and the planner.
+    episode.trace["env"] = config.env;
+    episode.trace["env_config"] = env_config;
+    episode.trace["label"] = entry.label;
+    episode.trace["planner"] = entry.planner;
+    episode.trace["planner_config"] = resolved;
+    episode.trace["trial"] = trial;
+    episode.trace["seeds"] = record.at("seeds");
+    episode.trace["start"] = episode.start;
+    *trace_out = std::move(episode.trace);
+  }
+  return record;
+}
+
 json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool record_trace, json* trace_out,
             bool record_decisions) {
   const PlannerEntry& entry = config.entries.at(entry_index);
@@ -70,33 +103,8 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
     return result;
   });
 
-  json record = {{"label", entry.label},
-                 {"planner", entry.planner},
-                 {"params", resolved},
-                 {"trial", trial},
-                 {"seeds", {{"trial", seeds.trial}, {"env_steps", seeds.env_steps}, {"planner", seeds.planner}}},
-                 {"start", episode.start},
-                 {"goal", episode.goal}};
-  // (each JSON object named: items() of a temporary would dangle in the range-for)
-  const json metrics = to_json(episode.metrics);
-  for (const auto& [key, value] : metrics.items()) record[key] = value;
-  const json statistics = decision_statistics_json(episode);
-  for (const auto& [key, value] : statistics.items()) record[key] = value;
-  if (config.mode == StudyMode::decisions) record["decision"] = std::move(first_decision);
-  for (const auto& [key, value] : truth.items()) record[key] = value;
-  if (record_trace && trace_out) {
-    // Everything `aags plan --from-trace` needs to rebuild the problem and the planner.
-    episode.trace["env"] = config.env;
-    episode.trace["env_config"] = env_config;
-    episode.trace["label"] = entry.label;
-    episode.trace["planner"] = entry.planner;
-    episode.trace["planner_config"] = resolved;
-    episode.trace["trial"] = trial;
-    episode.trace["seeds"] = record.at("seeds");
-    episode.trace["start"] = episode.start;
-    *trace_out = std::move(episode.trace);
-  }
-  return record;
+  return job_record(config, trial, entry_index, resolved, env_config, episode, first_decision, truth,
+                    record_trace ? trace_out : nullptr);
 }
 
 }  // namespace aags::experiment

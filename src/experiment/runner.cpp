@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "aags/error.hpp"
+#include "aags/experiment/external_model.hpp"
 #include "aags/experiment/files.hpp"
 #include "job_pool.hpp"
 #include "progress.hpp"
@@ -104,26 +105,44 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
   }
 
   RecordAppender appender(dir / "trials.jsonl", options.names.out_dir, dir);
-  Progress progress(jobs.size(), options.progress);
-  std::atomic<std::size_t> finished{0};
-  std::mutex progress_mutex;
-  run_jobs(jobs.size(), options.threads, [&](std::size_t index) {
+  const ExternalModels* external = external_models_for(config.env);
+  // One job: its record (and trace) computed, then written; nothing of it on a failure.
+  const auto run_one = [&](std::size_t index) {
     const auto [trial, entry] = jobs[index];
     json trace;
-    const json record = run_job(config, trial, entry, options.record_episodes, &trace, options.record_decisions);
+    const json record = external ? external->run_job(config, trial, entry, options.record_episodes, &trace, options.record_decisions)
+                                 : run_job(config, trial, entry, options.record_episodes, &trace, options.record_decisions);
     if (options.record_episodes) {
       const std::string name = "trial-" + std::to_string(trial) + "_" + label_slug(config.entries[entry].label) + ".json";
       write_file_atomically(options.names.out_dir, dir / "episodes" / name, trace.dump() + "\n");
     }
     appender.append(record.dump() + "\n");
-    const std::size_t count = finished.fetch_add(1) + 1;
-    const std::lock_guard guard(progress_mutex);
-    progress.update(count);
-  }, options.stop);
+  };
+  Progress progress(jobs.size(), options.progress);
+  std::size_t jobs_run = 0;
+  const std::size_t workers = worker_count(options.threads, jobs.size());
+  if (external && external->needs_processes() && workers > 1) {
+    // Worker processes (external_model.hpp); the appender's O_APPEND descriptor is shared
+    // with them, each record one write(2).
+    const ForkHooks hooks{[external] { external->before_fork(); }, [external] { external->after_fork_in_parent(); },
+                          [external] { external->after_fork_in_child(); }, [external] { external->before_child_exit(); }};
+    jobs_run = run_jobs_in_processes(jobs.size(), workers, run_one, options.stop, hooks,
+                                     [&](std::size_t finished) { progress.update(finished); });
+  } else {
+    std::atomic<std::size_t> finished{0};
+    std::mutex progress_mutex;
+    run_jobs(jobs.size(), options.threads, [&](std::size_t index) {
+      run_one(index);
+      const std::size_t count = finished.fetch_add(1) + 1;
+      const std::lock_guard guard(progress_mutex);
+      progress.update(count);
+    }, options.stop);
+    jobs_run = finished.load();
+  }
   appender.close();
-  progress.update(finished.load(), true);
+  progress.update(jobs_run, true);
 
-  summary.jobs_run = finished.load();
+  summary.jobs_run = jobs_run;
   summary.interrupted = summary.jobs_run < jobs.size();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
   return summary;

@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string_view>
 #include <variant>
 
 #include "aags/env/factory.hpp"
+#include "aags/experiment/external_model.hpp"
 #include "aags/experiment/runner.hpp"
 #include "aags/planners/planner_registry.hpp"
 #include "aags/error.hpp"
@@ -105,6 +107,29 @@ std::vector<PlannerEntry> expand_entry(const json& item, std::size_t index) {
   return expanded;
 }
 
+// Checks env, env_config and start; returns the environment's time limit (if it has one).
+std::optional<int> check_environment(StudyConfig& config, const json& input, const ExternalModels* external) {
+  if (external) {
+    config.start = input.value("start", json(nullptr));
+    return external->check(config);
+  }
+  if (const auto start = input.find("start"); start != input.end()) {
+    throw_invalid("start", start->dump().substr(0, 80),
+                  "only a model named by \"env\": \"python:MODULE:FACTORY\" takes a start here; a built-in "
+                  "environment takes it in env_config (docs/ENVIRONMENTS.md)");
+  }
+  if (config.env.rfind("python:", 0) == 0) {
+    throw_invalid("env", config.env,
+                  "a Python model runs in the Python package aags: its aags command (pip install .), "
+                  "python3 -m aags or aags.run_experiment");
+  }
+  // The environment config is checked by building trial 0's environment.
+  json env_config = config.env_config;
+  env_config["seed"] = 0;
+  const AnyEnvironment env = make_env(config.env, env_config);
+  return std::visit([](const auto& e) { return e.time_limit(); }, env);
+}
+
 }  // namespace
 
 std::uint64_t label_id(const std::string& label) noexcept {
@@ -127,12 +152,13 @@ TrialSeeds trial_seeds(std::uint64_t master_seed, int trial, const std::string& 
 
 StudyConfig StudyConfig::from_json(const json& input) {
   if (!input.is_object()) throw_invalid("config", input.dump().substr(0, 80), "expected a JSON object");
-  params::check_keys(input, {"env", "env_config", "trials", "steps", "mode", "master_seed", "gamma", "planners", "description"});
+  params::check_keys(input, {"env", "env_config", "trials", "steps", "mode", "master_seed", "gamma", "planners", "description", "start"});
   StudyConfig config;
   config.env = read_string(require(input, "", "env"), "env");
   config.env_config = input.value("env_config", json::object());
   if (!config.env_config.is_object()) throw_invalid("env_config", config.env_config.dump(), "expected a JSON object");
-  if (config.env_config.contains("seed")) {
+  const ExternalModels* external = external_models_for(config.env);
+  if (!external && config.env_config.contains("seed")) {
     throw_invalid("env_config.seed", config.env_config["seed"].dump(),
                   "not allowed: each trial's problem seed is derived from master_seed and the trial index");
   }
@@ -151,11 +177,7 @@ StudyConfig StudyConfig::from_json(const json& input) {
     config.gamma = gamma->get<double>();
   }
 
-  // The environment config is checked by building trial 0's environment.
-  json env_config = config.env_config;
-  env_config["seed"] = 0;
-  const AnyEnvironment env = make_env(config.env, env_config);
-  const int time_limit = std::visit([](const auto& e) { return e.time_limit(); }, env);
+  const std::optional<int> time_limit = check_environment(config, input, external);
   if (const auto mode = input.find("mode"); mode != input.end()) {
     if (*mode == "decisions") {
       config.mode = StudyMode::decisions;
@@ -170,10 +192,13 @@ StudyConfig StudyConfig::from_json(const json& input) {
     }
     config.steps = 1;
   } else {
-    config.steps = input.contains("steps") ? read_positive_int(input["steps"], "steps") : time_limit;
+    if (!input.contains("steps") && !time_limit) {
+      throw_invalid("steps", "(missing)", "required: the model " + config.env + " has no time_limit");
+    }
+    config.steps = input.contains("steps") ? read_positive_int(input["steps"], "steps") : *time_limit;
   }
-  if (config.steps > 100'000'000) {
-    throw_invalid("steps", "(missing: the environment's time_limit " + std::to_string(time_limit) + ")",
+  if (config.steps > 100'000'000 || config.steps < 1) {
+    throw_invalid("steps", "(missing: the environment's time_limit " + std::to_string(config.steps) + ")",
                   "expected an integer in 1..100000000: give \"steps\"");
   }
 
@@ -217,6 +242,7 @@ json StudyConfig::to_json() const {
   // --resume and aags merge accept directories written before the key existed.
   if (mode == StudyMode::decisions) out["mode"] = "decisions";
   if (gamma != kDefaultTruthGamma) out["gamma"] = gamma;  // likewise (study.hpp)
+  if (!start.is_null()) out["start"] = start;
   return out;
 }
 

@@ -14,6 +14,9 @@
 //   nlohmann::json trace_header() const;            // a JSON object, the world of a trace
 //                                                   // (e.g. "width", "height"; default {})
 //
+// A model without positions (an EpisodicModel that is not an Environment) has no default:
+// null unless it has the member.
+//
 // Sailing: pose [x, y, heading], states {"x", "y", "heading", "wind"}, header {"width",
 // "height"}; GridWorld: the defaults for poses and states, header {"width", "height"[,
 // "trap"]}.
@@ -39,27 +42,31 @@ concept HasTraceHeader = requires(const E& env) {
   { env.trace_header() } -> std::convertible_to<nlohmann::json>;
 };
 
-template <Environment E>
+template <EpisodicModel E>
 nlohmann::json describe_pose(const E& env, const typename E::State& state) {
   if constexpr (HasPoseJson<E>) {
     return env.pose_json(state);
+  } else if constexpr (!Environment<E>) {
+    return nullptr;
   } else {
     const Cell p = env.position(state);
     return {p.x, p.y};
   }
 }
 
-template <Environment E>
+template <EpisodicModel E>
 nlohmann::json describe_state(const E& env, const typename E::State& state) {
   if constexpr (HasStateJson<E>) {
     return env.state_json(state);
+  } else if constexpr (!Environment<E>) {
+    return nullptr;
   } else {
     const Cell p = env.position(state);
     return {{"x", p.x}, {"y", p.y}};
   }
 }
 
-template <Environment E>
+template <EpisodicModel E>
 nlohmann::json describe_world(const E& env) {
   if constexpr (HasTraceHeader<E>) {
     return env.trace_header();

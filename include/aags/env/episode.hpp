@@ -11,6 +11,9 @@
 //   final_distance      distance of the last state;
 //   min_distance        minimum distance over every state of the episode, start included;
 //   first_step_at_goal  smallest t with s_t at the goal (0 if the start is the goal), or none.
+// A model with a start and a time limit but no positions (an EpisodicModel that is not an
+// Environment, e.g. a user's Python model in a study) has the first two and `terminal`
+// only: reef steps and distances have no meaning for it (EpisodeMetrics::positional).
 
 #include <cmath>
 #include <concepts>
@@ -33,10 +36,15 @@ struct Cell {
 
 inline double euclidean_distance(Cell a, Cell b) noexcept { return std::hypot(a.x - b.x, a.y - b.y); }
 
+// What an episode needs: where it starts and how long it lasts at most.
 template <class E>
-concept Environment = GenerativeModel<E> && requires(const E& env, const typename E::State& state) {
+concept EpisodicModel = GenerativeModel<E> && requires(const E& env) {
   { env.initial_state() } -> std::convertible_to<typename E::State>;
   { env.time_limit() } -> std::convertible_to<int>;
+};
+
+template <class E>
+concept Environment = EpisodicModel<E> && requires(const E& env, const typename E::State& state) {
   { env.goal() } -> std::convertible_to<Cell>;
   { env.position(state) } -> std::convertible_to<Cell>;
   { env.on_reef(state) } -> std::convertible_to<bool>;
@@ -51,28 +59,41 @@ struct EpisodeMetrics {
   double min_distance = 0.0;
   std::optional<int> first_step_at_goal;
   bool terminal = false;  // the episode ended in a terminal state (not by the time limit)
+  bool positional = true;  // the model has positions: the reef and distance fields apply
 };
 
 // {"total_reward", "steps", "reef_steps", "initial_distance", "final_distance",
-//  "min_distance", "first_step_at_goal" (null when never), "terminal"}.
+//  "min_distance", "first_step_at_goal" (null when never), "terminal"}; without positions
+// {"total_reward", "steps", "terminal"}.
 nlohmann::json to_json(const EpisodeMetrics& metrics);
 
 // Accumulates the metrics of one episode: construct with the start state, record every
 // transition in order.
-template <Environment E>
+template <EpisodicModel E>
 class EpisodeTracker {
  public:
   using State = typename E::State;
 
   EpisodeTracker(const E& env, const State& start) : env_(&env) {
-    const double d = distance(start);
-    metrics_.initial_distance = metrics_.final_distance = metrics_.min_distance = d;
-    if (env.position(start) == env.goal()) metrics_.first_step_at_goal = 0;
+    metrics_.positional = Environment<E>;
+    if constexpr (Environment<E>) {
+      const double d = distance(start);
+      metrics_.initial_distance = metrics_.final_distance = metrics_.min_distance = d;
+      if (env.position(start) == env.goal()) metrics_.first_step_at_goal = 0;
+    }
   }
 
   void record(const Transition<State>& transition) {
     ++metrics_.steps;
     metrics_.total_reward += transition.reward;
+    metrics_.terminal = transition.terminal;
+    if constexpr (Environment<E>) record_position(transition);
+  }
+
+  const EpisodeMetrics& metrics() const noexcept { return metrics_; }
+
+ private:
+  void record_position(const Transition<State>& transition) {
     if (env_->on_reef(transition.next)) ++metrics_.reef_steps;
     const double d = distance(transition.next);
     metrics_.final_distance = d;
@@ -80,12 +101,8 @@ class EpisodeTracker {
     if (!metrics_.first_step_at_goal && env_->position(transition.next) == env_->goal()) {
       metrics_.first_step_at_goal = metrics_.steps;
     }
-    metrics_.terminal = transition.terminal;
   }
 
-  const EpisodeMetrics& metrics() const noexcept { return metrics_; }
-
- private:
   double distance(const State& state) const { return euclidean_distance(env_->position(state), env_->goal()); }
 
   const E* env_;

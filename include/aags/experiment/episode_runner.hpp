@@ -58,7 +58,7 @@ struct EpisodeResult {
   std::vector<std::uint64_t> decision_samples;  // generative-model calls of each decision
   std::vector<DiagnosticsRow> decision_diagnostics;  // of each decision
   nlohmann::json start;  // describe_pose(s_0): [x, y], for sailing [x, y, heading]
-  nlohmann::json goal;   // [x, y]
+  nlohmann::json goal;   // [x, y]; null for a model without positions
   // With record_trace: describe_world(env) plus {"goal", "states": [describe_state(s_0), ...,
   // describe_state(s_T)], "actions": [a_0, ...], "rewards": [r_0, ...]} and, with
   // record_decisions, "decisions": [to_json(d_0), ...] (d_t made in states[t]). Otherwise null.
@@ -82,7 +82,7 @@ struct IgnoreSteps {
 namespace detail {
 
 // The trace of EpisodeResult::trace, one step at a time.
-template <Environment E>
+template <EpisodicModel E>
 class TraceRecorder {
  public:
   TraceRecorder(const E& env, const typename E::State& start, bool record_decisions)
@@ -119,7 +119,7 @@ class TraceRecorder {
 // One episode (the loop of the header comment) with `planner`, already built for `env`; the
 // environment's randomness comes from `env_rng`. `on_step(decision, transition)` sees every
 // step in order (Python collects its actions and positions so).
-template <Environment E, class Planner, class OnStep = IgnoreSteps>
+template <EpisodicModel E, class Planner, class OnStep = IgnoreSteps>
 EpisodeResult run_episode(const E& env, Planner& planner, Rng& env_rng, const EpisodeOptions& options = {},
                           OnStep&& on_step = {}) {
   using State = typename E::State;
@@ -128,7 +128,7 @@ EpisodeResult run_episode(const E& env, Planner& planner, Rng& env_rng, const Ep
   EpisodeTracker<E> tracker(env, state);
   EpisodeResult result;
   result.start = describe_pose(env, state);
-  result.goal = {env.goal().x, env.goal().y};
+  if constexpr (Environment<E>) result.goal = {env.goal().x, env.goal().y};
   std::optional<detail::TraceRecorder<E>> trace;
   if (options.record_trace) trace.emplace(env, state, options.record_decisions);
   result.decision_seconds.reserve(static_cast<std::size_t>(steps));

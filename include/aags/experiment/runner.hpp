@@ -89,6 +89,19 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options);
 nlohmann::json run_job(const StudyConfig& config, int trial, std::size_t entry, bool record_trace,
                        nlohmann::json* trace_out, bool record_decisions = false);
 
+struct EpisodeResult;  // episode_runner.hpp
+
+// The record of a finished job from its episode, the one schema of trials.jsonl (header
+// comment), for every kind of model: the entry, `resolved` (its planner config, seed
+// included), the trial and its seeds, start and goal, the episode metrics and decision
+// statistics, `first_decision` in mode "decisions" and every field of `extra` (the truth of
+// an explicit model, a Python model's own metrics). With trace_out, the episode's trace gets
+// what `aags plan --from-trace` needs (env, env_config = `env_config`, label, planner,
+// planner_config, trial, seeds, start) and is moved there.
+nlohmann::json job_record(const StudyConfig& config, int trial, std::size_t entry, const nlohmann::json& resolved,
+                          const nlohmann::json& env_config, EpisodeResult& episode, const nlohmann::json& first_decision,
+                          const nlohmann::json& extra, nlohmann::json* trace_out);
+
 // "I/N" -> {I, N} with 0 <= I < N; throws InvalidArgument naming `field`.
 std::pair<int, int> parse_shard(const std::string& text, std::string_view field = "shard");
 

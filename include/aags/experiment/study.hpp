@@ -3,8 +3,12 @@
 //
 // Config file (JSON):
 //   {
-//     "env": "sailing",                    // a make_env name (aags/env/factory.hpp)
-//     "env_config": {...},                 // make_env keys, except "seed" (set per trial)
+//     "env": "sailing",                    // a make_env name (aags/env/factory.hpp), or
+//                                          // "python:MODULE:FACTORY" (external_model.hpp)
+//     "env_config": {...},                 // make_env keys, except "seed" (set per trial);
+//                                          // a Python model: its factory's keywords
+//     "start": ...,                        // a Python model only: the start of every trial
+//                                          // (default: the model's initial_state(rng))
 //     "trials": 500,                       // >= 1
 //     "steps": 100,                        // steps per episode, >= 1 (default: the env's time_limit)
 //     "mode": "episodes",                  // or "decisions": only the first decision per trial
@@ -76,6 +80,7 @@ struct StudyConfig {
   StudyMode mode = StudyMode::episodes;
   std::uint64_t master_seed = 0;
   double gamma = kDefaultTruthGamma;  // the truth's discount (regret and score; header comment)
+  nlohmann::json start;  // an external model's start state (null: its own initial_state)
   std::vector<PlannerEntry> entries;  // expanded: no sweeps left
 
   // Parses, expands sweeps, resolves `steps`, and validates everything (env config and
