@@ -67,9 +67,13 @@ void add_report_command(CLI::App& app) {
         nlohmann::json item = {{"label", e.label}, {"planner", e.planner}, {"trials", e.trials}, {"paired", e.paired},
                                {"median_decision_seconds", e.median_decision_seconds},
                                {"samples_per_decision", e.samples_per_decision}};
-        if (e.trials > 0) item["reward"] = interval_json(e.reward), item["reef_steps"] = interval_json(e.reef_steps);
+        if (e.trials > 0) item["reward"] = interval_json(e.reward);
         if (e.reward_difference) item["reward_difference"] = interval_json(*e.reward_difference);
-        if (e.reef_difference) item["reef_difference"] = interval_json(*e.reef_difference);
+        // The environment's metrics (report.hpp, metric_columns), each where some trial has it.
+        for (std::size_t m = 0; m < e.metrics.size(); ++m) {
+          if (e.metrics[m].value) item[report.metrics[m].json] = interval_json(*e.metrics[m].value);
+          if (e.metrics[m].difference) item[report.metrics[m].json_difference] = interval_json(*e.metrics[m].difference);
+        }
         item["h_margin"] = e.h_margin ? nlohmann::json(*e.h_margin) : nlohmann::json();
         item["vacuous_fraction"] = e.vacuous_fraction ? nlohmann::json(*e.vacuous_fraction) : nlohmann::json();
         item["baseline"] = e.baseline ? nlohmann::json(*e.baseline) : nlohmann::json();

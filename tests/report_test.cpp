@@ -111,7 +111,7 @@ TEST(Summarize, MeansAndPairedDifferencesEqualTheHandComputation) {
   const auto& aags_entry = report.entries[1];
   EXPECT_EQ(uct.trials, 4u);
   EXPECT_DOUBLE_EQ(uct.reward.mean, 25.0);
-  EXPECT_DOUBLE_EQ(uct.reef_steps.mean, 3.0);
+  EXPECT_DOUBLE_EQ(uct.metrics.at(0).value->mean, 3.0);
   EXPECT_DOUBLE_EQ(uct.median_decision_seconds, 0.0025);  // median of 1, 2, 3, 4 ms
   EXPECT_DOUBLE_EQ(uct.samples_per_decision, 101.5);
   EXPECT_DOUBLE_EQ(uct.reward_difference->mean, 0.0);
@@ -119,10 +119,10 @@ TEST(Summarize, MeansAndPairedDifferencesEqualTheHandComputation) {
   EXPECT_EQ(aags_entry.trials, 3u);
   EXPECT_EQ(aags_entry.paired, 3u);
   EXPECT_DOUBLE_EQ(aags_entry.reward.mean, 74.0 / 3.0);
-  EXPECT_DOUBLE_EQ(aags_entry.reef_steps.mean, 1.0);
-  EXPECT_DOUBLE_EQ(aags_entry.reef_steps.low, 1.0);
+  EXPECT_DOUBLE_EQ(aags_entry.metrics.at(0).value->mean, 1.0);
+  EXPECT_DOUBLE_EQ(aags_entry.metrics.at(0).value->low, 1.0);
   EXPECT_DOUBLE_EQ(aags_entry.reward_difference->mean, 14.0 / 3.0);
-  EXPECT_DOUBLE_EQ(aags_entry.reef_difference->mean, -1.0);
+  EXPECT_DOUBLE_EQ(aags_entry.metrics.at(0).difference->mean, -1.0);
   // Bootstrap means of n values lie between the smallest and largest value: the paired
   // reward interval is within [1, 8] and contains the mean.
   EXPECT_GE(aags_entry.reward_difference->low, 1.0);

@@ -8,6 +8,7 @@
 #include <map>
 #include <set>
 
+#include "aags/env/factory.hpp"
 #include "aags/error.hpp"
 #include "aags/experiment/study.hpp"
 #include "aags/rng.hpp"
@@ -72,23 +73,53 @@ std::optional<double> optional_metric(const json& record, const char* key) {
   return it->get<double>();
 }
 
-// Mean and CI of record[key] over the trials that have it, and the paired difference to the
-// baseline's records over the trials both have.
-void truth_summary(const std::map<int, const json*>& trials, const std::map<int, const json*>* base, const char* key,
-                   std::uint64_t seed, std::uint64_t difference_seed, std::optional<Interval>& mean,
-                   std::optional<Interval>& difference) {
+// Mean and CI of value_of(record) over the trials that have it, and the paired difference to
+// the baseline's records over the trials both have.
+template <class ValueOf>
+void metric_summary(const std::map<int, const json*>& trials, const std::map<int, const json*>* base,
+                    const ValueOf& value_of, std::uint64_t seed, std::uint64_t difference_seed,
+                    std::optional<Interval>& mean, std::optional<Interval>& difference) {
   std::vector<double> values, differences;
   for (const auto& [trial, record] : trials) {
-    const std::optional<double> x = optional_metric(*record, key);
+    const std::optional<double> x = value_of(*record);
     if (!x) continue;
     values.push_back(*x);
     if (!base) continue;
     const auto other = base->find(trial);
     if (other == base->end()) continue;
-    if (const std::optional<double> y = optional_metric(*other->second, key)) differences.push_back(*x - *y);
+    if (const std::optional<double> y = value_of(*other->second)) differences.push_back(*x - *y);
   }
   if (!values.empty()) mean = bootstrap_mean(values, seed);
   if (!differences.empty()) difference = bootstrap_mean(differences, difference_seed);
+}
+
+void truth_summary(const std::map<int, const json*>& trials, const std::map<int, const json*>* base, const char* key,
+                   std::uint64_t seed, std::uint64_t difference_seed, std::optional<Interval>& mean,
+                   std::optional<Interval>& difference) {
+  metric_summary(trials, base, [key](const json& record) { return optional_metric(record, key); }, seed, difference_seed,
+                 mean, difference);
+}
+
+// The value of a metric in one record (none: the record does not have it).
+std::optional<double> metric_value(const json& record, const MetricColumn& column) {
+  const json* value = &record;
+  for (const std::string& key : column.field) {
+    if (!value->is_object()) return std::nullopt;
+    const auto it = value->find(key);
+    if (it == value->end()) return column.indicator ? std::optional(0.0) : std::nullopt;
+    value = &*it;
+  }
+  if (column.indicator) return value->is_null() ? 0.0 : 1.0;
+  if (value->is_boolean()) return value->get<bool>() ? 1.0 : 0.0;
+  if (!value->is_number()) return std::nullopt;
+  return value->get<double>();
+}
+
+// The bootstrap seeds of metric i: the first keeps the streams reef steps always had (1 and
+// 3), so sailing's reports are what they were; the others come after the truth's (4..7).
+std::pair<std::uint64_t, std::uint64_t> metric_streams(std::size_t i) {
+  if (i == 0) return {1, 3};
+  return {8 + 2 * i, 9 + 2 * i};
 }
 
 struct Entry {
@@ -153,6 +184,39 @@ double chance_agreement(std::span<const std::int64_t> a, std::span<const std::in
   return chance;
 }
 
+std::vector<MetricColumn> metric_columns(const json& config, const std::vector<json>& records) {
+  const std::string env = config.is_object() && config.contains("env") && config["env"].is_string()
+                              ? config["env"].get<std::string>()
+                              : std::string("sailing");
+  const MetricColumn terminal{"terminal rate", "terminal", "terminal", "terminal_rate", "terminal_rate_difference",
+                              {"terminal"}, false, "%.3f"};
+  if (env == "sailing") {
+    return {{"reef steps", "reef", "reef", "reef_steps", "reef_difference", {"reef_steps"}, false, "%.2f"}};
+  }
+  if (env.rfind("python:", 0) == 0) {
+    std::vector<MetricColumn> columns{terminal};
+    std::set<std::string> names;
+    for (const json& record : records) {
+      const auto metrics = record.find("model_metrics");
+      if (metrics == record.end() || !metrics->is_object()) continue;
+      for (const auto& [name, value] : metrics->items()) names.insert(name);
+    }
+    for (const std::string& name : names) {
+      columns.push_back({name, name, "model_" + name, "model_" + name, "model_" + name + "_difference",
+                         {"model_metrics", name}, false, "%.3g"});
+    }
+    return columns;
+  }
+  const std::vector<std::string_view> built_in = environment_names();
+  if (std::find(built_in.begin(), built_in.end(), env) == built_in.end()) return {};
+  // The grid worlds and the textbook models: episodes that end at a goal.
+  return {{"success rate", "success", "success", "success_rate", "success_rate_difference", {"first_step_at_goal"}, true,
+           "%.3f"},
+          terminal,
+          {"steps to goal", "steps to goal", "steps_to_goal", "steps_to_goal", "steps_to_goal_difference",
+           {"first_step_at_goal"}, false, "%.1f"}};
+}
+
 StudyReport summarize(const json& config, const std::vector<json>& records, const ReportOptions& options) {
   // config.json and trials.jsonl are written by `aags experiment`; a hand-edited file with a
   // missing field or a wrong type is reported, not an internal error.
@@ -177,6 +241,7 @@ namespace {
 StudyReport summarize_checked(const json& config, const std::vector<json>& records, const ReportOptions& options) {
   StudyReport report;
   report.expected_trials = config.at("trials").get<std::size_t>();
+  report.metrics = metric_columns(config, records);
   std::vector<Entry> entries;
   static const json kNoParams = json::object();
   for (const json& entry : config.at("planners")) {
@@ -318,38 +383,42 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
       report.entries.push_back(summary);
       continue;
     }
-    std::vector<double> reward, reef, medians;
+    std::vector<double> reward, medians;
     double samples = 0.0;
     for (const auto& [trial, record] : trials) {
       reward.push_back(metric(*record, "total_reward"));
-      reef.push_back(metric(*record, "reef_steps"));
       medians.push_back(record->at("decision_seconds").at("median").get<double>());
       samples += record->at("samples").at("per_decision_mean").get<double>();
     }
     const std::uint64_t id = label_id(summary.label);
     summary.reward = bootstrap_mean(reward, derive_seed(kBootstrapSeed, {id, 0}));
-    summary.reef_steps = bootstrap_mean(reef, derive_seed(kBootstrapSeed, {id, 1}));
     std::sort(medians.begin(), medians.end());
     summary.median_decision_seconds = quantile_sorted(medians, 0.5);
     summary.samples_per_decision = samples / static_cast<double>(trials.size());
     summary.h_margin = diagnostics_mean(trials, "h_margin");
     summary.vacuous_fraction = diagnostics_mean(trials, "vacuous_fraction");
     if (summary.baseline) {
-      std::vector<double> reward_diff, reef_diff;
+      std::vector<double> reward_diff;
       const auto& base = by_label[*summary.baseline];
       for (const auto& [trial, record] : trials) {
         const auto other = base.find(trial);
         if (other == base.end()) continue;
         reward_diff.push_back(metric(*record, "total_reward") - metric(*other->second, "total_reward"));
-        reef_diff.push_back(metric(*record, "reef_steps") - metric(*other->second, "reef_steps"));
       }
       summary.paired = reward_diff.size();
       if (!reward_diff.empty()) {
         summary.reward_difference = bootstrap_mean(reward_diff, derive_seed(kBootstrapSeed, {id, 2}));
-        summary.reef_difference = bootstrap_mean(reef_diff, derive_seed(kBootstrapSeed, {id, 3}));
       }
     }
     const std::map<int, const json*>* base = summary.baseline ? &by_label[*summary.baseline] : nullptr;
+    for (std::size_t m = 0; m < report.metrics.size(); ++m) {
+      const MetricColumn& column = report.metrics[m];
+      const auto [value_stream, difference_stream] = metric_streams(m);
+      MetricSummary& s = summary.metrics.emplace_back();
+      metric_summary(trials, base, [&](const json& record) { return metric_value(record, column); },
+                     derive_seed(kBootstrapSeed, {id, value_stream}), derive_seed(kBootstrapSeed, {id, difference_stream}),
+                     s.value, s.difference);
+    }
     truth_summary(trials, base, "score", derive_seed(kBootstrapSeed, {id, 4}), derive_seed(kBootstrapSeed, {id, 5}),
                   summary.score, summary.score_difference);
     truth_summary(trials, base, "regret", derive_seed(kBootstrapSeed, {id, 6}), derive_seed(kBootstrapSeed, {id, 7}),
@@ -392,6 +461,13 @@ std::string optional_text(const std::optional<double>& x) {
   return buffer;
 }
 
+// `text` left-aligned in `width` columns; with `cut`, cut to them.
+std::string padded(std::string text, std::size_t width, bool cut = false) {
+  if (cut && text.size() > width) text.resize(width);
+  if (text.size() < width) text.resize(width, ' ');
+  return text;
+}
+
 std::string interval_text(const Interval& i, const char* format) {
   char buffer[128];
   std::snprintf(buffer, sizeof buffer, format, i.mean, i.low, i.high);
@@ -425,10 +501,12 @@ std::string format_table(const StudyReport& report) {
   if (report.pair_by && report.baseline) base += " (same " + *report.pair_by + ")";
   const std::string agreement_header = report.reference ? "agreement with " + *report.reference + " [95% CI]" : "";
   const std::size_t agreement_width = std::max<std::size_t>(agreement_header.size(), 34);
-  std::snprintf(line, sizeof line, "%-*s %6s  %-30s %-24s %-30s %-24s %9s %8s %8s %8s", static_cast<int>(width),
-                "entry", "trials", "total reward [95% CI]", "reef steps [95% CI]",
-                ("reward - " + base).substr(0, 30).c_str(), ("reef - " + base).substr(0, 24).c_str(), "ms/dec", "samples",
-                "h_margin", "vacuous");
+  std::snprintf(line, sizeof line, "%-*s %6s  %-30s", static_cast<int>(width), "entry", "trials", "total reward [95% CI]");
+  out += line;
+  for (const MetricColumn& m : report.metrics) out += " " + padded(m.name + " [95% CI]", 24);
+  out += " " + padded(("reward - " + base).substr(0, 30), 30);
+  for (const MetricColumn& m : report.metrics) out += " " + padded(m.short_name + " - " + base, 24, true);
+  std::snprintf(line, sizeof line, " %9s %8s %8s %8s", "ms/dec", "samples", "h_margin", "vacuous");
   out += line;
   if (report.has_score) {
     std::snprintf(line, sizeof line, "  %-24s %-26s", "score [95% CI]", ("score - " + base).substr(0, 26).c_str());
@@ -451,12 +529,22 @@ std::string format_table(const StudyReport& report) {
       continue;
     }
     const std::string rd = e.reward_difference ? interval_text(*e.reward_difference, "%.1f [%.1f, %.1f]") : "-";
-    const std::string fd = e.reef_difference ? interval_text(*e.reef_difference, "%.2f [%.2f, %.2f]") : "-";
-    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s %-24s %-30s %-24s %9.3f %8.1f %8s %8s", static_cast<int>(width),
-                  e.label.c_str(), e.trials, interval_text(e.reward, "%.1f [%.1f, %.1f]").c_str(),
-                  interval_text(e.reef_steps, "%.2f [%.2f, %.2f]").c_str(), rd.c_str(), fd.c_str(),
-                  1000.0 * e.median_decision_seconds, e.samples_per_decision, optional_text(e.h_margin).c_str(),
-                  optional_text(e.vacuous_fraction).c_str());
+    std::snprintf(line, sizeof line, "%-*s %6zu  %-30s", static_cast<int>(width), e.label.c_str(), e.trials,
+                  interval_text(e.reward, "%.1f [%.1f, %.1f]").c_str());
+    out += line;
+    const auto metric_text = [](const std::optional<Interval>& i, const char* format) {
+      const std::string f = std::string(format) + " [" + format + ", " + format + "]";
+      return i ? interval_text(*i, f.c_str()) : std::string("-");
+    };
+    for (std::size_t m = 0; m < report.metrics.size(); ++m) {
+      out += " " + padded(metric_text(e.metrics[m].value, report.metrics[m].format), 24);
+    }
+    out += " " + padded(rd, 30);
+    for (std::size_t m = 0; m < report.metrics.size(); ++m) {
+      out += " " + padded(metric_text(e.metrics[m].difference, report.metrics[m].format), 24);
+    }
+    std::snprintf(line, sizeof line, " %9.3f %8.1f %8s %8s", 1000.0 * e.median_decision_seconds, e.samples_per_decision,
+                  optional_text(e.h_margin).c_str(), optional_text(e.vacuous_fraction).c_str());
     out += line;
     const auto optional_interval = [](const std::optional<Interval>& i) {
       return i ? interval_text(*i, "%.3f [%.3f, %.3f]") : std::string("-");
@@ -479,10 +567,11 @@ std::string format_table(const StudyReport& report) {
 }
 
 std::string format_csv(const StudyReport& report) {
-  std::string out =
-      "label,planner,trials,reward_mean,reward_low,reward_high,reef_mean,reef_low,reef_high,baseline,paired,"
-      "reward_diff_mean,reward_diff_low,reward_diff_high,reef_diff_mean,reef_diff_low,reef_diff_high,"
-      "median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction";
+  std::string out = "label,planner,trials,reward_mean,reward_low,reward_high";
+  for (const MetricColumn& m : report.metrics) out += "," + m.csv + "_mean," + m.csv + "_low," + m.csv + "_high";
+  out += ",baseline,paired,reward_diff_mean,reward_diff_low,reward_diff_high";
+  for (const MetricColumn& m : report.metrics) out += "," + m.csv + "_diff_mean," + m.csv + "_diff_low," + m.csv + "_diff_high";
+  out += ",median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction";
   if (report.has_score) out += ",score_mean,score_low,score_high,score_diff_mean,score_diff_low,score_diff_high";
   if (report.has_regret) out += ",regret_mean,regret_low,regret_high,regret_diff_mean,regret_diff_low,regret_diff_high";
   if (report.reference) out += ",reference,compared,agreed,agreement,agreement_low,agreement_high,chance,kappa";
@@ -503,11 +592,16 @@ std::string format_csv(const StudyReport& report) {
   for (const auto& e : report.entries) {
     const bool any = e.trials > 0;
     out += quoted(e.label) + "," + e.planner + "," + std::to_string(e.trials) + "," +
-           interval(any ? std::optional(e.reward) : std::nullopt) + "," +
-           interval(any ? std::optional(e.reef_steps) : std::nullopt) + "," +
-           (e.baseline ? quoted(*e.baseline) : std::string()) + "," + std::to_string(e.paired) + "," +
-           interval(e.reward_difference) + "," + interval(e.reef_difference) + "," +
-           (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
+           interval(any ? std::optional(e.reward) : std::nullopt);
+    for (std::size_t m = 0; m < report.metrics.size(); ++m) {
+      out += "," + interval(m < e.metrics.size() ? e.metrics[m].value : std::nullopt);
+    }
+    out += "," + (e.baseline ? quoted(*e.baseline) : std::string()) + "," + std::to_string(e.paired) + "," +
+           interval(e.reward_difference);
+    for (std::size_t m = 0; m < report.metrics.size(); ++m) {
+      out += "," + interval(m < e.metrics.size() ? e.metrics[m].difference : std::nullopt);
+    }
+    out += "," + (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
            (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "");
     if (report.has_score) out += "," + interval(e.score) + "," + interval(e.score_difference);
     if (report.has_regret) out += "," + interval(e.regret) + "," + interval(e.regret_difference);

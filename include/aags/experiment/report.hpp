@@ -1,7 +1,8 @@
 #pragma once
 // The summary of a study (docs/ALGORITHMS.md §9 "each with 95% confidence intervals").
 //
-// Per planner entry: the mean of total reward and of reef steps over its trials, each with
+// Per planner entry: the mean of total reward and of the environment's episode metrics
+// (metric_columns: reef steps on sailing, success rate ... on the grids) over its trials, each with
 // a 95% percentile-bootstrap confidence interval (Efron & Tibshirani 1993, §13.3): B
 // resamples of the n values with replacement, the interval [q_{2.5%}, q_{97.5%}] of the
 // resampled means, quantiles by linear interpolation between order statistics (Hyndman &
@@ -70,16 +71,41 @@ struct Agreement {
   double kappa = 0.0;        // (rate - chance) / (1 - chance); NaN when chance = 1
 };
 
+// An episode metric the study's environment defines (metric_columns), beside the total
+// reward: its mean and CI per entry and paired difference to the baseline, over the trials
+// whose records have it.
+struct MetricColumn {
+  std::string name;             // table header: "reef steps", "success rate"
+  std::string short_name;       // difference header: "reef" ("reef - UCT")
+  std::string csv;              // CSV columns <csv>_mean, ..., <csv>_diff_mean, ...
+  std::string json;             // aags report --json: "reef_steps"
+  std::string json_difference;  // "reef_difference"
+  std::vector<std::string> field;  // the record's field: {"reef_steps"}, {"model_metrics", "reached"}
+  bool indicator = false;       // 1 when the field is not null, else 0 (reached the goal at all)
+  const char* format = "%.2f";  // of the mean and interval in the table
+};
+
+// The metrics of a study by its config's "env": sailing (and a config without "env", as
+// written before the key mattered) reef steps; the grid worlds and the textbook models
+// success rate (first_step_at_goal not null), terminal rate and steps to the goal (over the
+// episodes that reached it); a Python model ("python:...") terminal rate and every metric its
+// episode_metrics hook reported (the records' "model_metrics", in name order); any other none.
+std::vector<MetricColumn> metric_columns(const nlohmann::json& config, const std::vector<nlohmann::json>& records);
+
+struct MetricSummary {
+  std::optional<Interval> value;       // none: no trial of the entry has the metric
+  std::optional<Interval> difference;  // entry - baseline over the trials both have it
+};
+
 struct EntrySummary {
   std::string label;
   std::string planner;
   std::size_t trials = 0;
   Interval reward;
-  Interval reef_steps;
+  std::vector<MetricSummary> metrics;  // one per StudyReport::metrics
   std::optional<std::string> baseline;  // the baseline entry it is compared with (none: none)
   std::size_t paired = 0;  // trials shared with the baseline
   std::optional<Interval> reward_difference;  // entry - baseline
-  std::optional<Interval> reef_difference;
   double median_decision_seconds = 0.0;  // median over trials of the per-episode median
   double samples_per_decision = 0.0;     // mean over trials
   // Decision diagnostics (docs/PLANNERS.md): the mean over trials of each episode's mean
@@ -106,6 +132,7 @@ struct StudyReport {
   std::size_t expected_trials = 0;  // trials of config.json
   bool has_score = false;   // some entry has a score (the table's and CSV's score columns)
   bool has_regret = false;  // ... a regret
+  std::vector<MetricColumn> metrics;  // the environment's (metric_columns)
   std::vector<EntrySummary> entries;  // in config order
 };
 
@@ -131,7 +158,8 @@ StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::
 StudyReport summarize(const nlohmann::json& config, const std::vector<nlohmann::json>& records,
                       const std::optional<std::string>& baseline, std::string_view baseline_field = "baseline");
 
-// The table of `aags report`; with scores / regrets (StudyReport::has_score, has_regret) the
+// The table of `aags report`: per entry the reward and each metric, then their differences
+// to the baseline; with scores / regrets (StudyReport::has_score, has_regret) the
 // columns score [95% CI], score - baseline, regret [95% CI]; with a reference, the columns
 // agreement [95% CI], chance, kappa.
 std::string format_table(const StudyReport& report);
