@@ -5,7 +5,8 @@ Creates a virtual environment (python3 -m venv --system-site-packages: Debian's 
 pytest stay visible) in a temporary directory, pip-installs this repository into it offline
 (--no-build-isolation --no-index) from a copy of the source tree, checks the installed
 metadata (version = VERSION, licence MIT, LICENSE shipped), `aags.__version__` and
-`aags --version`, and runs the pytest suite tests/python with that environment's Python and
+`aags --version`, the environment's own `aags` command (on its PATH, the same version as
+build/aags, running and reporting a study of a Python model with 2 workers), and runs the pytest suite tests/python with that environment's Python and
 no PYTHONPATH, from a directory outside the source tree; the suite checks that `aags` is
 imported from the environment (AAGS_EXPECT_PACKAGE_UNDER). The extension is taken from the
 build directory given (setup.py's AAGS_CMAKE_BUILD_DIR: brought up to date, not rebuilt).
@@ -13,6 +14,7 @@ build directory given (setup.py's AAGS_CMAKE_BUILD_DIR: brought up to date, not 
     tests/python_package_test.py --source . --build build --cli build/aags
 """
 import argparse
+import json
 import os
 import pathlib
 import shutil
@@ -39,6 +41,53 @@ def copy_source(source, destination):
         return ignored
 
     shutil.copytree(source, destination, ignore=ignore)
+
+
+# A user's model beside the study config, outside the source tree: the `aags` command puts
+# the current directory on sys.path, as `python -m` does.
+USER_MODEL = '''
+class Coin:
+    reward_bounds = (0.0, 1.0)
+    time_limit = 3
+    def initial_state(self, rng):
+        return 0
+    def actions(self, state):
+        return [0, 1]
+    def step(self, state, action, rng):
+        win = rng.random() < (0.3 if action == 0 else 0.6)
+        return state + 1, float(win), False
+    def episode_metrics(self, states, actions, rewards, terminal):
+        return {"wins": sum(rewards)}
+def make():
+    return Coin()
+'''
+
+
+def check_console_script(venv, env, scratch, cli_version):
+    # pip's `aags` is on the environment's PATH, is the same program as build/aags (version,
+    # help) and runs a study of a Python model with 2 workers, then reports it.
+    bin_dir = venv / "bin"
+    script = shutil.which("aags", path=str(bin_dir))
+    assert script and pathlib.Path(script).parent == bin_dir, script
+    path_env = dict(env, PATH=f"{bin_dir}{os.pathsep}{env.get('PATH', '')}")
+    version = run(["aags", "--version"], env=path_env, capture_output=True, text=True).stdout.strip()
+    assert version == cli_version, (version, cli_version)
+    help_text = run(["aags", "--help"], env=path_env, capture_output=True, text=True).stdout
+    for subcommand in ("experiment", "report", "merge", "submit", "inspect", "run", "plan", "solve"):
+        assert subcommand in help_text, subcommand
+    user = scratch / "user"
+    user.mkdir()
+    (user / "coin_model.py").write_text(USER_MODEL)
+    (user / "study.json").write_text(json.dumps({
+        "env": "python:coin_model:make", "trials": 4, "master_seed": 5,
+        "planners": [{"label": "UCT", "planner": "uct", "params": {"budget": 30}},
+                     {"label": "AAGS", "planner": "aags", "params": {"budget": 30}}]}))
+    summary = json.loads(run(["aags", "experiment", "study.json", "--out", "out", "--threads", "2", "--quiet"],
+                             env=path_env, cwd=user, capture_output=True, text=True).stdout)
+    assert summary["run"] == 8, summary
+    table = run(["aags", "report", "out"], env=path_env, cwd=user, capture_output=True, text=True).stdout
+    assert "wins [95% CI]" in table.splitlines()[0], table
+    print("the environment's aags:", version, "ran and reported a Python-model study", flush=True)
 
 
 def main():
@@ -72,6 +121,7 @@ def main():
         assert pathlib.Path(location).resolve().is_relative_to(venv.resolve()), location
         cli = run([args.cli, "--version"], capture_output=True, text=True).stdout.strip()
         assert cli == f"aags {version}", cli
+        check_console_script(venv, env, scratch, cli)
 
         # The suite, against the installed package (test_package.py checks where aags comes
         # from: pytest puts tests/python itself on sys.path, not the source's python/).
