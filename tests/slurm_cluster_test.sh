@@ -5,7 +5,8 @@
 # of configs/sailing-quick.json (--trials 8) through `aags submit` with a hostile config
 # path, output directory and --sbatch-arg, waits for the array and the merge (bounded),
 # and checks that the merged records equal those of a single-process run of the same study
-# (every field but the timings) and that none of the hostile values ran anything. Stops the
+# (every field but the timings) and that none of the hostile values ran anything; then the
+# same for a study of a user's Python model (2 shards of 2 worker processes). Stops the
 # daemons it started, by PID, and removes its directory.
 #   tests/slurm_cluster_test.sh AAGS SOURCE_DIR
 # Exit 0 passed, 1 failed, 77 skipped (not root, or Slurm / munge not installed: ctest
@@ -139,17 +140,21 @@ merge_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])
 "$aags" experiment "$source_dir/configs/sailing-quick.json" --trials 8 --out "$tmp/single" --threads 1 --quiet \
   >/dev/null || fail "the single-process run failed"
 
-state=""
-for _ in $(seq "$((wait_seconds * 2))"); do
-  state="$(scontrol show job "$merge_job" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | head -1 || true)"
-  case "$state" in
-    JobState=COMPLETED) break ;;
-    JobState=FAILED | JobState=CANCELLED | JobState=TIMEOUT | JobState=NODE_FAIL | JobState=OUT_OF_MEMORY)
-      fail "the merge job $merge_job ended with $state (array job $array_job)" ;;
-  esac
-  sleep 0.5
-done
-[ "$state" = JobState=COMPLETED ] || fail "the merge job $merge_job did not complete within $wait_seconds s ($state)"
+# Waits for the merge job $1 (of the array job $2) to complete, bounded.
+wait_for_merge() {
+  local state=""
+  for _ in $(seq "$((wait_seconds * 2))"); do
+    state="$(scontrol show job "$1" 2>/dev/null | grep -o 'JobState=[A-Z_]*' | head -1 || true)"
+    case "$state" in
+      JobState=COMPLETED) return 0 ;;
+      JobState=FAILED | JobState=CANCELLED | JobState=TIMEOUT | JobState=NODE_FAIL | JobState=OUT_OF_MEMORY)
+        fail "the merge job $1 ended with $state (array job $2)" ;;
+    esac
+    sleep 0.5
+  done
+  fail "the merge job $1 did not complete within $wait_seconds s ($state)"
+}
+wait_for_merge "$merge_job" "$array_job"
 echo "array job $array_job and merge job $merge_job completed" >&2
 
 # Every array task completed, and the merged study holds exactly the single run's records.
@@ -180,4 +185,58 @@ done
 comment_seen="$(scontrol show job "$array_job" | grep -o 'Comment=.*' | head -1 || true)"
 comment_seen="${comment_seen%"${comment_seen##*[! ]}"}"  # scontrol pads the line with a space
 [ "$comment_seen" = "Comment=$comment" ] || fail "sbatch got another comment: '$comment_seen'"
+
+# A user's Python model (a module outside the repository, found through PYTHONPATH, which
+# sbatch passes on to the tasks): 2 shards of 2 workers each, merged, reported with the
+# model's own metric, and the records equal to one process's.
+mkdir -p "$tmp/models"
+cat >"$tmp/models/coin_model.py" <<'EOF'
+class Coins:
+    reward_bounds = (0.0, 1.0)
+    time_limit = 4
+    def initial_state(self, rng):
+        return (0, rng.integers(2))
+    def actions(self, state):
+        return [0, 1]
+    def step(self, state, action, rng):
+        win = rng.random() < (0.35 if action == state[1] else 0.65)
+        return (state[0] + 1, state[1]), float(win), False
+    def episode_metrics(self, states, actions, rewards, terminal):
+        return {"wins": sum(rewards)}
+def make():
+    return Coins()
+EOF
+cat >"$tmp/coin-study.json" <<'EOF'
+{"env": "python:coin_model:make", "trials": 6, "master_seed": 9,
+ "planners": [{"label": "UCT", "planner": "uct", "params": {"budget": 40}},
+              {"label": "AAGS a={alpha}", "planner": "aags", "params": {"budget": 40}, "sweep": {"alpha": [0, 1]}}]}
+EOF
+export PYTHONPATH="$tmp/models${PYTHONPATH:+:$PYTHONPATH}"
+out="$tmp/coin out"
+submitted="$("$aags" submit "$tmp/coin-study.json" --out "$out" --shards 2 --threads 2 --time 10)" \
+  || fail "aags submit of the Python-model study failed"
+echo "submitted: $submitted" >&2
+array_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["array_job"])' "$submitted")"
+merge_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["merge_job"])' "$submitted")"
+"$aags" experiment "$tmp/coin-study.json" --out "$tmp/coin-single" --threads 1 --quiet >/dev/null \
+  || fail "the single-process run of the Python-model study failed"
+wait_for_merge "$merge_job" "$array_job"
+tasks="$(scontrol show job "$array_job" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr -s ' ')"
+[ "$tasks" = " 2 JobState=COMPLETED" ] || fail "Python-model array tasks: $tasks"
+/usr/bin/python3 - "$out" "$tmp/coin-single" <<'EOF' || fail "the merged Python-model records differ from the single-process run"
+import json, sys
+def records(directory):
+    out = []
+    with open(directory + "/trials.jsonl") as f:
+        for line in f:
+            record = json.loads(line)
+            record.pop("decision_seconds")
+            out.append(json.dumps(record, sort_keys=True))
+    return sorted(out)
+merged, single = records(sys.argv[1]), records(sys.argv[2])
+assert len(single) == 6 * 3, len(single)
+assert merged == single, "records differ"
+print("Python model: merged records equal the single run's: %d records" % len(merged), file=sys.stderr)
+EOF
+grep -q "model_wins_mean" "$out/summary.csv" || fail "the Python-model report has no column of the model's metric"
 echo "PASSED" >&2
