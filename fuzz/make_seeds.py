@@ -171,6 +171,15 @@ STUDY = {
     "study_truth_gambler": '{"env": "gambler", "env_config": {"goal": 8, "start": 3}, "trials": 2, "steps": 5,'
                            ' "master_seed": 1, "gamma": 0.9, "planners": [{"planner": "aags", "sweep": {"alpha": [0, 1]}}]}',
     "study_bad_gamma": '{"env": "grid_world", "trials": 1, "master_seed": 1, "gamma": 1.0, "planners": [{"planner": "uct"}]}',
+    # External models: "python:" has no provider in the harness, "model:" the stand-in's.
+    "study_python_model": '{"env": "python:my_sim:make_model", "env_config": {"size": 4}, "trials": 2, "master_seed": 1,'
+                          ' "steps": 5, "planners": [{"planner": "uct"}]}',
+    "study_python_bad_form": '{"env": "python:", "trials": 1, "master_seed": 1, "planners": [{"planner": "uct"}]}',
+    "study_model_start": '{"env": "model:walk", "env_config": {"time_limit": 7, "x": [1, 2]}, "start": [0, [1, "a"]],'
+                         ' "trials": 3, "master_seed": 2, "planners": [{"planner": "aags", "sweep": {"alpha": [0, 1]}}]}',
+    "study_model_no_limit": '{"env": "model:walk", "env_config": {"seed": 3}, "trials": 1, "master_seed": 1,'
+                            ' "planners": [{"planner": "uct"}]}',
+    "study_builtin_start": '{"env": "sailing", "start": [1, 2], "trials": 1, "master_seed": 1, "planners": [{"planner": "uct"}]}',
 }
 
 

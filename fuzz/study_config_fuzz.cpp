@@ -9,6 +9,11 @@
 //     (the readers behind --env-config);
 //   * aags::resolved_planner_config for every planner name (the readers behind
 //     --planner-config).
+// A study of an external model ("env": "PREFIX:...", aags/experiment/external_model.hpp)
+// takes the reader's other path (its "start", no "seed" check, "steps" required without a
+// time limit): "python:..." has no provider here (the Python package registers it), so it is
+// refused with the library's message; "model:..." has a stand-in provider (below) that
+// accepts what the Python one would check in Python, so the rest of the path is fuzzed.
 // Each call must return or throw aags::InvalidArgument: any other exception, a crash, a
 // sanitizer report or a hang (libFuzzer -timeout) is a finding. What parses must be
 // stable: StudyConfig::from_json(config.to_json()) gives the same resolved config
@@ -17,6 +22,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,8 +31,10 @@
 
 #include "aags/env/factory.hpp"
 #include "aags/error.hpp"
+#include "aags/experiment/external_model.hpp"
 #include "aags/experiment/files.hpp"
 #include "aags/experiment/study.hpp"
+#include "aags/params.hpp"
 #include "aags/planners/planner_registry.hpp"
 #include "fuzz_input.hpp"
 
@@ -47,9 +56,32 @@ void expect_ok_or_invalid(const char* what, Fn&& fn) {
   }
 }
 
+// "model:NAME": env_config keys "time_limit" (an int >= 1: the model's time limit) and "x"
+// only; any start.
+class StandInModels final : public aags::experiment::ExternalModels {
+ public:
+  std::optional<int> check(const aags::experiment::StudyConfig& config) const override {
+    aags::params::check_keys(config.env_config, {"time_limit", "x"}, "env_config.");
+    const auto limit = config.env_config.find("time_limit");
+    if (limit == config.env_config.end()) return std::nullopt;
+    if (!limit->is_number_integer() || limit->get<long long>() < 1 || limit->get<long long>() > 1000) {
+      aags::throw_invalid("env_config.time_limit", limit->dump(), "expected an int in 1..1000");
+    }
+    return limit->get<int>();
+  }
+  nlohmann::json run_job(const aags::experiment::StudyConfig&, int, std::size_t, bool, nlohmann::json*, bool) const override {
+    return nullptr;  // not run by the harness
+  }
+};
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static const bool registered = [] {
+    aags::experiment::register_external_models("model", std::make_shared<StandInModels>());
+    return true;
+  }();
+  (void)registered;
   nlohmann::json document;
   bool parsed = false;
   expect_ok_or_invalid("parse_json_text", [&] {
