@@ -186,8 +186,9 @@ comment_seen="$(scontrol show job "$array_job" | grep -o 'Comment=.*' | head -1 
 comment_seen="${comment_seen%"${comment_seen##*[! ]}"}"  # scontrol pads the line with a space
 [ "$comment_seen" = "Comment=$comment" ] || fail "sbatch got another comment: '$comment_seen'"
 
-# A user's Python model (a module outside the repository, found through PYTHONPATH, which
-# sbatch passes on to the tasks): 2 shards of 2 workers each, merged, reported with the
+# A user's Python model, a module outside the repository in the directory `aags submit` runs
+# in (no PYTHONPATH: aags puts that directory on it, and sbatch passes it on to the tasks,
+# which run in the study directory): 2 shards of 2 workers each, merged, reported with the
 # model's own metric, and the records equal to one process's.
 mkdir -p "$tmp/models"
 cat >"$tmp/models/coin_model.py" <<'EOF'
@@ -211,14 +212,13 @@ cat >"$tmp/coin-study.json" <<'EOF'
  "planners": [{"label": "UCT", "planner": "uct", "params": {"budget": 40}},
               {"label": "AAGS a={alpha}", "planner": "aags", "params": {"budget": 40}, "sweep": {"alpha": [0, 1]}}]}
 EOF
-export PYTHONPATH="$tmp/models${PYTHONPATH:+:$PYTHONPATH}"
 out="$tmp/coin out"
-submitted="$("$aags" submit "$tmp/coin-study.json" --out "$out" --shards 2 --threads 2 --time 10)" \
-  || fail "aags submit of the Python-model study failed"
+submitted="$(cd "$tmp/models" && env -u PYTHONPATH "$aags" submit "$tmp/coin-study.json" --out "$out" --shards 2 \
+  --threads 2 --time 10)" || fail "aags submit of the Python-model study failed"
 echo "submitted: $submitted" >&2
 array_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["array_job"])' "$submitted")"
 merge_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])["merge_job"])' "$submitted")"
-"$aags" experiment "$tmp/coin-study.json" --out "$tmp/coin-single" --threads 1 --quiet >/dev/null \
+(cd "$tmp/models" && "$aags" experiment "$tmp/coin-study.json" --out "$tmp/coin-single" --threads 1 --quiet >/dev/null) \
   || fail "the single-process run of the Python-model study failed"
 wait_for_merge "$merge_job" "$array_job"
 tasks="$(scontrol show job "$array_job" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr -s ' ')"

@@ -3,8 +3,10 @@
 It runs the command line compiled into the extension (aags._aags._cli_main), the same code
 as the checkout's build/aags, so every subcommand, flag, message and exit code is the same;
 here a study may also name a Python model ("env": "python:MODULE:FACTORY", docs/PYTHON.md).
-As `python -m` does, the current directory comes first on sys.path, so a model module
-beside the config is found.
+As `python -m` does, the current directory comes first on sys.path, so a model module in
+it is found; it is also put first on PYTHONPATH, so processes started from here find it too:
+the job scripts of `aags submit` run in the study directory, with the environment sbatch
+passes on from the submitter.
 """
 import os
 import sys
@@ -28,8 +30,12 @@ def _self_program():
 
 def main(argv=None):
     argv = sys.argv[1:] if argv is None else list(argv)
-    if os.getcwd() not in sys.path:
-        sys.path.insert(0, os.getcwd())
+    here = os.getcwd()
+    if here not in sys.path:
+        sys.path.insert(0, here)
+    inherited = os.environ.get("PYTHONPATH", "")
+    if here not in inherited.split(os.pathsep):
+        os.environ["PYTHONPATH"] = here + (os.pathsep + inherited if inherited else "")
     sys.stdout.flush()
     return _aags._cli_main(["aags"] + argv, _self_program())
 
