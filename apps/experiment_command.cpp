@@ -70,7 +70,7 @@ void add_experiment_command(CLI::App& app) {
   command->add_option("CONFIG", args->config, "Study config (JSON file or inline JSON), e.g. configs/sailing-quick.json")
       ->required();
   command->add_option("--out", args->out, "Output directory (config.json, trials.jsonl, episodes/)")->required();
-  command->add_option("--threads", args->threads, "Worker threads (default 0: all cores)");
+  command->add_option("--threads", args->threads, "Worker threads (default 0: all cores); worker processes for a Python model");
   command->add_flag("--resume", args->resume, "Skip the jobs already in DIR/trials.jsonl and run the rest");
   command->add_option("--shard", args->shard, "Run only trials i with i mod N = I (I/N, default 0/1)");
   command->add_option("--trials", args->trials, "Override the config's number of trials");

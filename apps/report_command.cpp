@@ -1,6 +1,6 @@
 // `aags report DIR [--baseline LABEL [--pair-by KEY]] [--reference LABEL] [--csv] [--json]`:
-// the summary table of a study per entry: mean and 95% bootstrap CI of total reward and reef
-// steps, the paired difference to the baseline (the first UCT entry by default; with
+// the summary table of a study per entry: mean and 95% bootstrap CI of total reward and of
+// the environment's episode metrics (report.hpp, metric_columns), the paired differences to the baseline (the first UCT entry by default; with
 // --pair-by, the baseline entry with the entry's value of KEY), the mean h_margin and
 // vacuous_fraction of the decisions, and with --reference (a study of mode "decisions")
 // the agreement of the first decisions with the reference entry's (report.hpp).

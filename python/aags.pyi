@@ -16,6 +16,9 @@ import numpy.typing as npt
 __version__: str
 
 class InvalidArgument(ValueError): ...
+class IoError(OSError): ...
+class ModelError(RuntimeError):
+    """A user's model failed in a study: the trial, the entry and the model's traceback."""
 
 class Rng:
     """Seeded xoshiro256** generator; the `rng` a simulator's step receives."""
@@ -444,3 +447,9 @@ class GymModel:
 
 def run_episode(planner: Planner, model: Optional[Model] = None, state: Any = None, steps: Optional[int] = None,
                 seed: int = 0) -> dict: ...
+
+def run_experiment(config: Union[dict, str], out_dir: str, threads: int = 0, resume: bool = False,
+                   shard: Optional[str] = None, record_episodes: bool = False,
+                   progress: bool = False) -> dict:
+    """A study, as `aags experiment` runs it; config["env"] may be a Python model's factory
+    (recorded as "python:MODULE:NAME"); with a Python model, threads=N worker processes."""

@@ -5,8 +5,8 @@
 //   actions(state) -> sequence of ints
 //   step(state, action, rng) -> (next_state, reward, terminal)
 //   reward_bounds = (R_min, R_max)          (an attribute, or a method returning the pair)
-// where states are hashable Python values. PyModel adapts it to aags::GenerativeModel
-// (aags/model.hpp): PyState holds the Python object and its hash (computed once), equality
+// where states are hashable Python values. PyModel (py_model.hpp) adapts it to
+// aags::GenerativeModel (aags/model.hpp): PyState holds the Python object and its hash (computed once), equality
 // is Python's ==; step() lends the planner's aags::Rng to the aags.Rng object passed to
 // Python. The planner runs with the GIL held (the simulator is Python). An exception raised
 // by the simulator propagates through the planner to the caller unchanged (type, message,

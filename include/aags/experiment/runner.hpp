@@ -1,6 +1,7 @@
 #pragma once
 // The experiment runner: runs the (trial, entry) jobs of a StudyConfig on a pool of threads
-// and appends one JSON line per finished job to DIR/trials.jsonl.
+// (of worker processes for an external model that needs them: a Python model,
+// external_model.hpp) and appends one JSON line per finished job to DIR/trials.jsonl.
 //
 // Files in DIR:
 //   config.json    the resolved StudyConfig (StudyConfig::to_json), written before any job;
@@ -61,7 +62,9 @@ struct RunOptionNames {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  int threads = 0;  // 0: std::thread::hardware_concurrency(); at most kMaxThreads
+  int threads = 0;  // 0: std::thread::hardware_concurrency(); at most kMaxThreads; for an
+                    // external model that needs processes, that many worker processes
+                    // (external_model.hpp)
   bool resume = false;
   int shard_index = 0;
   int shard_count = 1;
