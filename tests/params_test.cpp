@@ -228,7 +228,7 @@ TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_THAT([&] { experiment::StudyConfig::from_json(study); },
               ::testing::ThrowsMessage<InvalidArgument>(
                   "trails = 3 is invalid: unknown key; allowed keys: env, env_config, trials, steps, mode, master_seed, "
-                  "gamma, planners, description (did you mean \"trials\"?)"));
+                  "gamma, planners, description, start (did you mean \"trials\"?)"));
 }
 
 TEST(ParameterTables, WrongTypesAndNonObjects) {

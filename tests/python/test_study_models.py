@@ -284,3 +284,25 @@ def test_grid_reports_show_success_and_sailing_reef_steps(tmp_path, cli):
     run([cli], "experiment", json.dumps(sailing), "--out", tmp_path / "sailing", "--quiet")
     header = run([cli], "report", tmp_path / "sailing").stdout.splitlines()[0]
     assert "reef steps [95% CI]" in header and "success" not in header
+
+
+def test_ctrl_c_lets_the_workers_finish_their_jobs_and_resume_runs_the_rest(user, cli):
+    study = write_config(user, config(trials=4, env_config={"size": 5, "delay": 0.002}))
+    run([cli], "experiment", study, "--out", user / "whole", "--threads", 2, "--quiet")
+    out = user / "interrupted"
+    # Ctrl-C at a terminal: SIGINT to the whole process group (the run and its workers).
+    process = subprocess.Popen([cli, "experiment", str(study), "--out", str(out), "--threads", "2", "--quiet"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    trials = out / "trials.jsonl"
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (trials.exists() and len(trials.read_text().splitlines()) >= 2):
+        time.sleep(0.01)
+    os.killpg(process.pid, signal.SIGINT)
+    stdout, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr
+    summary = json.loads(stdout)
+    assert summary["interrupted"] is True and summary["run"] < 12
+    text = trials.read_text()
+    assert text.endswith("\n") and len(text.splitlines()) == summary["run"]  # every job in flight finished whole
+    run([cli], "experiment", study, "--out", out, "--threads", 2, "--resume", "--quiet")
+    assert records(out) == records(user / "whole")
