@@ -3,7 +3,8 @@ block, the pure-Python parts (python/aags/*.py); docs/PYTHON.md.
 
 The __init__ keywords of the planners and environments are generated from the parameter
 tables (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md
-docs/ENVIRONMENTS.md; tests/params_test.cpp checks they are current).
+docs/ENVIRONMENTS.md docs/PYTHON.md; tests/params_test.cpp checks they are current and
+that every key of every table is here).
 
 Planner keyword arguments are the keys of the command line's JSON planner configs; a bad key
 or value raises InvalidArgument (a ValueError) with the command line's message.
@@ -120,7 +121,7 @@ class _Environment:
     def on_reef(self, state: Any) -> bool: ...
 
 class Sailing(_Environment):
-    # BEGIN GENERATED aags params: pyi-init sailing (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init sailing (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -150,7 +151,7 @@ class Sailing(_Environment):
     def wind_field(self, state: SailingState) -> npt.NDArray[np.int32]: ...
 
 class GridWorld(_Environment):
-    # BEGIN GENERATED aags params: pyi-init grid_world (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init grid_world (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -171,7 +172,7 @@ class GridWorld(_Environment):
     def reset(self) -> GridState: ...
 
 class GridTunnel(GridWorld):
-    # BEGIN GENERATED aags params: pyi-init grid_tunnel (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init grid_tunnel (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -198,7 +199,7 @@ class FiniteMdp(_Environment):
     def transitions(self, state: int, action: int) -> list[Tuple[float, int, float, bool]]: ...
 
 class FrozenLake(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init frozenlake (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init frozenlake (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -210,7 +211,7 @@ class FrozenLake(FiniteMdp):
     # END GENERATED
 
 class Gambler(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init gambler (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init gambler (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -223,7 +224,7 @@ class Gambler(FiniteMdp):
     # END GENERATED
 
 class RiverSwim(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init riverswim (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init riverswim (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -234,7 +235,7 @@ class RiverSwim(FiniteMdp):
     # END GENERATED
 
 class SixArms(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init sixarms (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init sixarms (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -244,7 +245,7 @@ class SixArms(FiniteMdp):
     # END GENERATED
 
 class CliffWalking(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init cliff (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init cliff (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -255,7 +256,7 @@ class CliffWalking(FiniteMdp):
     # END GENERATED
 
 class WindyCorridor(FiniteMdp):
-    # BEGIN GENERATED aags params: pyi-init corridor (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init corridor (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         *,
@@ -321,6 +322,7 @@ class DecisionDiagnostics:
     root_counts: list[int]
     max_depth: int
     vacuous_fraction: float
+    interval_width: float
     known_edges: int
     h_margin: float
     frame_mass_root: list[float]
@@ -347,7 +349,7 @@ class Planner:
     def run_episode(self, seed: int = 0, max_steps: Optional[int] = None) -> dict: ...
 
 class AAGS(Planner):
-    # BEGIN GENERATED aags params: pyi-init aags (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init aags (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         model: Model,
@@ -355,6 +357,7 @@ class AAGS(Planner):
         *,
         alpha: float = 0.5,  # ambiguity attitude α (Eq. 3): 0 robust, 1 optimistic
         gamma: float = 0.95,  # discount γ
+        value_bounds: Optional[Tuple[float, float]] = None,  # range of the discounted values; null = R/(1-γ) from the model's reward bounds (or the model's own value_bounds); else overlapped with R/(1-γ)
         epsilon: float = 0.2,  # accuracy ε of dist2belief (released code: 0.2)
         confidence: float = 0.9,  # required confidence c_req of "known" (s, a)
         budget: int = 500,  # generative-model calls per decision (paper: 500)
@@ -390,7 +393,7 @@ class AAGS(Planner):
     # END GENERATED
 
 class UCT(Planner):
-    # BEGIN GENERATED aags params: pyi-init uct (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init uct (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         model: Model,
@@ -398,6 +401,7 @@ class UCT(Planner):
         *,
         c: float = 8.0,  # exploration constant of UCB1 (paper: 8)
         gamma: float = 0.95,  # discount γ (paper: 0.95)
+        value_bounds: Optional[Tuple[float, float]] = None,  # range of the discounted values; null = R/(1-γ) from the model's reward bounds (or the model's own value_bounds); else overlapped with R/(1-γ)
         budget: int = 500,  # generative-model calls per decision, tree and rollouts (paper: 500)
         max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         rollout: int = 25,  # random rollout length (paper: 25)
@@ -408,13 +412,14 @@ class UCT(Planner):
     # END GENERATED
 
 class GBOP(Planner):
-    # BEGIN GENERATED aags params: pyi-init gbop (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md)
+    # BEGIN GENERATED aags params: pyi-init gbop (regenerate: build/aags params --update python/aags.pyi docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md)
     def __init__(
         self,
         model: Model,
         config: Optional[dict] = None,
         *,
         gamma: float = 0.95,  # discount γ
+        value_bounds: Optional[Tuple[float, float]] = None,  # range of the discounted values; null = R/(1-γ) from the model's reward bounds (or the model's own value_bounds); else overlapped with R/(1-γ)
         budget: int = 500,  # generative-model calls per decision
         max_seconds: float = 0.0,  # time limit per decision in seconds, 0 = none: budget or time, whichever comes first, ends the search
         horizon: int = 50,  # trajectory depth D

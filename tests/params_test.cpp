@@ -4,6 +4,7 @@
 // generated .pyi stub and doc tables being current.
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -49,7 +50,7 @@ std::string error_of(const std::string& table, const json& config) {
 // The defaults: paper Table I / §V and docs/PLANNERS.md, docs/ENVIRONMENTS.md, written
 // out by hand (every key, so a key added without a default here fails).
 const std::vector<std::pair<std::string, json>> kDefaults = {
-    {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
+    {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"value_bounds", nullptr}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
               {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
               {"confidence_outcomes", "two"}, {"belief", "imprecise_dirichlet"}, {"released_frame", false},
               {"released_intervals", false}, {"released_merge", false},
@@ -58,9 +59,9 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
               {"recommend", "hurwicz"}, {"released_node_init", false}, {"released_horizon_leaf", false},
               {"released_delta", false}, {"released_propagation", false}, {"released_known", false},
               {"idm_strength", 2.0}, {"known", "never"}, {"tie_break", "dominance"}, {"profile", "consistent"}}},
-    {"gbop", {{"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
+    {"gbop", {{"gamma", 0.95}, {"value_bounds", nullptr}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
-    {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
+    {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"value_bounds", nullptr}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
              {"max_nodes", 1000000}}},
     {"sailing", {{"size", {40, 40}}, {"wind_change_prob", 0.1}, {"initial_wind", "random"}, {"rudder", "broken"},
                  {"heading_wrap", "mod8"}, {"goal_terminal", false}, {"time_limit", 100}, {"start", nullptr}, {"goal", nullptr},
@@ -94,8 +95,9 @@ TEST(ParameterTables, KeysInTableOrder) {
     return out;
   };
   EXPECT_THAT(names("uct"),
-              ::testing::ElementsAre("c", "gamma", "budget", "max_seconds", "rollout", "horizon", "seed", "max_nodes"));
-  EXPECT_THAT(names("gbop"), ::testing::ElementsAre("gamma", "budget", "max_seconds", "horizon", "seed", "max_nodes",
+              ::testing::ElementsAre("c", "gamma", "value_bounds", "budget", "max_seconds", "rollout", "horizon", "seed",
+                                     "max_nodes"));
+  EXPECT_THAT(names("gbop"), ::testing::ElementsAre("gamma", "value_bounds", "budget", "max_seconds", "horizon", "seed", "max_nodes",
                                                     "reuse_graph", "tolerance"));
   EXPECT_THAT(names("grid_world"), ::testing::ElementsAre("size", "slip_prob", "start", "goal", "trap", "trap_radius",
                                                           "goal_radius", "step_cost", "goal_terminal", "time_limit", "seed"));
@@ -211,13 +213,13 @@ TEST(ParameterTables, ValidateOnTheStructNamesTheField) {
 
 TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
   EXPECT_EQ(error_of("aags", {{"alpah", 0.5}}),
-            "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, epsilon, confidence, budget, "
+            "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, value_bounds, epsilon, confidence, budget, "
             "max_seconds, horizon, confidence_model, k_max, dist2belief, confidence_outcomes, belief, idm_strength, "
             "released_frame, released_intervals, released_merge, seed, max_nodes, reuse_graph, max_idle_trajectories, "
             "beta_scale, tolerance, node_bound, expand, recommend, known, tie_break, released_node_init, "
             "released_horizon_leaf, released_delta, released_propagation, released_known, profile (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
-            "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, budget, max_seconds, rollout, "
+            "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, value_bounds, budget, max_seconds, rollout, "
             "horizon, seed, max_nodes (did you mean \"rollout\"?)");
   EXPECT_EQ(error_of("grid_tunnel", {{"zzzzzzzz", 1}}),
             "grid_tunnel env-config: zzzzzzzz = 1 is invalid: unknown key; allowed keys: size, slip_prob, start, goal, "
@@ -251,7 +253,7 @@ TEST(ParameterTables, WrongTypesAndNonObjects) {
 // Every key set to a value other than its default survives from_json -> to_json.
 TEST(ParameterTables, RoundTrip) {
   const std::vector<std::pair<std::string, json>> cases = {
-      {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
+      {"aags", {{"alpha", 0.25}, {"gamma", 0.9}, {"value_bounds", {-1.0, 2.0}}, {"epsilon", 0.5}, {"confidence", 0.8}, {"budget", 77},
                 {"max_seconds", 1.5}, {"horizon", 9}, {"confidence_model", "paper"}, {"k_max", 5}, {"dist2belief", "pinv"},
                 {"confidence_outcomes", "observed"}, {"belief", "fixed_confidence"}, {"released_frame", false},
                 {"released_intervals", false}, {"released_merge", true}, {"seed", 42},
@@ -261,7 +263,7 @@ TEST(ParameterTables, RoundTrip) {
                 {"released_propagation", true}, {"released_known", true}, {"idm_strength", 0.5}, {"known", "never"},
                 {"tie_break", "dominance"}, {"profile", "released"}}},
       // fixed_confidence excludes the released frame and intervals: those set here.
-      {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
+      {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"value_bounds", {-3.0, 4.5}}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
                 {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
                 {"confidence_outcomes", "k_max"}, {"belief", "fixed_epsilon"}, {"released_frame", true},
                 {"released_intervals", true}, {"released_merge", false}, {"seed", 0}, {"max_nodes", 1000000},
@@ -270,9 +272,9 @@ TEST(ParameterTables, RoundTrip) {
                 {"released_node_init", false}, {"released_horizon_leaf", false}, {"released_delta", false},
                 {"released_propagation", false}, {"released_known", false}, {"idm_strength", 2.0}, {"known", "count"},
                 {"tie_break", "first"}, {"profile", "paper"}}},
-      {"gbop", {{"gamma", 0.5}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
+      {"gbop", {{"gamma", 0.5}, {"value_bounds", nullptr}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
-      {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
+      {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"value_bounds", {0.0, 1.0}}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},
       {"sailing", {{"size", {12, 10}}, {"wind_change_prob", 0.5}, {"initial_wind", 3}, {"rudder", "symmetric"},
                    {"heading_wrap", "released"}, {"goal_terminal", true}, {"time_limit", 7}, {"start", {1, 2, 3}}, {"goal", {4, 5}},
                    {"reef_reward", -1.0}, {"goal_reward", 2.0}, {"step_cost", 0.5}, {"wind_penalty", 0.0}, {"shoal_penalty", 0.25},
@@ -353,7 +355,8 @@ TEST(ParameterTables, EnvironmentToJsonKeepsTheRecordFormat) {
 
 // ---- The generated regions of the .pyi stub and the docs -------------------------------
 
-const std::vector<std::string> kGeneratedFiles = {"python/aags.pyi", "docs/PLANNERS.md", "docs/ENVIRONMENTS.md"};
+const std::vector<std::string> kGeneratedFiles = {"python/aags.pyi", "docs/PLANNERS.md", "docs/ENVIRONMENTS.md",
+                                                  "docs/PYTHON.md"};
 
 TEST(GeneratedParameterDocs, AreCurrent) {
   std::string files;
@@ -362,12 +365,72 @@ TEST(GeneratedParameterDocs, AreCurrent) {
   EXPECT_EQ(run.exit_code, 0) << run.err;
 }
 
-TEST(GeneratedParameterDocs, AStaleRegionFailsWithTheRegenerationCommand) {
-  const std::filesystem::path copy = std::filesystem::path(::testing::TempDir()) / "params_test_PLANNERS.md";
-  std::ifstream in(std::string(AAGS_SOURCE_DIR) + "/docs/PLANNERS.md");
+std::string read_source_file(const std::string& path) {
+  std::ifstream in(std::string(AAGS_SOURCE_DIR) + "/" + path);
   std::stringstream text;
   text << in.rdbuf();
-  std::string doc = text.str();
+  return text.str();
+}
+
+// The lines of `text` between the line naming the generated region `spec` ("pyi-init aags")
+// and the next "END GENERATED"; nullopt when there is no such region.
+std::optional<std::string> generated_region(const std::string& text, const std::string& spec) {
+  const std::string begin = "BEGIN GENERATED aags params: " + spec + " ";
+  const auto at = text.find(begin);
+  if (at == std::string::npos) return std::nullopt;
+  const auto body = text.find('\n', at);
+  const auto end = text.find("END GENERATED", body);
+  if (body == std::string::npos || end == std::string::npos) return std::nullopt;
+  return text.substr(body, end - body);
+}
+
+// What is missing from `text` for `table`: its region `<what> <table>`, or the keys the region
+// does not name (each key written as `prefix key suffix`). Empty when every key is there.
+std::vector<std::string> undocumented_keys(const TableDescription& table, const std::string& text, const std::string& what,
+                                           const std::string& prefix, const std::string& suffix) {
+  const std::optional<std::string> region = generated_region(text, what + " " + table.name);
+  if (!region) return {"no region \"" + what + " " + table.name + "\""};
+  std::vector<std::string> missing;
+  for (const json& p : table.parameters) {
+    const std::string key = p["name"].get<std::string>();
+    if (region->find(prefix + key + suffix) == std::string::npos) missing.push_back(key);
+  }
+  return missing;
+}
+
+// Every key of every parameter table (the tables themselves, not the generator's output) is
+// in the Python docs and in the stub's __init__ of its class: a key added to a table fails
+// here until both are regenerated, and a table without a region in either fails too.
+TEST(GeneratedParameterDocs, EveryKeyIsInThePythonDocsAndTheStub) {
+  const std::string python_doc = read_source_file("docs/PYTHON.md");
+  const std::string stub = read_source_file("python/aags.pyi");
+  const std::vector<TableDescription> tables = parameter_catalogue();
+  ASSERT_EQ(tables.size(), 12U);  // 3 planners, sailing, the two grids, 6 textbook environments
+  for (const TableDescription& table : tables) {
+    EXPECT_THAT(undocumented_keys(table, python_doc, "doc-keys", "`", "="), ::testing::IsEmpty())
+        << table.name << " in docs/PYTHON.md";
+    EXPECT_THAT(undocumented_keys(table, stub, "pyi-init", "\n        ", ": "), ::testing::IsEmpty())
+        << table.name << " in python/aags.pyi";
+  }
+}
+
+TEST(GeneratedParameterDocs, AKeyMissingFromTheDocsIsFound) {
+  const TableDescription& uct = parameter_table("uct");
+  const std::string python_doc = read_source_file("docs/PYTHON.md");
+  ASSERT_THAT(undocumented_keys(uct, python_doc, "doc-keys", "`", "="), ::testing::IsEmpty());
+  std::string without_rollout = python_doc;
+  const auto region = python_doc.find("doc-keys uct ");
+  const auto at = python_doc.find("`rollout=", region);
+  ASSERT_NE(at, std::string::npos);
+  without_rollout.replace(at, 9, "`rollouts=");
+  EXPECT_THAT(undocumented_keys(uct, without_rollout, "doc-keys", "`", "="), ::testing::ElementsAre("rollout"));
+  EXPECT_THAT(undocumented_keys(uct, "no regions at all", "doc-keys", "`", "="),
+              ::testing::ElementsAre("no region \"doc-keys uct\""));
+}
+
+TEST(GeneratedParameterDocs, AStaleRegionFailsWithTheRegenerationCommand) {
+  const std::filesystem::path copy = std::filesystem::path(::testing::TempDir()) / "params_test_PLANNERS.md";
+  std::string doc = read_source_file("docs/PLANNERS.md");
   const std::string row = "| `alpha` | `0.5` |";
   const auto at = doc.find(row);
   ASSERT_NE(at, std::string::npos) << "the generated AAGS table of docs/PLANNERS.md has no alpha row";
@@ -377,7 +440,7 @@ TEST(GeneratedParameterDocs, AStaleRegionFailsWithTheRegenerationCommand) {
   const testing_cli::CliRun stale = testing_cli::run_cli("params --check " + copy.string());
   EXPECT_EQ(stale.exit_code, 2);
   EXPECT_THAT(stale.err, ::testing::HasSubstr("out of date; regenerate with: build/aags params --update python/aags.pyi "
-                                              "docs/PLANNERS.md docs/ENVIRONMENTS.md"));
+                                              "docs/PLANNERS.md docs/ENVIRONMENTS.md docs/PYTHON.md"));
   const testing_cli::CliRun update = testing_cli::run_cli("params --update " + copy.string());
   EXPECT_EQ(update.exit_code, 0) << update.err;
   EXPECT_EQ(testing_cli::run_cli("params --check " + copy.string()).exit_code, 0);

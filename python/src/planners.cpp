@@ -5,6 +5,7 @@
 //   actions(state) -> sequence of ints
 //   step(state, action, rng) -> (next_state, reward, terminal)
 //   reward_bounds = (R_min, R_max)          (an attribute, or a method returning the pair)
+//   value_bounds = (V_min, V_max) or None   (optional: the range of the discounted values)
 // where states are hashable Python values. PyModel (py_model.hpp) adapts it to
 // aags::GenerativeModel (aags/model.hpp): PyState holds the Python object and its hash (computed once), equality
 // is Python's ==; step() lends the planner's aags::Rng to the aags.Rng object passed to

@@ -2,12 +2,13 @@
 // PyModel: a user's Python simulator as an aags::GenerativeModel (aags/model.hpp), the one
 // adapter the planners (planners.cpp) and the study runner (study_models.cpp) use. The
 // protocol (docs/PYTHON.md): actions(state) -> sequence of ints, step(state, action, rng) ->
-// (next_state, reward, terminal), reward_bounds = (R_min, R_max). PyState holds the Python
+// (next_state, reward, terminal), reward_bounds = (R_min, R_max), optionally value_bounds. PyState holds the Python
 // object and its hash (computed once), equality is Python's ==; step() lends the
 // planner's aags::Rng to the aags.Rng object passed to Python. Every call needs the GIL.
 
 #include <array>
 #include <climits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -65,6 +66,7 @@ class PyModel {
     actions_ = model_.attr("actions");
     step_ = model_.attr("step");
     bounds_ = reward_bounds_of(model_);
+    value_bounds_ = value_bounds_of(model_);
     rng_object_ = py::cast(PyRng(0));
     rng_ = rng_object_.cast<PyRng*>();
   }
@@ -137,6 +139,7 @@ class PyModel {
   }
 
   RewardBounds reward_bounds() const noexcept { return bounds_; }
+  std::optional<ValueBounds> value_bounds() const noexcept { return value_bounds_; }
   const py::object& object() const noexcept { return model_; }
 
  private:
@@ -146,6 +149,7 @@ class PyModel {
   py::object rng_object_;  // the aags.Rng handed to step
   PyRng* rng_ = nullptr;
   RewardBounds bounds_;
+  std::optional<ValueBounds> value_bounds_;  // the model's own, if it declares one
 };
 
 inline void PyActions::fetch() const {

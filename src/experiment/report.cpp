@@ -397,6 +397,7 @@ StudyReport summarize_checked(const json& config, const std::vector<json>& recor
     summary.samples_per_decision = samples / static_cast<double>(trials.size());
     summary.h_margin = diagnostics_mean(trials, "h_margin");
     summary.vacuous_fraction = diagnostics_mean(trials, "vacuous_fraction");
+    summary.interval_width = diagnostics_mean(trials, "interval_width");
     if (summary.baseline) {
       std::vector<double> reward_diff;
       const auto& base = by_label[*summary.baseline];
@@ -506,7 +507,7 @@ std::string format_table(const StudyReport& report) {
   for (const MetricColumn& m : report.metrics) out += " " + padded(m.name + " [95% CI]", 24);
   out += " " + padded(("reward - " + base).substr(0, 30), 30);
   for (const MetricColumn& m : report.metrics) out += " " + padded(m.short_name + " - " + base, 24, true);
-  std::snprintf(line, sizeof line, " %9s %8s %8s %8s", "ms/dec", "samples", "h_margin", "vacuous");
+  std::snprintf(line, sizeof line, " %9s %8s %8s %8s %8s", "ms/dec", "samples", "h_margin", "vacuous", "width");
   out += line;
   if (report.has_score) {
     std::snprintf(line, sizeof line, "  %-24s %-26s", "score [95% CI]", ("score - " + base).substr(0, 26).c_str());
@@ -543,8 +544,9 @@ std::string format_table(const StudyReport& report) {
     for (std::size_t m = 0; m < report.metrics.size(); ++m) {
       out += " " + padded(metric_text(e.metrics[m].difference, report.metrics[m].format), 24);
     }
-    std::snprintf(line, sizeof line, " %9.3f %8.1f %8s %8s", 1000.0 * e.median_decision_seconds, e.samples_per_decision,
-                  optional_text(e.h_margin).c_str(), optional_text(e.vacuous_fraction).c_str());
+    std::snprintf(line, sizeof line, " %9.3f %8.1f %8s %8s %8s", 1000.0 * e.median_decision_seconds,
+                  e.samples_per_decision, optional_text(e.h_margin).c_str(), optional_text(e.vacuous_fraction).c_str(),
+                  optional_text(e.interval_width).c_str());
     out += line;
     const auto optional_interval = [](const std::optional<Interval>& i) {
       return i ? interval_text(*i, "%.3f [%.3f, %.3f]") : std::string("-");
@@ -571,7 +573,7 @@ std::string format_csv(const StudyReport& report) {
   for (const MetricColumn& m : report.metrics) out += "," + m.csv + "_mean," + m.csv + "_low," + m.csv + "_high";
   out += ",baseline,paired,reward_diff_mean,reward_diff_low,reward_diff_high";
   for (const MetricColumn& m : report.metrics) out += "," + m.csv + "_diff_mean," + m.csv + "_diff_low," + m.csv + "_diff_high";
-  out += ",median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction";
+  out += ",median_decision_seconds,samples_per_decision,h_margin,vacuous_fraction,interval_width";
   if (report.has_score) out += ",score_mean,score_low,score_high,score_diff_mean,score_diff_low,score_diff_high";
   if (report.has_regret) out += ",regret_mean,regret_low,regret_high,regret_diff_mean,regret_diff_low,regret_diff_high";
   if (report.reference) out += ",reference,compared,agreed,agreement,agreement_low,agreement_high,chance,kappa";
@@ -602,7 +604,8 @@ std::string format_csv(const StudyReport& report) {
       out += "," + interval(m < e.metrics.size() ? e.metrics[m].difference : std::nullopt);
     }
     out += "," + (any ? number(e.median_decision_seconds) : "") + "," + (any ? number(e.samples_per_decision) : "") + "," +
-           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "");
+           (e.h_margin ? number(*e.h_margin) : "") + "," + (e.vacuous_fraction ? number(*e.vacuous_fraction) : "") +
+           "," + (e.interval_width ? number(*e.interval_width) : "");
     if (report.has_score) out += "," + interval(e.score) + "," + interval(e.score_difference);
     if (report.has_regret) out += "," + interval(e.regret) + "," + interval(e.regret_difference);
     if (report.reference) {
