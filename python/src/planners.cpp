@@ -236,6 +236,8 @@ void bind_decision(py::module_& m) {
                     "Steps of the deepest trajectory (UCT: tree steps, rollouts not counted).")
       .def_readonly("vacuous_fraction", &DecisionDiagnostics::vacuous_fraction,
                     "Share of expanded nodes whose bounds are still [V_min, V_max] (AAGS, GBOP; UCT: NaN).")
+      .def_readonly("interval_width", &DecisionDiagnostics::interval_width,
+                    "Mean (U - L) / (V_max - V_min) of the expanded nodes (AAGS, GBOP; UCT: NaN).")
       .def_readonly("known_edges", &DecisionDiagnostics::known_edges, "Edges that count as known (AAGS; else 0).")
       .def_readonly("h_margin", &DecisionDiagnostics::h_margin,
                     "(best - second-best root value) / (V_max - V_min); 1 with one root action.")
