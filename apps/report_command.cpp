@@ -1,6 +1,6 @@
 // `aags report DIR [--baseline LABEL [--pair-by KEY]] [--reference LABEL] [--csv] [--json]`:
-// the summary table of a study per entry: mean and 95% bootstrap CI of total reward and reef
-// steps, the paired difference to the baseline (the first UCT entry by default; with
+// the summary table of a study per entry: mean and 95% bootstrap CI of total reward and of
+// the environment's episode metrics (report.hpp, metric_columns), the paired differences to the baseline (the first UCT entry by default; with
 // --pair-by, the baseline entry with the entry's value of KEY), the mean h_margin and
 // vacuous_fraction of the decisions, and with --reference (a study of mode "decisions")
 // the agreement of the first decisions with the reference entry's (report.hpp).
@@ -67,9 +67,13 @@ void add_report_command(CLI::App& app) {
         nlohmann::json item = {{"label", e.label}, {"planner", e.planner}, {"trials", e.trials}, {"paired", e.paired},
                                {"median_decision_seconds", e.median_decision_seconds},
                                {"samples_per_decision", e.samples_per_decision}};
-        if (e.trials > 0) item["reward"] = interval_json(e.reward), item["reef_steps"] = interval_json(e.reef_steps);
+        if (e.trials > 0) item["reward"] = interval_json(e.reward);
         if (e.reward_difference) item["reward_difference"] = interval_json(*e.reward_difference);
-        if (e.reef_difference) item["reef_difference"] = interval_json(*e.reef_difference);
+        // The environment's metrics (report.hpp, metric_columns), each where some trial has it.
+        for (std::size_t m = 0; m < e.metrics.size(); ++m) {
+          if (e.metrics[m].value) item[report.metrics[m].json] = interval_json(*e.metrics[m].value);
+          if (e.metrics[m].difference) item[report.metrics[m].json_difference] = interval_json(*e.metrics[m].difference);
+        }
         item["h_margin"] = e.h_margin ? nlohmann::json(*e.h_margin) : nlohmann::json();
         item["vacuous_fraction"] = e.vacuous_fraction ? nlohmann::json(*e.vacuous_fraction) : nlohmann::json();
         item["interval_width"] = e.interval_width ? nlohmann::json(*e.interval_width) : nlohmann::json();

@@ -1,6 +1,7 @@
 #pragma once
 // The experiment runner: runs the (trial, entry) jobs of a StudyConfig on a pool of threads
-// and appends one JSON line per finished job to DIR/trials.jsonl.
+// (of worker processes for an external model that needs them: a Python model,
+// external_model.hpp) and appends one JSON line per finished job to DIR/trials.jsonl.
 //
 // Files in DIR:
 //   config.json    the resolved StudyConfig (StudyConfig::to_json), written before any job;
@@ -61,7 +62,9 @@ struct RunOptionNames {
 
 struct RunOptions {
   std::filesystem::path out_dir;
-  int threads = 0;  // 0: std::thread::hardware_concurrency(); at most kMaxThreads
+  int threads = 0;  // 0: std::thread::hardware_concurrency(); at most kMaxThreads; for an
+                    // external model that needs processes, that many worker processes
+                    // (external_model.hpp)
   bool resume = false;
   int shard_index = 0;
   int shard_count = 1;
@@ -88,6 +91,19 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options);
 // The record of one finished job (the line written to trials.jsonl).
 nlohmann::json run_job(const StudyConfig& config, int trial, std::size_t entry, bool record_trace,
                        nlohmann::json* trace_out, bool record_decisions = false);
+
+struct EpisodeResult;  // episode_runner.hpp
+
+// The record of a finished job from its episode, the one schema of trials.jsonl (header
+// comment), for every kind of model: the entry, `resolved` (its planner config, seed
+// included), the trial and its seeds, start and goal, the episode metrics and decision
+// statistics, `first_decision` in mode "decisions" and every field of `extra` (the truth of
+// an explicit model, a Python model's own metrics). With trace_out, the episode's trace gets
+// what `aags plan --from-trace` needs (env, env_config = `env_config`, label, planner,
+// planner_config, trial, seeds, start) and is moved there.
+nlohmann::json job_record(const StudyConfig& config, int trial, std::size_t entry, const nlohmann::json& resolved,
+                          const nlohmann::json& env_config, EpisodeResult& episode, const nlohmann::json& first_decision,
+                          const nlohmann::json& extra, nlohmann::json* trace_out);
 
 // "I/N" -> {I, N} with 0 <= I < N; throws InvalidArgument naming `field`.
 std::pair<int, int> parse_shard(const std::string& text, std::string_view field = "shard");
