@@ -110,12 +110,18 @@ NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) RealMemory=$memory_mb State=UNKN
 PartitionName=aags Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 EOF
 slurmctld -D -f "$SLURM_CONF" >"$tmp/slurm/log/slurmctld.stdout" 2>&1 &
-daemon_pids+=($!)
+ctld_pid=$!
+daemon_pids+=($ctld_pid)
 slurmd -D -f "$SLURM_CONF" >"$tmp/slurm/log/slurmd.stdout" 2>&1 &
-daemon_pids+=($!)
+slurmd_pid=$!
+daemon_pids+=($slurmd_pid)
 idle=""
 for _ in $(seq 100); do
-  idle="$(sinfo -h -N -o '%t' 2>/dev/null || true)"
+  # A daemon that exited (a host it cannot resolve, no cgroup file system, ...) fails the
+  # test at once with its log, instead of leaving sinfo to retry until the ctest timeout.
+  kill -0 "$ctld_pid" 2>/dev/null || fail "slurmctld exited during start-up"
+  kill -0 "$slurmd_pid" 2>/dev/null || fail "slurmd exited during start-up"
+  idle="$(timeout 5 sinfo -h -N -o '%t' 2>/dev/null || true)"
   [ "$idle" = idle ] && break
   sleep 0.2
 done
