@@ -54,6 +54,30 @@ show_logs() {
 }
 fail() { echo "FAILED: $*" >&2; show_logs; exit 1; }
 
+# same_records MERGED SINGLE N: the merged study's config.json and records (timings left out)
+# equal the single-process run's, and there are N records.
+same_records() {
+  /usr/bin/python3 - "$1" "$2" "$3" <<'EOF'
+import json, sys
+def records(directory):
+    out = []
+    with open(directory + "/trials.jsonl") as f:
+        for line in f:
+            record = json.loads(line)
+            record.pop("decision_seconds")  # the only timing field (runner.hpp)
+            out.append(json.dumps(record, sort_keys=True))
+    return sorted(out)
+merged, single = records(sys.argv[1]), records(sys.argv[2])
+config_merged = json.load(open(sys.argv[1] + "/config.json"))
+config_single = json.load(open(sys.argv[2] + "/config.json"))
+assert config_merged == config_single, "config.json differs"
+assert len(single) == int(sys.argv[3]), len(single)
+assert merged == single, "records differ"
+print("merged records equal the single run's: %d records" % len(merged), file=sys.stderr)
+EOF
+}
+
+
 # Two free TCP ports for slurmctld and slurmd.
 port_in_use() { ss -Hltn "sport = :$1" 2>/dev/null | grep -q . ; }
 ctld_port=0
@@ -166,24 +190,8 @@ echo "array job $array_job and merge job $merge_job completed" >&2
 # Every array task completed, and the merged study holds exactly the single run's records.
 tasks="$(scontrol show job "$array_job" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr -s ' ')"
 [ "$tasks" = " 4 JobState=COMPLETED" ] || fail "array tasks: $tasks"
-/usr/bin/python3 - "$out" "$tmp/single" <<'EOF' || fail "the merged records differ from the single-process run"
-import json, sys
-def records(directory):
-    out = []
-    with open(directory + "/trials.jsonl") as f:
-        for line in f:
-            record = json.loads(line)
-            record.pop("decision_seconds")  # the only timing field (runner.hpp)
-            out.append(json.dumps(record, sort_keys=True))
-    return sorted(out)
-merged, single = records(sys.argv[1]), records(sys.argv[2])
-config_merged = json.load(open(sys.argv[1] + "/config.json"))
-config_single = json.load(open(sys.argv[2] + "/config.json"))
-assert config_merged == config_single, "config.json differs"
-assert len(single) == 8 * 16, len(single)  # 8 trials x the 16 entries of sailing-quick.json
-assert merged == single, "records differ"
-print("merged records equal the single run's: %d records" % len(merged), file=sys.stderr)
-EOF
+# 8 trials x the 16 entries of sailing-quick.json
+same_records "$out" "$tmp/single" $((8 * 16)) || fail "the merged records differ from the single-process run"
 [ -f "$out/summary.csv" ] || fail "the merge job wrote no report ($out/summary.csv)"
 for marker in "$tmp"/pwned*; do
   [ -e "$marker" ] && fail "a hostile value was executed: $marker exists"
@@ -229,20 +237,7 @@ merge_job="$(/usr/bin/python3 -c 'import json,sys; print(json.loads(sys.argv[1])
 wait_for_merge "$merge_job" "$array_job"
 tasks="$(scontrol show job "$array_job" | grep -o 'JobState=[A-Z_]*' | sort | uniq -c | tr -s ' ')"
 [ "$tasks" = " 2 JobState=COMPLETED" ] || fail "Python-model array tasks: $tasks"
-/usr/bin/python3 - "$out" "$tmp/coin-single" <<'EOF' || fail "the merged Python-model records differ from the single-process run"
-import json, sys
-def records(directory):
-    out = []
-    with open(directory + "/trials.jsonl") as f:
-        for line in f:
-            record = json.loads(line)
-            record.pop("decision_seconds")
-            out.append(json.dumps(record, sort_keys=True))
-    return sorted(out)
-merged, single = records(sys.argv[1]), records(sys.argv[2])
-assert len(single) == 6 * 3, len(single)
-assert merged == single, "records differ"
-print("Python model: merged records equal the single run's: %d records" % len(merged), file=sys.stderr)
-EOF
+same_records "$out" "$tmp/coin-single" $((6 * 3)) \
+  || fail "the merged Python-model records differ from the single-process run"
 grep -q "model_wins_mean" "$out/summary.csv" || fail "the Python-model report has no column of the model's metric"
 echo "PASSED" >&2

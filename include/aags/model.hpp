@@ -16,7 +16,8 @@
 // Optional: `aags::ValueBounds value_bounds() const;` declares the range [V_min, V_max] of
 // the discounted values (returns) the planners will see, when the model knows it better
 // than R/(1-γ) from its reward bounds: a one-off terminal penalty of -20 with step rewards
-// in [-1, 0] makes R_min/(1-γ) = -400 at γ = 0.95, while no return falls below -39.
+// in [-1, 0] makes R_min/(1-γ) = -400 at γ = 0.95, while no return falls below -20
+// (-1 a step for T steps, then -20: -20(1-γ^T) - 20γ^T = -20).
 // Every planner then uses the overlap of the two ranges (value_bounds.hpp); a planner
 // config's "value_bounds" key overrides the model's declaration. It may also return
 // std::optional<aags::ValueBounds> (nullopt: none declared).
