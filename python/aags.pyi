@@ -193,6 +193,7 @@ class GridTunnel(GridWorld):
 class FiniteMdp(_Environment):
     """A textbook environment: an exact finite MDP; states are ints 0..num_states-1."""
     num_states: int
+    state_count: int  # the states an episode can be in (AAGS's frame_value "states")
     action_names: list[str]
     initial_state: int
     def reset(self) -> int: ...
@@ -301,7 +302,9 @@ def solve(model: Union[str, ExplicitModel], state: Any = None, gamma: float = 0.
 # ---- Planners -------------------------------------------------------------------------
 
 class Simulator(Protocol):
-    """What a Python model provides (states: hashable values)."""
+    """What a Python model provides (states: hashable values). Optional members, attributes
+    or methods: value_bounds = (V_min, V_max) bounding every return; state_count = how many
+    states an episode can be in (AAGS's frame_value "states"); episode_metrics (studies)."""
     reward_bounds: Tuple[float, float]
     def actions(self, state: Hashable) -> Sequence[int]: ...
     def step(self, state: Hashable, action: int, rng: Rng) -> Tuple[Hashable, float, bool]: ...
@@ -379,8 +382,9 @@ class AAGS(Planner):
         beta_scale: float = 1.0,  # multiplies the propagation threshold β; 0 = exact
         tolerance: float = 1e-09,  # absolute propagation tolerance
         node_bound: str = "hurwicz",  # node bounds: hurwicz = of a* = argmax H (paper); sampled = a* among the sampled actions when any is; max = L = max Q⁻, U = max Q⁺ (as GBOP)
-        expand: str = "optimistic",  # trajectory action: optimistic = argmax Q⁺ (paper); all_first = an unsampled action first while the node has one
+        expand: str = "optimistic",  # trajectory action: optimistic = argmax Q⁺ (paper); all_first = an unsampled action first while the node has one; leader_challenger = at the root the wider interval of the leader (argmax H) and the challenger (argmax Q⁺ of the others), below it argmax Q⁺ (Kaufmann & Koolen 2017)
         recommend: str = "hurwicz",  # root choice: hurwicz = argmax H (paper); conditioned = argmax H of each belief function conditioned on its observed outcomes (frame mass removed; a sampled action first)
+        frame_value: str = "states",  # what the frame's phantoms (an outcome not seen yet) are worth: range = V_min, V_max (paper); states = R_min + gamma min(0, L), R_max + gamma max(0, U) over the model's states once the search has met all of them (the model's state_count), else as range
         known: str = "never",  # when (s, a) stops calling the model: count = once N(s, a) >= N(eps, c_req, k), then free empirical steps (paper); never = every step calls the model (no belief is frozen while the budget lasts)
         tie_break: str = "dominance",  # actions within the tolerance of the best H (a*, the recommendation) or of the best Q+ (the trajectory): first = the first (a*) or seeded random (paper); dominance = the greatest Q- + Q+ first, so a weakly dominated action is never chosen at alpha = 0 or 1
         released_node_init: bool = False,  # [released] a new node starts at its parent edge's [Q⁻, Q⁺] and keeps them until an action of it is sampled
@@ -388,7 +392,7 @@ class AAGS(Planner):
         released_delta: bool = False,  # [released] Δ(s) = 0.1 in τ(s) at every node
         released_propagation: bool = False,  # [released] backpropagation: the trajectory's nodes once each in a seeded random order; a node never queues the parent that created it
         released_known: bool = False,  # [released] (s, a) is known when N(s, a) > t(ε, 1 - confidence) = 17.64 at the defaults, whatever k
-        profile: str = "consistent",  # a named set of keys (`paper`: belief = "fixed_epsilon", expand = "optimistic", known = "count", node_bound = "hurwicz", recommend = "hurwicz", released_delta = false, released_frame = false, released_horizon_leaf = false, released_intervals = false, released_known = false, released_merge = false, released_node_init = false, released_propagation = false, tie_break = "first"; `released`: belief = "fixed_epsilon", expand = "optimistic", known = "count", node_bound = "hurwicz", recommend = "hurwicz", released_delta = true, released_frame = true, released_horizon_leaf = true, released_intervals = true, released_known = true, released_merge = true, released_node_init = true, released_propagation = true, tie_break = "first"; `consistent`: belief = "imprecise_dirichlet", known = "never", tie_break = "dominance"; explicit keys override the profile)
+        profile: str = "consistent",  # a named set of keys (`paper`: belief = "fixed_epsilon", expand = "optimistic", frame_value = "range", known = "count", node_bound = "hurwicz", recommend = "hurwicz", released_delta = false, released_frame = false, released_horizon_leaf = false, released_intervals = false, released_known = false, released_merge = false, released_node_init = false, released_propagation = false, tie_break = "first"; `released`: belief = "fixed_epsilon", expand = "optimistic", frame_value = "range", known = "count", node_bound = "hurwicz", recommend = "hurwicz", released_delta = true, released_frame = true, released_horizon_leaf = true, released_intervals = true, released_known = true, released_merge = true, released_node_init = true, released_propagation = true, tie_break = "first"; `consistent`: belief = "imprecise_dirichlet", frame_value = "states", known = "never", tie_break = "dominance"; explicit keys override the profile)
     ) -> None: ...
     # END GENERATED
 
@@ -441,9 +445,12 @@ class _GymSnapshot:  # aags.gym.Snapshot
 class GymModel:
     env: Any
     reward_bounds: Tuple[float, float]
+    value_bounds: Optional[Tuple[float, float]]
+    state_count: Optional[int]
     def __init__(self, env: Any, reward_bounds: Tuple[float, float] = ..., key: Optional[Any] = None,
                  get_state: Optional[Any] = None, set_state: Optional[Any] = None,
-                 actions: Optional[Sequence[int]] = None) -> None: ...
+                 actions: Optional[Sequence[int]] = None, value_bounds: Optional[Tuple[float, float]] = None,
+                 state_count: Optional[int] = None) -> None: ...
     def reset(self, seed: Optional[int] = None, options: Optional[dict] = None) -> Tuple[Any, dict]: ...
     def act(self, action: int) -> Tuple[Any, float, bool, bool, dict]: ...
     def snapshot(self, observation: Any = None) -> _GymSnapshot: ...

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -27,6 +28,7 @@ using testing::GridModel;
 using testing::GridState;
 using testing::HashCollider;
 using testing::TabularModel;
+using testing::TabularOutcome;
 
 // ---- Config ---------------------------------------------------------------------------
 
@@ -620,6 +622,7 @@ TEST(AagsConfig, VariantKeysDefaultToThePaperAndTheReleasedProfileSetsItsRules) 
   EXPECT_EQ(d.belief, "imprecise_dirichlet");
   EXPECT_EQ(d.known, "never");
   EXPECT_EQ(d.tie_break, "dominance");
+  EXPECT_EQ(d.frame_value, "states");
   EXPECT_FALSE(d.released_node_init || d.released_horizon_leaf || d.released_delta || d.released_propagation ||
                d.released_known);
 
@@ -632,6 +635,8 @@ TEST(AagsConfig, VariantKeysDefaultToThePaperAndTheReleasedProfileSetsItsRules) 
   EXPECT_EQ(r.belief, "fixed_epsilon");
   EXPECT_EQ(r.known, "count");
   EXPECT_EQ(r.tie_break, "first");
+  EXPECT_EQ(r.frame_value, "range");
+  EXPECT_EQ(AagsConfig::from_json(nlohmann::json{{"profile", "paper"}}).frame_value, "range");
 
   // Explicit keys override the profile, whatever their order in the object.
   const AagsConfig o =
@@ -1037,6 +1042,7 @@ TEST(AagsConsistent, ProfileSetsItsRulesAndExplicitKeysOverrideThem) {
   EXPECT_EQ(c.known, "never");
   EXPECT_EQ(c.belief, "imprecise_dirichlet");
   EXPECT_EQ(c.tie_break, "dominance");
+  EXPECT_EQ(c.frame_value, "states");
   const AagsConfig paper = AagsConfig::from_json(nlohmann::json{{"profile", "paper"}});
   EXPECT_EQ(paper.known, "count");
   EXPECT_EQ(paper.belief, "fixed_epsilon");
@@ -1046,6 +1052,8 @@ TEST(AagsConsistent, ProfileSetsItsRulesAndExplicitKeysOverrideThem) {
   EXPECT_EQ(mixed.belief, "imprecise_dirichlet");
   EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"known", "sometimes"}}), InvalidArgument);
   EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"tie_break", "random"}}), InvalidArgument);
+  EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"frame_value", "graph"}}), InvalidArgument);
+  EXPECT_THROW(AagsConfig::from_json(nlohmann::json{{"expand", "lucb"}}), InvalidArgument);
 }
 
 TEST(AagsConsistent, EdgeBoundsAreWalleysLowerAndUpperExpectationsByHand) {
@@ -1112,6 +1120,147 @@ TEST(AagsConsistent, RootIntervalsShrinkWithTheBudgetAndTheDecisionBecomesOptima
           EXPECT_LT(d.actions[a].upper - d.actions[a].lower, 1.0) << "alpha " << alpha << " a " << a;
         }
       }
+    }
+  }
+}
+
+// ---- frame_value = states and expand = leader_challenger (docs/PLANNERS.md) ----------------
+
+// A TabularModel that declares how many states an episode can be in (aags/model.hpp).
+class CountedModel : public TabularModel {
+ public:
+  CountedModel(TabularModel model, std::size_t count) : TabularModel(std::move(model)), count_(count) {}
+  std::size_t state_count() const { return count_; }
+
+ private:
+  std::size_t count_;
+};
+
+AagsConfig with_keys(const AagsConfig& c, const nlohmann::json& keys) { return AagsConfig::parameters().from_json(keys, c); }
+
+TEST(AagsFrameValue, WithoutACountOrUntilEveryStateIsMetStatesIsTheRangeRuleBitForBit) {
+  // make_stochastic declares no count; declared with one state too many, the search never
+  // meets them all. Either way the phantoms stay at V_min, V_max: the same search exactly.
+  const TabularModel plain = testing::make_stochastic();
+  const CountedModel one_too_many(testing::make_stochastic(), 4);
+  for (double alpha : {0.0, 0.5, 1.0}) {
+    const AagsConfig states = consistent_config(alpha, 2000, 20);  // the profile's rule
+    ASSERT_EQ(states.frame_value, "states");
+    const AagsConfig range = with_keys(states, {{"frame_value", "range"}});
+    AagsPlanner reference(plain, range);
+    const Decision r = reference.plan(0);
+    AagsPlanner no_count(plain, states);
+    AagsPlanner unmet(one_too_many, states);
+    for (const Decision& d : {no_count.plan(0), unmet.plan(0)}) {
+      ASSERT_EQ(d.actions.size(), r.actions.size());
+      EXPECT_EQ(d.action, r.action) << alpha;
+      for (std::size_t a = 0; a < d.actions.size(); ++a) {
+        EXPECT_EQ(d.actions[a].lower, r.actions[a].lower) << alpha;
+        EXPECT_EQ(d.actions[a].upper, r.actions[a].upper) << alpha;
+        EXPECT_EQ(d.actions[a].count, r.actions[a].count) << alpha;
+      }
+    }
+  }
+}
+
+TEST(AagsFrameValue, OnceEveryStateIsMetThePhantomsAreTheMetStatesExtremeBoundsByHand) {
+  // All three states of make_stochastic declared and met: every sampled edge's bounds are
+  // Walley's expectations with the phantoms F⁻ = R_min + γ·min(0, min_s L(s)) and
+  // F⁺ = R_max + γ·max(0, max_s U(s)), computed here from the final node bounds (the search
+  // settles them to a fixed point at its end).
+  const CountedModel model(testing::make_stochastic(), 3);
+  for (double alpha : {0.0, 0.5, 1.0}) {
+    AagsConfig c = consistent_config(alpha, 3000, 20);
+    c.beta_scale = 0.0;
+    AagsPlanner planner(model, c);
+    const Decision d = planner.plan(0);
+    const auto& graph = planner.graph();
+    ASSERT_EQ(graph.size(), 3U);
+    double lowest = 0.0, highest = 0.0;
+    for (NodeId n = 0; n < 3; ++n) {
+      lowest = std::min(lowest, planner.node_bounds(n).lower);
+      highest = std::max(highest, planner.node_bounds(n).upper);
+    }
+    const double v_max = 1.0 / (1.0 - c.gamma);
+    const double f_lower = std::clamp(0.0 + c.gamma * lowest, 0.0, v_max);
+    const double f_upper = std::clamp(1.0 + c.gamma * highest, 0.0, v_max);
+    EXPECT_LT(f_upper, 0.9 * v_max) << alpha;  // learnt: well inside the range
+    const double s = c.idm_strength;
+    for (NodeId n = 0; n < 3; ++n) {
+      for (std::size_t a = 0; a < graph.num_actions(n); ++a) {
+        const EdgeId edge = graph.edge_id(n, a);
+        const Edge& e = graph.edge(edge);
+        ASSERT_GT(e.count, 0U);
+        double lower = 0.0, upper = 0.0;
+        for (const Successor& o : e.successors) {
+          lower += static_cast<double>(o.count) * (o.mean_reward + c.gamma * planner.node_bounds(o.node).lower);
+          upper += static_cast<double>(o.count) * (o.mean_reward + c.gamma * planner.node_bounds(o.node).upper);
+        }
+        const double weight = static_cast<double>(e.count) + s;
+        EXPECT_NEAR(planner.edge_bounds(edge).lower, (lower + s * f_lower) / weight, 1e-7) << alpha << " " << n << " " << a;
+        EXPECT_NEAR(planner.edge_bounds(edge).upper, (upper + s * f_upper) / weight, 1e-7) << alpha << " " << n << " " << a;
+      }
+    }
+    // The search spends its root samples on the better action sooner: its interval is
+    // narrower than under the range rule at the same budget, the other's upper bound falls
+    // below the better one's Q* with fewer samples; both still hold Q* within the tolerance
+    // of the consistency test above.
+    AagsPlanner range(model, with_keys(consistent_config(alpha, 3000, 20), {{"frame_value", "range"}}));
+    const Decision r = range.plan(0);
+    const auto q = model.optimal_q(c.gamma);
+    ASSERT_GT(q[0][1], q[0][0]);
+    EXPECT_LT(d.actions[1].upper - d.actions[1].lower, r.actions[1].upper - r.actions[1].lower) << alpha;
+    EXPECT_LT(d.actions[0].count, r.actions[0].count) << alpha;
+    EXPECT_EQ(d.action, 1) << alpha;
+    for (std::size_t a = 0; a < 2; ++a) {
+      EXPECT_LT(d.actions[a].lower, q[0][a] + 0.15) << alpha;
+      EXPECT_GT(d.actions[a].upper, q[0][a] - 0.15) << alpha;
+    }
+  }
+}
+
+TEST(AagsLeaderChallenger, SamplesTheWiderOfLeaderAndChallengerSoTwoTerminalArmsSplitEvenly) {
+  // Both root actions end the episode, so under the IDM an edge's interval is
+  // s·(V_max − V_min)/(N + s) wide whatever its rewards: the wider is the less sampled, and
+  // the root's samples split evenly (within one). The optimistic rule (argmax Q⁺) gives most
+  // of them to the better arm: Q⁺ = r̄ + s·(V_max − r̄)/(N + s) are equal near N = 40 and 260.
+  const TabularModel model = testing::make_attitude(0.2, 1.0, 0.0, 0.6);
+  for (double alpha : {0.0, 0.5, 1.0}) {
+    const AagsConfig optimistic = consistent_config(alpha, 300, 1);
+    AagsPlanner lc(model, with_keys(optimistic, {{"expand", "leader_challenger"}}));
+    const Decision d = lc.plan(0);
+    EXPECT_LE(std::max(d.actions[0].count, d.actions[1].count) - std::min(d.actions[0].count, d.actions[1].count), 1U)
+        << alpha;
+    AagsPlanner plain(model, optimistic);
+    const Decision p = plain.plan(0);
+    EXPECT_GT(p.actions[1].count, p.actions[0].count + 100) << alpha;
+  }
+}
+
+TEST(AagsLeaderChallenger, BelowTheRootTheTrajectoryIsOptimisticAsBefore) {
+  // With one root action the leader and the challenger are the same: the search is the
+  // optimistic one's, count for count. Root 0 steps into make_stochastic (renumbered 1..3).
+  const TabularModel stochastic = testing::make_stochastic();
+  std::vector<std::vector<std::vector<TabularOutcome>>> table;
+  table.push_back({{{1.0, 2, 0.5, false}}});
+  for (int s = 0; s < 3; ++s) {
+    table.emplace_back();
+    for (Action a = 0; a < 2; ++a) {
+      std::vector<TabularOutcome> outcomes = stochastic.outcomes(s, a);
+      for (TabularOutcome& o : outcomes) o.next += 1;
+      table.back().push_back(outcomes);
+    }
+  }
+  const TabularModel model(std::move(table), {0.0, 1.0});
+  const AagsConfig optimistic = consistent_config(1.0, 1500, 10);
+  AagsPlanner lc(model, with_keys(optimistic, {{"expand", "leader_challenger"}}));
+  AagsPlanner plain(model, optimistic);
+  lc.plan(0);
+  plain.plan(0);
+  ASSERT_EQ(lc.graph().size(), plain.graph().size());
+  for (NodeId n = 0; n < lc.graph().size(); ++n) {
+    for (std::size_t a = 0; a < lc.graph().num_actions(n); ++a) {
+      EXPECT_EQ(lc.graph().edge(n, a).count, plain.graph().edge(n, a).count) << n << " " << a;
     }
   }
 }

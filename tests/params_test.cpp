@@ -58,7 +58,8 @@ const std::vector<std::pair<std::string, json>> kDefaults = {
               {"beta_scale", 1.0}, {"tolerance", 1e-9}, {"node_bound", "hurwicz"}, {"expand", "optimistic"},
               {"recommend", "hurwicz"}, {"released_node_init", false}, {"released_horizon_leaf", false},
               {"released_delta", false}, {"released_propagation", false}, {"released_known", false},
-              {"idm_strength", 2.0}, {"known", "never"}, {"tie_break", "dominance"}, {"profile", "consistent"}}},
+              {"idm_strength", 2.0}, {"frame_value", "states"}, {"known", "never"}, {"tie_break", "dominance"},
+              {"profile", "consistent"}}},
     {"gbop", {{"gamma", 0.95}, {"value_bounds", nullptr}, {"budget", 500}, {"max_seconds", 0.0}, {"horizon", 50}, {"seed", 0}, {"max_nodes", 1000000},
               {"reuse_graph", false}, {"tolerance", 1e-9}}},
     {"uct", {{"c", 8.0}, {"gamma", 0.95}, {"value_bounds", nullptr}, {"budget", 500}, {"max_seconds", 0.0}, {"rollout", 25}, {"horizon", 50}, {"seed", 0},
@@ -216,7 +217,7 @@ TEST(ParameterTables, UnknownKeysListTheAllowedOnesAndSuggestTheNearest) {
             "aags config: alpah = 0.5 is invalid: unknown key; allowed keys: alpha, gamma, value_bounds, epsilon, confidence, budget, "
             "max_seconds, horizon, confidence_model, k_max, dist2belief, confidence_outcomes, belief, idm_strength, "
             "released_frame, released_intervals, released_merge, seed, max_nodes, reuse_graph, max_idle_trajectories, "
-            "beta_scale, tolerance, node_bound, expand, recommend, known, tie_break, released_node_init, "
+            "beta_scale, tolerance, node_bound, expand, recommend, frame_value, known, tie_break, released_node_init, "
             "released_horizon_leaf, released_delta, released_propagation, released_known, profile (did you mean \"alpha\"?)");
   EXPECT_EQ(error_of("uct", {{"rolout", 5}}),
             "uct config: rolout = 5 is invalid: unknown key; allowed keys: c, gamma, value_bounds, budget, max_seconds, rollout, "
@@ -261,7 +262,7 @@ TEST(ParameterTables, RoundTrip) {
                 {"tolerance", 1e-6}, {"node_bound", "max"}, {"expand", "all_first"}, {"recommend", "conditioned"},
                 {"released_node_init", true}, {"released_horizon_leaf", false}, {"released_delta", true},
                 {"released_propagation", true}, {"released_known", true}, {"idm_strength", 0.5}, {"known", "never"},
-                {"tie_break", "dominance"}, {"profile", "released"}}},
+                {"tie_break", "dominance"}, {"frame_value", "range"}, {"profile", "released"}}},
       // fixed_confidence excludes the released frame and intervals: those set here.
       {"aags", {{"alpha", 0.5}, {"gamma", 0.95}, {"value_bounds", {-3.0, 4.5}}, {"epsilon", 0.2}, {"confidence", 0.9}, {"budget", 500},
                 {"max_seconds", 0.0}, {"horizon", 50}, {"confidence_model", "logistic"}, {"k_max", 12}, {"dist2belief", "nonneg"},
@@ -271,7 +272,7 @@ TEST(ParameterTables, RoundTrip) {
                 {"node_bound", "hurwicz"}, {"expand", "optimistic"}, {"recommend", "hurwicz"},
                 {"released_node_init", false}, {"released_horizon_leaf", false}, {"released_delta", false},
                 {"released_propagation", false}, {"released_known", false}, {"idm_strength", 2.0}, {"known", "count"},
-                {"tie_break", "first"}, {"profile", "paper"}}},
+                {"tie_break", "first"}, {"frame_value", "range"}, {"profile", "paper"}}},
       {"gbop", {{"gamma", 0.5}, {"value_bounds", nullptr}, {"budget", 3}, {"max_seconds", 0.25}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}, {"reuse_graph", true},
                 {"tolerance", 0.125}}},
       {"uct", {{"c", 0.5}, {"gamma", 0.5}, {"value_bounds", {0.0, 1.0}}, {"budget", 3}, {"max_seconds", 2.0}, {"rollout", 0}, {"horizon", 4}, {"seed", 5}, {"max_nodes", 6}}},

@@ -424,6 +424,19 @@ FiniteMdpSpec two_states() {
   return spec;
 }
 
+TEST(FiniteMdp, StateCountIsTheStartAndTheStatesNonTerminalStepsEnterFromThere) {
+  // By hand from each layout: the cells an episode can stand on.
+  EXPECT_EQ(env_of("riverswim").state_count(), 6U);  // all six, none terminal
+  EXPECT_EQ(env_of("sixarms").state_count(), 7U);    // the centre and the six rooms
+  EXPECT_EQ(env_of("frozenlake").state_count(), 11U);  // 16 cells less the 4 holes and the goal (entered terminally)
+  EXPECT_EQ(env_of("frozenlake", {{"slippery", false}}).state_count(), 11U);
+  EXPECT_EQ(env_of("gambler", {{"goal", 16}, {"start", 5}}).state_count(), 15U);  // capitals 1..15; 0 and 16 end it
+  EXPECT_EQ(env_of("cliff").state_count(), 37U);     // 48 cells less the 10 of the cliff (never entered) and the goal
+  EXPECT_EQ(env_of("corridor").state_count(), 19U);  // 20 cells less the goal
+  // A cell the start cannot reach does not count: here the holes wall the start in.
+  EXPECT_EQ(env_of("frozenlake", {{"map", nlohmann::json::array({"SHF", "HFG"})}}).state_count(), 1U);
+}
+
 TEST(FiniteMdp, RejectsABadTable) {
   EXPECT_NO_THROW(FiniteMdp{two_states()});
   FiniteMdpSpec sum = two_states();

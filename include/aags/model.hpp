@@ -22,6 +22,12 @@
 // config's "value_bounds" key overrides the model's declaration. It may also return
 // std::optional<aags::ValueBounds> (nullopt: none declared).
 //
+// Optional: `std::size_t state_count() const;` declares how many states an episode can be in
+// (the start states and every state a non-terminal transition enters; an upper bound is
+// safe). AAGS's `frame_value: states` then values an outcome not seen yet by the states'
+// bounds once its search has met that many of them (aags/planners/aags.hpp). It may also
+// return std::optional<std::size_t> (nullopt: none declared).
+//
 // Optional: `static constexpr bool kReplayableStep = true;` promises that step() is a pure
 // function of (state, action, the generator's state), e.g. it reads no global or mutable
 // member. The planners then store a sampled node as the sample that created it (parent,
@@ -36,6 +42,7 @@
 #include <concepts>
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <ranges>
 
 #include "aags/rng.hpp"
@@ -55,6 +62,16 @@ struct ValueBounds {
   double max = 0.0;
   friend bool operator==(const ValueBounds&, const ValueBounds&) = default;
 };
+
+// The model's state_count() if it declares one (see above).
+template <class M>
+std::optional<std::size_t> declared_state_count(const M& model) {
+  if constexpr (requires { { model.state_count() } -> std::convertible_to<std::optional<std::size_t>>; }) {
+    return std::optional<std::size_t>(model.state_count());
+  } else {
+    return std::nullopt;
+  }
+}
 
 template <class State>
 struct Transition {

@@ -116,11 +116,13 @@ class GymModel:
     """A Gymnasium-style environment as a model of aags.AAGS, aags.GBOP and aags.UCT.
 
     GymModel(env, reward_bounds=(lo, hi), key=None, get_state=None, set_state=None,
-    actions=None, value_bounds=None)
+    actions=None, value_bounds=None, state_count=None)
 
     reward_bounds: (R_min, R_max) bounding every reward (required). value_bounds: optional
     (V_min, V_max) bounding every discounted return, when tighter than R/(1-gamma) (a
-    one-off terminal reward or penalty; docs/PLANNERS.md "value_bounds"). key(observation): the
+    one-off terminal reward or penalty; docs/PLANNERS.md "value_bounds"). state_count:
+    optional, how many states (keys) an episode can be in, for AAGS's frame_value "states"
+    (docs/PLANNERS.md "frame_value"; an upper bound is safe). key(observation): the
     search graph's identity of a state (default: hashable(observation)). get_state(env) ->
     data and set_state(env, data): a cheaper snapshot than copy.deepcopy(env.unwrapped)
     (both or neither; get_state must return an independent copy). actions: the int actions
@@ -135,7 +137,7 @@ class GymModel:
     """
 
     def __init__(self, env, reward_bounds=None, key=None, get_state=None, set_state=None, actions=None,
-                 value_bounds=None):
+                 value_bounds=None, state_count=None):
         if reward_bounds is None:
             raise ValueError("GymModel: reward_bounds is required: pass reward_bounds=(R_min, R_max) bounding every "
                              "reward of the environment (the planners' value bounds R/(1-gamma) rely on it)")
@@ -144,6 +146,11 @@ class GymModel:
         self.env = env
         self.reward_bounds = _reward_bounds(reward_bounds)
         self.value_bounds = None if value_bounds is None else _value_bounds(value_bounds)
+        if state_count is not None and (not isinstance(state_count, numbers.Integral) or isinstance(state_count, bool)
+                                        or state_count < 1):
+            raise ValueError(f"GymModel: state_count = {state_count!r} is invalid: must be None or an int >= 1, "
+                             "the number of states an episode can be in")
+        self.state_count = None if state_count is None else int(state_count)
         self.key = hashable if key is None else key
         self._get_state = get_state
         self._set_state = set_state

@@ -247,6 +247,9 @@ aags.SixArms, aags.CliffWalking, aags.WindyCorridor.)doc");
           "Every outcome of `action` in `state`: a list of (probability, next_state, reward, terminal); the "
           "probabilities sum to 1.")
       .def_property_readonly("num_states", &FiniteMdp::num_states, "States 0..num_states-1.")
+      .def_property_readonly("state_count", &FiniteMdp::state_count,
+                             "The states an episode from the start can be in: the start and every state a "
+                             "non-terminal transition enters from there (AAGS's frame_value \"states\").")
       .def_property_readonly("action_names", &FiniteMdp::action_names, "A name per action index (\"left\", ...).");
   bind_textbook_class<0>(m, base, "FrozenLake", "frozenlake",
                          "Gymnasium's FrozenLake-v1. Actions: 0 left, 1 down, 2 right, 3 up; state = row·ncol + col; "

@@ -2,7 +2,7 @@
 // PyModel: a user's Python simulator as an aags::GenerativeModel (aags/model.hpp), the one
 // adapter the planners (planners.cpp) and the study runner (study_models.cpp) use. The
 // protocol (docs/PYTHON.md): actions(state) -> sequence of ints, step(state, action, rng) ->
-// (next_state, reward, terminal), reward_bounds = (R_min, R_max), optionally value_bounds. PyState holds the Python
+// (next_state, reward, terminal), reward_bounds = (R_min, R_max), optionally value_bounds and state_count. PyState holds the Python
 // object and its hash (computed once), equality is Python's ==; step() lends the
 // planner's aags::Rng to the aags.Rng object passed to Python. Every call needs the GIL.
 
@@ -67,6 +67,7 @@ class PyModel {
     step_ = model_.attr("step");
     bounds_ = reward_bounds_of(model_);
     value_bounds_ = value_bounds_of(model_);
+    state_count_ = state_count_of(model_);
     rng_object_ = py::cast(PyRng(0));
     rng_ = rng_object_.cast<PyRng*>();
   }
@@ -140,6 +141,7 @@ class PyModel {
 
   RewardBounds reward_bounds() const noexcept { return bounds_; }
   std::optional<ValueBounds> value_bounds() const noexcept { return value_bounds_; }
+  std::optional<std::size_t> state_count() const noexcept { return state_count_; }
   const py::object& object() const noexcept { return model_; }
 
  private:
@@ -150,6 +152,7 @@ class PyModel {
   PyRng* rng_ = nullptr;
   RewardBounds bounds_;
   std::optional<ValueBounds> value_bounds_;  // the model's own, if it declares one
+  std::optional<std::size_t> state_count_;   // likewise
 };
 
 inline void PyActions::fetch() const {

@@ -67,6 +67,18 @@ inline std::optional<ValueBounds> value_bounds_of(const py::object& model) {
   return result;
 }
 
+// model.state_count, optional, an attribute or a method: None, or how many states an episode
+// can be in, an integer >= 1 (aags/model.hpp); otherwise InvalidArgument naming state_count.
+inline std::optional<std::size_t> state_count_of(const py::object& model) {
+  if (!py::hasattr(model, "state_count")) return std::nullopt;
+  py::object count = model.attr("state_count");
+  if (PyCallable_Check(count.ptr())) count = count();
+  if (count.is_none()) return std::nullopt;
+  if (!py::isinstance<py::int_>(count) || py::isinstance<py::bool_>(count) || py::cast<long long>(count) < 1)
+    throw_invalid("state_count", repr_of(count), "expected None or an integer >= 1 (the states an episode can be in)");
+  return static_cast<std::size_t>(py::cast<long long>(count));
+}
+
 struct PyState {
   py::object value;
   std::size_t hash = 0;

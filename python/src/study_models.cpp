@@ -167,6 +167,7 @@ class EpisodeModel {
   Transition<State> step(const State& state, Action action, Rng& rng) const { return model_.step(state, action, rng); }
   RewardBounds reward_bounds() const noexcept { return model_.reward_bounds(); }
   std::optional<ValueBounds> value_bounds() const noexcept { return model_.value_bounds(); }
+  std::optional<std::size_t> state_count() const noexcept { return model_.state_count(); }
   State initial_state() const { return start_; }
   int time_limit() const noexcept { return steps_; }
   json pose_json(const State& state) const { return python::state_json(state.value); }

@@ -76,6 +76,23 @@ FiniteMdp::FiniteMdp(FiniteMdpSpec spec) {
       actions_[s].push_back(static_cast<Action>(a));
     }
   }
+  // The states an episode can be in: the start and every state a non-terminal transition
+  // enters from one of them (breadth first).
+  std::vector<std::uint8_t> seen(spec.table.size(), 0);
+  std::vector<int> frontier{spec.start};
+  seen[static_cast<std::size_t>(spec.start)] = 1;
+  while (!frontier.empty()) {
+    const int state = frontier.back();
+    frontier.pop_back();
+    ++state_count_;
+    for (const auto& outcomes : spec.table[static_cast<std::size_t>(state)]) {
+      for (const FiniteOutcome& o : outcomes) {
+        if (o.terminal || seen[static_cast<std::size_t>(o.next)] != 0) continue;
+        seen[static_cast<std::size_t>(o.next)] = 1;
+        frontier.push_back(o.next);
+      }
+    }
+  }
   spec_ = std::make_shared<const FiniteMdpSpec>(std::move(spec));
 }
 

@@ -437,3 +437,57 @@ def test_value_bounds_errors_name_the_key():
         aags.AAGS(bad)
     bad.value_bounds = None  # declared as none: R/(1 - gamma)
     assert unsampled_bounds(aags.AAGS(bad, budget=1)) == pytest.approx((0.0, 20.0))
+
+
+class Cycle:
+    """Three states, two actions, nothing terminal (tests/test_models.hpp, make_stochastic):
+    every state is one an episode can be in."""
+
+    reward_bounds = (0.0, 1.0)
+    TABLE = {0: [[(0.5, 0, 0.2), (0.5, 1, 0.0)], [(0.8, 1, 0.1), (0.2, 2, 0.6)]],
+             1: [[(0.3, 0, 0.5), (0.7, 2, 0.9)], [(1.0, 1, 0.3)]],
+             2: [[(0.6, 0, 1.0), (0.4, 2, 0.0)], [(0.5, 1, 0.4), (0.5, 2, 0.7)]]}
+
+    def actions(self, state):
+        return [0, 1]
+
+    def step(self, state, action, rng):
+        u, total = rng.uniform(), 0.0
+        for p, nxt, r in self.TABLE[state][action]:
+            total += p
+            if u < total:
+                return nxt, r, False
+        return nxt, r, False
+
+
+class CountedCycle(Cycle):
+    state_count = 3
+
+
+def root_bounds(model):
+    d = aags.AAGS(model, alpha=0.5, budget=2000, horizon=20, seed=3).plan(0)
+    return [(a.lower, a.upper) for a in d.actions]
+
+
+def test_state_count_lets_aags_value_unseen_outcomes_over_the_states():
+    plain = root_bounds(Cycle())
+    too_many = CountedCycle()
+    too_many.state_count = 4  # never all met: the range rule exactly
+    assert root_bounds(too_many) == plain
+    counted = root_bounds(CountedCycle())
+    # The phantoms below V_max = 20: every root upper bound falls.
+    assert all(c[1] < p[1] - 0.1 for c, p in zip(counted, plain))
+    assert root_bounds(CountedCycle()) == counted  # seeded
+    assert aags.AAGS(CountedCycle(), frame_value="range", budget=2000, horizon=20, alpha=0.5, seed=3).plan(0) \
+        .actions[0].upper == pytest.approx(plain[0][1], abs=0)
+    assert aags.RiverSwim().state_count == 6 and aags.FrozenLake().state_count == 11
+
+
+@pytest.mark.parametrize("bad", [0, -2, "3", 2.5, True])
+def test_state_count_errors_name_the_key(bad):
+    model = CountedCycle()
+    model.state_count = bad
+    with pytest.raises(ValueError, match=r"state_count = .* is invalid: expected None or an integer >= 1"):
+        aags.AAGS(model)
+    with pytest.raises(ValueError, match=r"GymModel: state_count = .* is invalid: must be None or an int >= 1"):
+        aags.GymModel(object(), reward_bounds=(0, 1), actions=[0], state_count=bad)

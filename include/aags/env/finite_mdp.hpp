@@ -72,6 +72,9 @@ class FiniteMdp {
   std::vector<Outcome<State>> transitions(const State& state, Action action) const;
   std::span<const FiniteOutcome> outcomes(int state, Action action) const noexcept;
   int num_states() const noexcept { return static_cast<int>(spec_->table.size()); }
+  // The states an episode from the start can be in (aags/model.hpp, state_count): the start
+  // and the states non-terminal transitions enter from there.
+  std::size_t state_count() const noexcept { return state_count_; }
 
   // Environment (aags/env/episode.hpp).
   State initial_state() const noexcept { return {spec_->start}; }
@@ -97,6 +100,7 @@ class FiniteMdp {
   // Shared, immutable: copies of the model (one per planner, per thread) are cheap.
   std::shared_ptr<const FiniteMdpSpec> spec_;
   std::vector<std::vector<Action>> actions_;  // actions_[s] = 0..A(s)-1
+  std::size_t state_count_ = 0;
 };
 
 }  // namespace aags

@@ -62,7 +62,9 @@
 //   node_bound  hurwicz: L, U of a* (above); sampled: a* among the actions with N(s,a) > 0
 //               when there is one; max: L(s) = max_a Q⁻(s,a), U(s) = max_a Q⁺(s,a) (GBOP's).
 //   expand      optimistic: argmax Q⁺ (above); all_first: while the node has an unsampled
-//               action, one of those (seeded random among them), then argmax Q⁺.
+//               action, one of those (seeded random among them), then argmax Q⁺;
+//               leader_challenger: at the root, the wider interval of the leader (argmax H)
+//               and the challenger (argmax Q⁺ of the others; LUCB), below it argmax Q⁺.
 //   recommend   hurwicz: argmax H (above); conditioned: argmax_a of H over the belief
 //               function conditioned (Dempster's rule) on the outcomes observed, i.e. each
 //               focal set restricted to its observed outcomes, phantom-only sets dropped and
@@ -172,10 +174,16 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
                   : c.node_bound == "max"   ? NodeBound::kMax
                                             : NodeBound::kHurwicz;
     expand_all_first_ = c.expand == "all_first";
+    expand_leader_challenger_ = c.expand == "leader_challenger";
     never_known_ = c.known == "never";
     idm_strength_ = c.belief == "imprecise_dirichlet" ? c.idm_strength : 0.0;
     dominance_ = c.tie_break == "dominance";
     recommend_conditioned_ = c.recommend == "conditioned";
+    frame_from_states_ = c.frame_value == "states";
+    rewards_ = model.reward_bounds();
+    state_count_ = declared_state_count(model);
+    frame_lower_ = this->v_min_;
+    frame_upper_ = this->v_max_;
     backup_variants_ = node_bound_ != NodeBound::kHurwicz || c.released_node_init || c.released_horizon_leaf ||
                        c.released_delta || c.released_merge;
     set_keep_clean_edges(true);
@@ -265,11 +273,16 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       if (this->graph_.edge(edge).count > 0) backup_edge<true>(edge);  // <true>: checks every flag at run time
     }
   }
-  void end_search() { refresh_edges(this->root_); }
+  void end_search() {
+    refresh_edges(this->root_);
+    settle_frame();
+  }
 
   // expand = all_first: an unsampled action (seeded random among them) while there is one.
-  std::size_t select(NodeId node) {
+  // expand = leader_challenger: at the root (depth 0), leader_or_challenger.
+  std::size_t select(NodeId node, int depth) {
     refresh_edges(node);
+    if (expand_leader_challenger_ && depth == 0) return leader_or_challenger(node);
     if (expand_all_first_) {
       const auto& graph = this->graph_;
       std::size_t pick = 0;
@@ -291,7 +304,44 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       const std::span<const double> lower(this->bounds_.edge_lower.data() + first, n);
       return dominance_argmax(upper, lower, upper, &this->rngs_.choice);
     }
-    return Base::select(node);
+    return Base::select(node, depth);
+  }
+
+  // expand = leader_challenger, the root's rule of LUCB (Kalyanakrishnan, Tewari, Auer & Stone
+  // 2012) as Kaufmann & Koolen (2017, "Monte-Carlo tree search by best arm identification")
+  // use it at the root of a search: the leader is the action the search would recommend now
+  // (argmax H, ties as a*), the challenger the other action of greatest Q⁺ (ties as the
+  // trajectory's choice), and the trajectory samples whichever of the two has the wider
+  // interval Q⁺ − Q⁻ (the challenger on equal widths). Exploring by argmax Q⁺ at the root
+  // drives the root's upper bounds together, so that at α = 1 the recommendation argmax Q⁺
+  // is decided by how the samples split rather than by what they showed; sampling the less
+  // certain of the two candidates instead shrinks the intervals the recommendation compares.
+  // Below the root the trajectory is optimistic as before (the node bounds it feeds are
+  // values, not decisions). An unsampled action has the widest interval and Q⁺ = V_max, so
+  // every root action is sampled before any twice, unless it leads.
+  std::size_t leader_or_challenger(NodeId node) {
+    const std::size_t n = this->graph_.num_actions(node);
+    if (n == 1) return 0;
+    const EdgeId first = this->graph_.first_edge(node);
+    const std::span<const double> lower(this->bounds_.edge_lower.data() + first, n);
+    const std::span<const double> upper(this->bounds_.edge_upper.data() + first, n);
+    scratch_node_h_.resize(std::max(scratch_node_h_.size(), n));
+    for (std::size_t a = 0; a < n; ++a) scratch_node_h_[a] = hurwicz(lower[a], upper[a], this->config_.alpha);
+    const std::span<const double> h(scratch_node_h_.data(), n);
+    std::size_t leader = 0;
+    if (dominance_) {
+      leader = dominance_argmax(h, lower, upper, nullptr);
+    } else {
+      const double best = *std::max_element(h.begin(), h.end());
+      while (h[leader] < best - this->tolerance_) ++leader;
+    }
+    // The challenger: Q⁺ of the others, the leader's excluded by setting it below every value.
+    scratch_challenger_.assign(upper.begin(), upper.end());
+    scratch_challenger_[leader] = -INFINITY;
+    const std::span<const double> others(scratch_challenger_.data(), n);
+    const std::size_t challenger = dominance_ ? dominance_argmax(others, lower, upper, &this->rngs_.choice)
+                                              : argmax_random_tie(others, this->rngs_.choice);
+    return upper[challenger] - lower[challenger] >= upper[leader] - lower[leader] ? challenger : leader;
   }
 
   // tie_break = dominance: among the indices whose `primary` is within tol of the greatest,
@@ -349,7 +399,12 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     node_choices_[node].keep_initial = 1;
   }
   // released_propagation: each distinct node once, in a seeded uniformly random order.
+  // frame_value = graph: the phantoms' values are refreshed first; if they moved, every node
+  // is recomputed (they enter every edge).
   void order_propagation(std::vector<NodeId>& nodes) {
+    if (refresh_frame()) {
+      for (NodeId node = static_cast<NodeId>(this->graph_.size()); node-- > 0;) nodes.push_back(node);
+    }
     if (!this->config_.released_propagation) return;
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
@@ -365,14 +420,91 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   void on_clear() {
     node_choices_.clear();
     edge_beliefs_.clear();
+    continued_.clear();
+    states_met_ = 0;
+    frame_lower_ = this->v_min_;
+    frame_upper_ = this->v_max_;
   }
-  void on_new_node(NodeId) {
+
+  // frame_value = states. The frame of a belief function stands for an outcome not observed
+  // yet; Walley's IDM takes its lower and upper previsions as the minimum and the maximum
+  // over the possibility space. Under `range` that space is every return a model with these
+  // reward bounds could give, [V_min, V_max], at every step, so the frame's share of a value
+  // compounds along a path: a frame mass f per step is worth about f·(V_max − V)/(1 − γ(1 − f))
+  // at the root, which stays most of the range until f ≪ 1 − γ on every edge below. Under
+  // `states` the space is the model's states: an unseen outcome pays a reward in
+  // [R_min, R_max] and then either ends (worth 0 after it) or enters one of the states, so it
+  // is worth
+  //   R_min + γ·min(0, min_s L(s))   and   R_max + γ·max(0, max_s U(s))   (within [V_min, V_max]).
+  // That is sound only once the search has met every state an episode can be in, which the
+  // model declares (state_count, aags/model.hpp): a state not met could be worth anything.
+  // So until the search has continued from that many states (the root and the non-terminal
+  // successors it recorded), and on a model that declares no count, the phantoms stay at
+  // V_min, V_max: the rule is `range` there (sailing, a rare transition not seen yet).
+  // They are refreshed at the start of each propagation pass (order_propagation), which then
+  // recomputes every node if they moved, and to a fixed point at the end of the search.
+  // Returns whether they moved by more than tol.
+  bool refresh_frame() {
+    if (!frame_from_states_) return false;
+    mark_met(this->root_);
+    double lower = this->v_min_, upper = this->v_max_;
+    if (state_count_ && states_met_ >= *state_count_) {
+      const auto& graph = this->graph_;
+      const auto& bounds = this->bounds_;
+      double lowest = 0.0, highest = 0.0;  // an unseen outcome may end the episode
+      for (NodeId node = 0; node < static_cast<NodeId>(graph.size()); ++node) {
+        if (graph.num_actions(node) == 0 || continued_[node] == 0) continue;
+        lowest = std::min(lowest, bounds.lower(node));
+        highest = std::max(highest, bounds.upper(node));
+      }
+      const double gamma = this->config_.gamma;
+      lower = std::clamp(rewards_.min + gamma * lowest, this->v_min_, this->v_max_);
+      upper = std::clamp(rewards_.max + gamma * highest, this->v_min_, this->v_max_);
+    }
+    const bool moved = std::abs(lower - frame_lower_) > this->tolerance_ || std::abs(upper - frame_upper_) > this->tolerance_;
+    if (moved) {
+      frame_lower_ = lower;
+      frame_upper_ = upper;
+      frame_changed_at_ = backup_clock_ + 1;  // every edge's last computation predates it (edge_is_clean)
+      frame_moved_ = true;
+    }
+    return moved;
+  }
+  // The end of a search under frame_value = states: sweeps over every node until neither a
+  // bound nor the phantoms move by more than tol (at most kMaxFrameSweeps).
+  void settle_frame() {
+    if (!frame_moved_) return;  // the phantoms stayed at V_min, V_max: the range rule's search exactly
+    for (int sweep = 0; sweep < kMaxFrameSweeps; ++sweep) {
+      const bool moved = refresh_frame();
+      double change = 0.0;
+      auto& bounds = this->bounds_;
+      for (NodeId node = static_cast<NodeId>(this->graph_.size()); node-- > 0;) {
+        const double lower = bounds.lower(node), upper = bounds.upper(node);
+        this->recompute(node);
+        change = std::max({change, std::abs(bounds.lower(node) - lower), std::abs(bounds.upper(node) - upper)});
+      }
+      if (!moved && change <= this->tolerance_) break;
+    }
+    this->bounds_.mark_propagated();
+  }
+  void on_record(NodeId, EdgeId edge, std::size_t outcome) {
+    if (!frame_from_states_) return;
+    const Successor& o = this->graph_.edge(edge).successors[outcome];
+    if (!o.terminal) mark_met(o.node);
+  }
+  void mark_met(NodeId node) {
+    if (continued_[node] != 0) return;
+    continued_[node] = 1;
+    ++states_met_;
+  }
+  void on_new_node(NodeId node) {
     const std::size_t edges = this->graph_.num_edges();
     reserve(this->graph_.node_capacity(), this->graph_.edge_capacity());
     const std::uint8_t by_step = creating_edge_ != kNoEdge ? 1 : 0;
     node_choices_.push_back({this->tolerance_, 0, this->config_.released_node_init ? by_step : std::uint8_t{0}, by_step});
     creating_edge_ = kNoEdge;
     edge_beliefs_.resize(edges);
+    if (frame_from_states_) continued_.resize(std::max<std::size_t>(continued_.size(), node + 1), 0);
   }
   // The per-node and per-edge arrays grow with the graph's capacity (O(1) when they have it).
   void reserve(std::size_t nodes, std::size_t edges) {
@@ -397,6 +529,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     }
   }
   void begin_decision() {
+    frame_moved_ = false;  // (a reused graph keeps its phantoms with its bounds)
     if (dist2belief_.cache_size() > kMaxBeliefCache) {  // the memo would grow without bound
       dist2belief_.clear();
       for (EdgeBelief& b : edge_beliefs_) b.count = 0;
@@ -437,7 +570,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // graph the others are edges of 12-16 outcomes whose expectations are most of a backup.
   bool edge_is_clean(EdgeId edge, std::uint64_t last_backup) const {
     const Edge& e = this->graph_.edge(edge);
-    if (edge_beliefs_[edge].count != e.count) return false;
+    if (edge_beliefs_[edge].count != e.count || last_backup < frame_changed_at_) return false;
     for (const Successor& o : e.successors) {
       if (!o.terminal && node_choices_[o.node].changed_at >= last_backup) return false;
     }
@@ -484,8 +617,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       return;
     }
     // Both expectations in one pass over the focal sets; where cells are outcomes, inline.
-    const Interval q = !m.merged() ? m.mass().expectation(lower, upper, this->v_min_, this->v_max_)
-                                   : m.expectation(lower, upper, this->v_min_, this->v_max_);
+    const Interval q = !m.merged() ? m.mass().expectation(lower, upper, frame_lower_, frame_upper_)
+                                   : m.expectation(lower, upper, frame_lower_, frame_upper_);
     bounds.edge_lower[edge] = q.lower;
     bounds.edge_upper[edge] = q.upper;
   }
@@ -499,8 +632,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     const Interval sums = outcome_sums(e);
     const double s = idm_strength_;
     const double weight = 1.0 / (static_cast<double>(e.count) + s);
-    this->bounds_.edge_lower[edge] = (sums.lower + s * this->v_min_) * weight;
-    this->bounds_.edge_upper[edge] = (sums.upper + s * this->v_max_) * weight;
+    this->bounds_.edge_lower[edge] = (sums.lower + s * frame_lower_) * weight;
+    this->bounds_.edge_upper[edge] = (sums.upper + s * frame_upper_) * weight;
     edge_beliefs_[edge].count = e.count;  // what edge_is_clean compares
   }
   // Σ n_i (r̄_i + γ·L(s'_i)) and Σ n_i (r̄_i + γ·U(s'_i)) over the edge's outcomes.
@@ -544,8 +677,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     }
     const BeliefFunction& m = dist2belief_(scratch_counts_);
     const std::span<const double> cell_values(scratch_cell_values_.data(), cells);
-    return upper ? m.mass().upper_expectation(cell_values, this->v_max_)
-                 : m.mass().lower_expectation(cell_values, this->v_min_);
+    return upper ? m.mass().upper_expectation(cell_values, frame_upper_)
+                 : m.mass().lower_expectation(cell_values, frame_lower_);
   }
 
   // Recomputes Q⁻, Q⁺ of every action of `node` (which has actions), then a*, L, U; returns τ.
@@ -633,10 +766,23 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   double released_known_threshold_ = 0.0;
   NodeBound node_bound_ = NodeBound::kHurwicz;
   bool expand_all_first_ = false;
+  bool expand_leader_challenger_ = false;
   bool never_known_ = false;  // known = never
   double idm_strength_ = 0.0;  // belief = imprecise_dirichlet: its s (0: another belief)
   bool dominance_ = false;    // tie_break = dominance
   bool recommend_conditioned_ = false;
+  bool frame_from_states_ = false;  // frame_value = states
+  RewardBounds rewards_{};
+  std::optional<std::size_t> state_count_;  // the model's declaration (aags/model.hpp)
+  // The phantoms' values (frame_value; V_min, V_max under `range`) and the backup clock of
+  // their last change; per node whether the search continued from it (a non-terminal
+  // successor it recorded, or a root), and how many such nodes there are.
+  double frame_lower_ = 0.0, frame_upper_ = 0.0;
+  std::uint64_t frame_changed_at_ = 0;
+  bool frame_moved_ = false;  // whether they left V_min, V_max in this decision
+  std::vector<std::uint8_t> continued_;
+  std::size_t states_met_ = 0;
+  static constexpr int kMaxFrameSweeps = 10'000;
   bool backup_variants_ = false;  // a variant that backup_impl<true> handles is on
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
   // One record per node and one per edge (in huge pages once large, as the graph's arrays):
@@ -670,7 +816,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   HugePageVector<EdgeBelief> edge_beliefs_;
   // Scratch.
   std::vector<std::uint64_t> scratch_counts_;
-  std::vector<double> scratch_lower_, scratch_upper_, scratch_node_h_;
+  std::vector<double> scratch_lower_, scratch_upper_, scratch_node_h_, scratch_challenger_;
   std::vector<double> scratch_cell_values_;  // released_merge
 };
 

@@ -43,8 +43,9 @@ struct AagsConfig {
   double tolerance = 1e-9;
   // Variants (docs/PLANNERS.md, "AAGS variants"); these default to the paper's rules.
   std::string node_bound = "hurwicz";  // L(s), U(s): hurwicz (a*), sampled (a* among sampled), max
-  std::string expand = "optimistic";   // trajectory action: optimistic (argmax Q⁺), all_first
+  std::string expand = "optimistic";   // trajectory action: optimistic (argmax Q⁺), all_first, leader_challenger
   std::string recommend = "hurwicz";   // root choice: hurwicz (argmax H), conditioned
+  std::string frame_value = "states";  // the frame's phantoms: range (V_min, V_max; paper), states (learnt)
   // Consistency rules (docs/PLANNERS.md "Profiles"; docs/ALGORITHMS.md §10).
   std::string known = "never";         // count: known at N(ε, c_req, k) (paper); never: every step calls the model
   std::string tie_break = "dominance"; // first (paper: a* the first, else seeded random); dominance
@@ -123,12 +124,17 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
        choice("node_bound", &C::node_bound, {"hurwicz", "sampled", "max"},
               "node bounds: hurwicz = of a* = argmax H (paper); sampled = a* among the sampled actions when any "
               "is; max = L = max Q⁻, U = max Q⁺ (as GBOP)"),
-       choice("expand", &C::expand, {"optimistic", "all_first"},
+       choice("expand", &C::expand, {"optimistic", "all_first", "leader_challenger"},
               "trajectory action: optimistic = argmax Q⁺ (paper); all_first = an unsampled action first while "
-              "the node has one"),
+              "the node has one; leader_challenger = at the root the wider interval of the leader (argmax H) "
+              "and the challenger (argmax Q⁺ of the others), below it argmax Q⁺ (Kaufmann & Koolen 2017)"),
        choice("recommend", &C::recommend, {"hurwicz", "conditioned"},
               "root choice: hurwicz = argmax H (paper); conditioned = argmax H of each belief function "
               "conditioned on its observed outcomes (frame mass removed; a sampled action first)"),
+       choice("frame_value", &C::frame_value, {"range", "states"},
+              "what the frame's phantoms (an outcome not seen yet) are worth: range = V_min, V_max (paper); "
+              "states = R_min + gamma min(0, L), R_max + gamma max(0, U) over the model's states once the search "
+              "has met all of them (the model's state_count), else as range"),
        choice("known", &C::known, {"count", "never"},
               "when (s, a) stops calling the model: count = once N(s, a) >= N(eps, c_req, k), then free empirical "
               "steps (paper); never = every step calls the model (no belief is frozen while the budget lasts)"),
@@ -167,7 +173,8 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
                   {"released_intervals", false},
                   {"released_merge", false},
                   {"known", "count"},
-                  {"tie_break", "first"}}},
+                  {"tie_break", "first"},
+                  {"frame_value", "range"}}},
                 // The released code's rules, search and dist2belief, each its own key.
                 {"released",
                  {{"node_bound", "hurwicz"},
@@ -176,6 +183,7 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
                   {"belief", "fixed_epsilon"},
                   {"known", "count"},
                   {"tie_break", "first"},
+                  {"frame_value", "range"},
                   {"released_node_init", true},
                   {"released_horizon_leaf", true},
                   {"released_delta", true},
@@ -185,11 +193,13 @@ inline const params::Table<AagsConfig>& AagsConfig::parameters() {
                   {"released_intervals", true},
                   {"released_merge", true}}},
                 // A consistent AAGS (docs/ALGORITHMS.md §10, docs/PLANNERS.md "Profiles"):
-                // beliefs that concentrate as N grows, every step a sample, no dominated choice.
+                // beliefs that concentrate as N grows, every step a sample, no dominated choice,
+                // unseen outcomes valued over the model's states once all are met.
                 {"consistent",
                  {{"known", "never"},
                   {"belief", "imprecise_dirichlet"},
-                  {"tie_break", "dominance"}}}}});
+                  {"tie_break", "dominance"},
+                  {"frame_value", "states"}}}}});
   return table;
 }
 

@@ -41,7 +41,8 @@
 //   required  double backup(NodeId s)       recompute Q⁻, Q⁺ of every action of s (s has
 //                                            actions) and L(s), U(s); return τ(s)
 //             double recommendation_value(EdgeId) const
-//   defaults  select(s)                      argmax Q⁺, seeded random ties
+//   defaults  select(s, depth)               argmax Q⁺, seeded random ties (depth: transitions
+//                                            taken so far in the trajectory, 0 at the root)
 //             known(e) / kHasKnownPairs      never known: every step calls the model
 //             max_idle_trajectories()        no idle limit
 //             new_node_bounds(via)           [V_min, V_max]
@@ -171,7 +172,7 @@ class GraphSearch {
   bool known(EdgeId) const { return false; }
   std::uint64_t max_idle_trajectories() const { return std::numeric_limits<std::uint64_t>::max(); }
   // argmax_a Q⁺(s, a), exact ties broken by the choice RNG.
-  std::size_t select(NodeId node) {
+  std::size_t select(NodeId node, int /*depth*/) {
     const std::span<const double> upper(bounds_.edge_upper.data() + graph_.first_edge(node), graph_.num_actions(node));
     return argmax_random_tie(upper, rngs_.choice);
   }
@@ -293,7 +294,7 @@ class GraphSearch {
       if (graph_.num_actions(node) == 0) break;
       // Budget spent and no pair can be known: the next step would need the model.
       if (!Derived::kHasKnownPairs && decision.samples == config_.budget) break;
-      const std::size_t a = self().select(node);
+      const std::size_t a = self().select(node, depth);
       const EdgeId e = graph_.edge_id(node, a);
       NodeId next = kNoNode;
       bool terminal = false;
