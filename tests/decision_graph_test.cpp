@@ -68,6 +68,7 @@ TEST(DecisionGraph, AagsGraphMatchesViewsAndIndependentBeliefs) {
   EXPECT_DOUBLE_EQ(graph["v_min"].get<double>(), 0.0);
   EXPECT_NEAR(graph["v_max"].get<double>(), 20.0, 1e-9);
   const double v_max = graph["v_max"].get<double>();
+  EXPECT_EQ(graph["phantom_values"], json::array({0.0, v_max}));  // the paper's phantoms: the range
   EXPECT_EQ(graph["decision"]["action"], decision.action);
   // Nodes: the root and the terminal successors 1 (known), 2 (high), 3 (low); one action each.
   ASSERT_EQ(graph["nodes"].size(), 4u);
@@ -159,6 +160,7 @@ TEST(DecisionGraph, GbopGraphMatchesViews) {
   const json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
   ASSERT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
   EXPECT_EQ(graph["planner"], "gbop");
+  EXPECT_TRUE(graph["phantom_values"].is_null());  // AAGS only
   ASSERT_EQ(graph["nodes"].size(), 3u);  // all three states
   ASSERT_EQ(graph["edges"].size(), 6u);
   std::uint64_t samples = 0;
@@ -262,6 +264,34 @@ TEST(DecisionGraphFile, RejectsBrokenGraphsNamingTheField) {
   g = good;
   g["nodes"][0]["state"]["text"] = 7;
   EXPECT_THAT(validation_error(g), HasSubstr("nodes[0].state.text = 7 is invalid: expected a string"));
+  g = good;
+  g["phantom_values"] = json::array({g["v_max"].get<double>() + 1.0, 0.0});
+  EXPECT_THAT(validation_error(g), HasSubstr("phantom_values = ["));
+  EXPECT_THAT(validation_error(g), HasSubstr("expected null or [L, U], numbers with v_min <= L <= U <= v_max"));
+  g = good;
+  g.erase("phantom_values");  // a file written before the key: still read
+  EXPECT_EQ(validation_error(g), "");
+}
+
+TEST(DecisionGraph, AagsPhantomValuesAreTheLearntOnesOnceEveryStateIsMet) {
+  // make_stochastic with its three states declared: under the default frame_value = states
+  // the exported phantoms are the planner's, strictly inside [v_min, v_max].
+  struct Counted : TabularModel {
+    explicit Counted(TabularModel m) : TabularModel(std::move(m)) {}
+    std::size_t state_count() const { return 3; }
+  };
+  const Counted model(make_stochastic());
+  AagsConfig config;
+  config.budget = 2000;
+  config.horizon = 20;
+  AagsPlanner<Counted> planner(model, config);
+  const Decision decision = planner.plan(0);
+  const json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
+  ASSERT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
+  const Interval p = planner.phantom_values();
+  EXPECT_EQ(graph["phantom_values"], json::array({p.lower, p.upper}));
+  EXPECT_LT(p.upper, graph["v_max"].get<double>() - 1.0);
+  EXPECT_GE(p.lower, graph["v_min"].get<double>());
 }
 
 TEST(DecisionGraphFile, TruncatedTextIsOneClearError) {

@@ -114,6 +114,14 @@ class Validator {
     const double v_min = number(member(graph, "", "v_min"), "v_min");
     const double v_max = number(member(graph, "", "v_max"), "v_max");
     if (!(v_min <= v_max)) fail("v_max", graph["v_max"], "expected v_max >= v_min");
+    // Optional (files written before it have none): AAGS's phantom values [L, U].
+    if (graph.contains("phantom_values") && !graph["phantom_values"].is_null()) {
+      const json& p = graph["phantom_values"];
+      const bool pair = p.is_array() && p.size() == 2 && p[0].is_number() && p[1].is_number();
+      if (!pair || !(v_min <= p[0].get<double>() && p[0].get<double>() <= p[1].get<double>() && p[1].get<double>() <= v_max)) {
+        fail("phantom_values", p, "expected null or [L, U], numbers with v_min <= L <= U <= v_max");
+      }
+    }
     check_environment(member(graph, "", "environment"));
     check_decision(object(graph, "", "decision"));
     const json& nodes = array(graph, "", "nodes");

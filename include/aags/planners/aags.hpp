@@ -116,6 +116,9 @@
 //                        frame mass s/(N + s) -> 0.
 //   tie_break =          actions within tol of the best H (a*, the recommendation) or of the
 //     dominance          best Q⁺ (select): the greatest Q⁻ + Q⁺ (dominance_argmax).
+//   frame_value =        the phantoms worth R_min + γ·min(0, min L), R_max + γ·max(0, max U)
+//     states             over the states once the search has met as many as the model's
+//                        state_count, else V_min, V_max (refresh_frame).
 //
 // Randomness: the planners' one contract (decision_rng.hpp): decision d reseeds from
 // derive_seed(seed, {d, 0}) (tie breaks, empirical draws) and derive_seed(seed, {d, 1}) (the
@@ -192,6 +195,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   // ---- Read-only views of the last search beyond GraphSearch's --------------------------
   // τ(s) used at the node's last recomputation.
   double node_threshold(NodeId node) const { return node_choices_[node].threshold; }
+  // What the belief functions' phantoms L and U were worth at the end of the last search:
+  // V_min and V_max, or under frame_value = states the values learnt from the states' bounds.
+  Interval phantom_values() const noexcept { return {frame_lower_, frame_upper_}; }
   // Index (into graph().actions(node)) of the Hurwicz-chosen action a* at the last recomputation.
   std::size_t chosen_action(NodeId node) const { return node_choices_[node].chosen; }
   // Whether a backup keeps the Q⁻, Q⁺ of an edge whose inputs have not changed since they
@@ -399,7 +405,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     node_choices_[node].keep_initial = 1;
   }
   // released_propagation: each distinct node once, in a seeded uniformly random order.
-  // frame_value = graph: the phantoms' values are refreshed first; if they moved, every node
+  // frame_value = states: the phantoms' values are refreshed first; if they moved, every node
   // is recomputed (they enter every edge).
   void order_propagation(std::vector<NodeId>& nodes) {
     if (refresh_frame()) {

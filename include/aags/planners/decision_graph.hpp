@@ -249,6 +249,12 @@ nlohmann::ordered_json decision_graph_json(const M& model, const Planner& planne
   using decision_graph_detail::Json;
   Json search = decision_graph_detail::export_search(planner, summary);
   const Interval values = value_range(model, planner.config().gamma, planner.config().value_bounds);
+  // AAGS: what the phantoms L and U of its belief functions were worth (docs/INSPECT.md).
+  Json phantoms = nullptr;
+  if constexpr (requires { planner.phantom_values(); }) {
+    const Interval p = planner.phantom_values();
+    phantoms = Json::array({p.lower, p.upper});
+  }
   return Json{{"schema_version", kDecisionGraphSchemaVersion},
               {"planner", search["planner"]},
               {"structure", search["structure"]},
@@ -256,6 +262,7 @@ nlohmann::ordered_json decision_graph_json(const M& model, const Planner& planne
               {"config", planner.config().to_json()},
               {"v_min", values.lower},
               {"v_max", values.upper},
+              {"phantom_values", std::move(phantoms)},
               {"environment", std::move(environment)},
               {"decision", decision_summary_json(decision)},
               {"root", search["root"]},
