@@ -10,7 +10,7 @@ UCT and GBOP, with paired 95% percentile-bootstrap intervals (trials resampled w
 environment, the same indices for both sides: a trial is the same start and model seeds for
 every planner; 4 000 resamples, seed 2023):
 
-* mean score over the environments minus UCT's, at every episode budget >= 1 000, and α = 0's
+* mean score over the environments minus UCT's, at every episode budget >= 1 000 (--min-budget), and α = 0's
   minus GBOP's ("at least": the interval's upper end is >= 0; "above": its lower end is > 0);
 * the share of optimal first decisions at the largest decision budget, per environment where
   UCT or GBOP reaches 0.9;
@@ -77,6 +77,8 @@ def main():
     parser.add_argument("suite", help="a run_suite.py output directory")
     parser.add_argument("--family", default="AAGS consistent", help="the AAGS family to check (its label)")
     parser.add_argument("--md", help="also write the tables to this Markdown file")
+    parser.add_argument("--min-budget", type=int, default=1000,
+                        help="the smallest episode budget of the score comparison (default 1000)")
     args = parser.parse_args()
     root = Path(args.suite)
     envs = sorted({p.name.rsplit("-", 1)[0] for p in root.glob("*-decisions")} |
@@ -98,9 +100,6 @@ def main():
         lines.append(text)
         print(text)
 
-    def scores(env, key, trials):
-        return [episodes[env][key][t]["score"] for t in trials]
-
     def paired(env, key_a, key_b, value):
         a, b = episodes[env].get(key_a, {}), episodes[env].get(key_b, {})
         trials = sorted(set(a) & set(b))
@@ -114,12 +113,13 @@ def main():
     say(f"## Mean score minus the baseline's, over {len(envs_scored)} environments "
         f"({args.family}; paired 95% bootstrap intervals)")
     say()
-    say("| α | baseline | " + " | ".join(f"budget {b}" for b in ep_budgets if b >= 1000) + " |")
-    say("|---|---|" + "---|" * len([b for b in ep_budgets if b >= 1000]))
+    compared = [b for b in ep_budgets if b >= args.min_budget]
+    say("| α | baseline | " + " | ".join(f"budget {b}" for b in compared) + " |")
+    say("|---|---|" + "---|" * len(compared))
     for alpha in alphas:
         for baseline in (["UCT", "GBOP"] if alpha == 0 else ["UCT"]):
             cells = []
-            for b in (b for b in ep_budgets if b >= 1000):
+            for b in compared:
                 pairs = [paired(e, (args.family, alpha, b), (baseline, None, b), score) for e in envs_scored]
                 pairs = [p for p in pairs if p[0]]
                 if not pairs:

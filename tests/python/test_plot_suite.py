@@ -10,6 +10,7 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 RUN = ROOT / "scripts" / "run_suite.py"
 PLOT = ROOT / "scripts" / "plot_suite.py"
+GOALS = ROOT / "scripts" / "suite_goals.py"
 
 
 def run_suite(spec, out, cli):
@@ -88,6 +89,24 @@ def test_quick_suite_records_report_and_figures(tmp_path, cli):
         assert abs(float(cells[env]) - per_env[-1]) < 1e-5 * (1 + abs(per_env[-1]))
     overall = sum(per_env) / len(per_env)
     assert abs(float(cells["mean"]) - overall) < 1e-5 * (1 + abs(overall))
+
+    # scripts/suite_goals.py: its paired score difference against UCT, recomputed from the records.
+    goals = subprocess.run([sys.executable, str(GOALS), str(tmp_path), "--family", "AAGS paper", "--min-budget", "30"],
+                           capture_output=True, text=True, check=False)
+    assert goals.returncode == 0, goals.stderr
+    per_env = []
+    for env in spec["environments"]:
+        rows = records(tmp_path / f"{env}-episodes")
+        ours = {r["trial"]: r["score"] for r in rows if r["label"] == "AAGS paper alpha=0 budget=100"}
+        uct = {r["trial"]: r["score"] for r in rows if r["label"] == "UCT budget=100"}
+        per_env.append(sum(ours[t] - uct[t] for t in ours) / len(ours))
+    line = next(x for x in goals.stdout.splitlines() if x.startswith("| 0 | UCT |"))
+    printed = float(line.split("|")[4].split()[0])  # the budget-100 column, two decimals
+    assert abs(printed - sum(per_env) / len(per_env)) <= 0.005 + 1e-9
+    assert "## riverswim: share of episodes reaching the last state" in goals.stdout
+    unknown = subprocess.run([sys.executable, str(GOALS), str(tmp_path), "--family", "AAGS nothing"],
+                             capture_output=True, text=True, check=False)
+    assert unknown.returncode != 0 and "no entries of the family 'AAGS nothing'" in unknown.stderr
 
     # A filter that matches nothing is an error naming it.
     bad = subprocess.run([sys.executable, str(PLOT), str(tmp_path), "--labels", "^nothing$"], capture_output=True,
