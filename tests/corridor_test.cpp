@@ -9,11 +9,14 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <variant>
 #include <utility>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "aags/env/factory.hpp"
+#include "aags/env/finite_mdp.hpp"
 #include "aags/planners/aags.hpp"
 #include "aags/planners/gbop.hpp"
 #include "aags/planners/uct.hpp"
@@ -226,6 +229,52 @@ TEST(Corridor, DeclaredValueBoundsReachTheGoalAtEveryAlphaAtBudget500) {
     }
     EXPECT_GE(reached, 5) << "alpha " << alpha;
     if (alpha >= 0.5) EXPECT_EQ(undeclared, 0) << "alpha " << alpha;  // what the declaration changes
+  }
+}
+
+}  // namespace
+}  // namespace aags
+
+namespace aags {
+namespace {
+
+// The textbook corridor (aags::make_env("corridor"): the same 20 cells, reward bounds
+// [−1, 10]) declares the 19 states an episode can be in, so the default profile's
+// frame_value = states values an unseen outcome over them once its search has met them
+// all (docs/ALGORITHMS.md §10, rule 4), instead of at V_max = 200 at every step: with the
+// declared reward bounds alone, and no value_bounds, every α reaches the goal at budget
+// 1 000, where frame_value = range reaches it less often at α ≥ 0.5. (Here, 4 episodes per
+// α: 4 of 4 at every α under states; 4, 4, 1, 0, 0 under range for α = 0, .25, .5, .75, 1.
+// With `aags run --env corridor --budget 1000 --episodes 6`: 6 of 6 at every α under states;
+// 6, 0, 0, 0 of 6 at α = 0, .5, .75, 1 under range.)
+TEST(Corridor, StatesFrameReachesTheGoalAtEveryAlphaWithTheRewardBoundsAlone) {
+  const FiniteMdp model = std::get<FiniteMdp>(make_env("corridor", nlohmann::json::object()));
+  ASSERT_EQ(model.state_count(), 19U);
+  ASSERT_EQ(model.reward_bounds().min, -1.0);
+  auto reached = [&](const AagsConfig& c, std::uint64_t episode) {
+    AagsPlanner<FiniteMdp> planner(model, c);
+    Rng wind(1000 + episode);
+    FiniteState s = model.initial_state();
+    for (int step = 0; step < 150; ++step) {
+      const Transition<FiniteState> t = model.step(s, planner.plan(s).action, wind);
+      if (t.terminal) return true;
+      s = t.next;
+    }
+    return false;
+  };
+  for (double alpha : {0.0, 0.25, 0.5, 0.75, 1.0}) {
+    int states = 0, range = 0;
+    for (std::uint64_t episode = 0; episode < 4; ++episode) {
+      AagsConfig c;  // the default profile
+      c.alpha = alpha;
+      c.budget = 1000;
+      c.seed = 100 + episode;
+      states += reached(c, episode) ? 1 : 0;
+      c.frame_value = "range";
+      range += reached(c, episode) ? 1 : 0;
+    }
+    EXPECT_EQ(states, 4) << "alpha " << alpha;
+    if (alpha >= 0.5) EXPECT_LT(range, states) << "alpha " << alpha;  // what the rule changes
   }
 }
 
