@@ -15,6 +15,7 @@
 
 #include "aags/env/sailing.hpp"
 #include "aags/error.hpp"
+#include "aags/interrupt.hpp"
 #include "paper_rules.hpp"
 #include "same_decision.hpp"
 #include "test_models.hpp"
@@ -1217,6 +1218,42 @@ TEST(AagsFrameValue, OnceEveryStateIsMetThePhantomsAreTheMetStatesExtremeBoundsB
       EXPECT_GT(d.actions[a].upper, q[0][a] - 0.15) << alpha;
     }
   }
+}
+
+// CountedModel that requests an interrupt at its `trigger`-th step (0: never).
+class InterruptingModel : public CountedModel {
+ public:
+  InterruptingModel(TabularModel model, std::size_t count, std::uint64_t trigger)
+      : CountedModel(std::move(model), count), trigger_(trigger) {}
+  Transition<int> step(const int& s, Action a, Rng& rng) const {
+    if (++calls_ == trigger_) request_interrupt();
+    return CountedModel::step(s, a, rng);
+  }
+
+ private:
+  std::uint64_t trigger_;
+  mutable std::uint64_t calls_ = 0;
+};
+
+TEST(AagsFrameValue, AnInterruptCutsTheFinalSettlingShort) {
+  // The same search twice, the second interrupted at its last sample: the phantoms were
+  // learnt during it, so its end settles them, to the fixed point normally and for one sweep
+  // over the nodes after the interrupt (the decision returns within the anytime guarantee).
+  const AagsConfig c = consistent_config(0.5, 3000, 20);
+  const InterruptingModel quiet(testing::make_stochastic(), 3, 0);
+  const InterruptingModel loud(testing::make_stochastic(), 3, 3000);
+  AagsPlanner settled(quiet, c);
+  const Decision full = settled.plan(0);
+  AagsPlanner cut(loud, c);
+  const Decision early = cut.plan(0);
+  clear_interrupt();
+  EXPECT_EQ(full.stop_reason, StopReason::budget);
+  EXPECT_EQ(early.stop_reason, StopReason::interrupted);
+  EXPECT_EQ(early.samples, full.samples);
+  EXPECT_LT(settled.phantom_values().upper, 9.0);  // learnt (V_max = 10)
+  // One sweep (3 nodes) against at least two: the sweep that moved nothing ends the settling.
+  EXPECT_GE(settled.statistics().recomputations, cut.statistics().recomputations + 3);
+  for (const ActionStatistics& x : early.actions) EXPECT_LE(x.lower, x.upper);
 }
 
 TEST(AagsLeaderChallenger, SamplesTheWiderOfLeaderAndChallengerSoTwoTerminalArmsSplitEvenly) {

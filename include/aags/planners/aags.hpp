@@ -136,6 +136,7 @@
 #include "aags/confidence.hpp"
 #include "aags/dist2belief.hpp"
 #include "aags/hurwicz.hpp"
+#include "aags/interrupt.hpp"
 #include "aags/model.hpp"
 #include "aags/planners/aags_config.hpp"
 #include "aags/planners/decision.hpp"
@@ -481,6 +482,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   void settle_frame() {
     if (!frame_moved_) return;  // the phantoms stayed at V_min, V_max: the range rule's search exactly
     for (int sweep = 0; sweep < kMaxFrameSweeps; ++sweep) {
+      // Ctrl-C: the bounds after the sweeps so far are those of a search that ended earlier.
+      if (sweep > 0 && interrupt_requested()) break;
       const bool moved = refresh_frame();
       double change = 0.0;
       auto& bounds = this->bounds_;
