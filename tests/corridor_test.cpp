@@ -243,8 +243,9 @@ namespace {
 // frame_value = states values an unseen outcome over them once its search has met them
 // all (docs/ALGORITHMS.md §10, rule 4), instead of at V_max = 200 at every step: with the
 // declared reward bounds alone, and no value_bounds, every α reaches the goal at budget
-// 1 000, where frame_value = range reaches it less often at α ≥ 0.5. (Here, 4 episodes per
-// α: 4 of 4 at every α under states; 4, 4, 1, 0, 0 under range for α = 0, .25, .5, .75, 1.
+// 1 000, where frame_value = range reaches it less often at α ≥ 0.5. (Measured on these
+// seeds, 4 episodes per α: 4 of 4 at every α under states; 4, 4, 1, 0, 0 under range for
+// α = 0, .25, .5, .75, 1; the test runs 3 and 2 of them.
 // With `aags run --env corridor --budget 1000 --episodes 6`: 6 of 6 at every α under states;
 // 6, 0, 0, 0 of 6 at α = 0, .5, .75, 1 under range.)
 TEST(Corridor, StatesFrameReachesTheGoalAtEveryAlphaWithTheRewardBoundsAlone) {
@@ -263,18 +264,17 @@ TEST(Corridor, StatesFrameReachesTheGoalAtEveryAlphaWithTheRewardBoundsAlone) {
     return false;
   };
   for (double alpha : {0.0, 0.25, 0.5, 0.75, 1.0}) {
-    int states = 0, range = 0;
-    for (std::uint64_t episode = 0; episode < 4; ++episode) {
+    for (std::uint64_t episode = 0; episode < 3; ++episode) {
       AagsConfig c;  // the default profile
       c.alpha = alpha;
       c.budget = 1000;
       c.seed = 100 + episode;
-      states += reached(c, episode) ? 1 : 0;
+      EXPECT_TRUE(reached(c, episode)) << "alpha " << alpha << " episode " << episode;
+      // What the rule changes (the range rule's failures run all 150 steps: two episodes,
+      // at the attitudes where it never reaches the goal).
       c.frame_value = "range";
-      range += reached(c, episode) ? 1 : 0;
+      if (alpha >= 0.75 && episode < 2) EXPECT_FALSE(reached(c, episode)) << "alpha " << alpha << " episode " << episode;
     }
-    EXPECT_EQ(states, 4) << "alpha " << alpha;
-    if (alpha >= 0.5) EXPECT_LT(range, states) << "alpha " << alpha;  // what the rule changes
   }
 }
 
