@@ -482,7 +482,8 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   void settle_frame() {
     if (!frame_moved_) return;  // the phantoms stayed at V_min, V_max: the range rule's search exactly
     for (int sweep = 0; sweep < kMaxFrameSweeps; ++sweep) {
-      // Ctrl-C: the bounds after the sweeps so far are those of a search that ended earlier.
+      // Ctrl-C: the bounds after the sweeps so far are still valid (each sweep only applies
+      // the backups); the decision returns now rather than after O(nodes) more work.
       if (sweep > 0 && interrupt_requested()) break;
       const bool moved = refresh_frame();
       double change = 0.0;
