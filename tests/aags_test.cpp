@@ -24,6 +24,7 @@
 namespace aags {
 namespace {
 
+using testing::CountedModel;
 using testing::CountingModel;
 using testing::GridModel;
 using testing::GridState;
@@ -1126,16 +1127,6 @@ TEST(AagsConsistent, RootIntervalsShrinkWithTheBudgetAndTheDecisionBecomesOptima
 }
 
 // ---- frame_value = states and expand = leader_challenger (docs/PLANNERS.md) ----------------
-
-// A TabularModel that declares how many states an episode can be in (aags/model.hpp).
-class CountedModel : public TabularModel {
- public:
-  CountedModel(TabularModel model, std::size_t count) : TabularModel(std::move(model)), count_(count) {}
-  std::size_t state_count() const { return count_; }
-
- private:
-  std::size_t count_;
-};
 
 AagsConfig with_keys(const AagsConfig& c, const nlohmann::json& keys) { return AagsConfig::parameters().from_json(keys, c); }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gmock/gmock.h>
@@ -29,6 +30,7 @@ namespace {
 
 using nlohmann::json;
 using ::testing::HasSubstr;
+using testing::CountedModel;
 using testing::make_attitude;
 using testing::make_chain;
 using testing::make_stochastic;
@@ -52,15 +54,22 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
 // probability 1/2 each and ends. Every successor is terminal, so each edge's bounds are its
 // belief function's expectations of the outcome rewards with the phantoms at V_min = 0 and
 // V_max = 1/(1-γ) = 20: computed here from an independent dist2belief of the edge's counts.
+// The planner's decision from state 0 and its decision graph, which the reader must accept.
+template <class M, class Planner>
+std::pair<Decision, json> plan_and_export(const M& model, Planner& planner) {
+  const Decision decision = planner.plan(0);
+  json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
+  EXPECT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
+  return {decision, std::move(graph)};
+}
+
 TEST(DecisionGraph, AagsGraphMatchesViewsAndIndependentBeliefs) {
   const TabularModel model = make_attitude(0.5, 1.0, 0.0, 0.5);
   AagsConfig config = testing::paper_rules();
   config.budget = 40;
   config.seed = 3;
   AagsPlanner<TabularModel> planner(model, config);
-  const Decision decision = planner.plan(0);
-  const json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
-  ASSERT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
+  const auto [decision, graph] = plan_and_export(model, planner);
 
   EXPECT_EQ(graph["schema_version"], 1);
   EXPECT_EQ(graph["planner"], "aags");
@@ -156,9 +165,7 @@ TEST(DecisionGraph, GbopGraphMatchesViews) {
   config.horizon = 6;
   config.seed = 5;
   GbopPlanner<TabularModel> planner(model, config);
-  const Decision decision = planner.plan(0);
-  const json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
-  ASSERT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
+  const auto [decision, graph] = plan_and_export(model, planner);
   EXPECT_EQ(graph["planner"], "gbop");
   EXPECT_TRUE(graph["phantom_values"].is_null());  // AAGS only
   ASSERT_EQ(graph["nodes"].size(), 3u);  // all three states
@@ -188,9 +195,7 @@ TEST(DecisionGraph, UctTreeMatchesViews) {
   config.budget = 60;
   config.seed = 2;
   UctPlanner<TabularModel> planner(model, config);
-  const Decision decision = planner.plan(0);
-  const json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
-  ASSERT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
+  const auto [decision, graph] = plan_and_export(model, planner);
   EXPECT_EQ(graph["structure"], "tree");
   const auto& tree = planner.graph();
   ASSERT_EQ(graph["nodes"].size(), tree.size());
@@ -276,18 +281,12 @@ TEST(DecisionGraphFile, RejectsBrokenGraphsNamingTheField) {
 TEST(DecisionGraph, AagsPhantomValuesAreTheLearntOnesOnceEveryStateIsMet) {
   // make_stochastic with its three states declared: under the default frame_value = states
   // the exported phantoms are the planner's, strictly inside [v_min, v_max].
-  struct Counted : TabularModel {
-    explicit Counted(TabularModel m) : TabularModel(std::move(m)) {}
-    std::size_t state_count() const { return 3; }
-  };
-  const Counted model(make_stochastic());
+  const CountedModel model(make_stochastic(), 3);
   AagsConfig config;
   config.budget = 2000;
   config.horizon = 20;
-  AagsPlanner<Counted> planner(model, config);
-  const Decision decision = planner.plan(0);
-  const json graph = export_json(decision_graph_json(model, planner, decision, IntSummary{}));
-  ASSERT_NO_THROW(inspect::validate_decision_graph(graph, "test"));
+  AagsPlanner<CountedModel> planner(model, config);
+  const json graph = plan_and_export(model, planner).second;
   const Interval p = planner.phantom_values();
   EXPECT_EQ(graph["phantom_values"], json::array({p.lower, p.upper}));
   EXPECT_LT(p.upper, graph["v_max"].get<double>() - 1.0);

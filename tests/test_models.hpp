@@ -147,6 +147,17 @@ inline TabularModel make_stochastic() {
   return TabularModel(std::move(table), {0.0, 1.0});
 }
 
+// A TabularModel that declares how many states an episode can be in (aags/model.hpp,
+// state_count): AAGS's frame_value = states engages once its search has met that many.
+class CountedModel : public TabularModel {
+ public:
+  CountedModel(TabularModel model, std::size_t count) : TabularModel(std::move(model)), count_(count) {}
+  std::size_t state_count() const { return count_; }
+
+ private:
+  std::size_t count_;
+};
+
 // A deterministic width × height grid. Actions 0 S(0,-1), 1 W(-1,0), 2 N(0,1), 3 E(1,0),
 // 4 stay; a move off the grid stays. Reward 1 for a step that ends on the goal, else 0.
 // Nothing is terminal: every trajectory runs to the horizon, through cycles and self-loops.

@@ -17,6 +17,7 @@
 #include "aags/env/factory.hpp"
 #include "aags/env/textbook.hpp"
 #include "aags/error.hpp"
+#include "aags/solve.hpp"
 
 namespace aags {
 namespace {
@@ -433,6 +434,12 @@ TEST(FiniteMdp, StateCountIsTheStartAndTheStatesNonTerminalStepsEnterFromThere) 
   EXPECT_EQ(env_of("gambler", {{"goal", 16}, {"start", 5}}).state_count(), 15U);  // capitals 1..15; 0 and 16 end it
   EXPECT_EQ(env_of("cliff").state_count(), 37U);     // 48 cells less the 10 of the cliff (never entered) and the goal
   EXPECT_EQ(env_of("corridor").state_count(), 19U);  // 20 cells less the goal
+  // The same count as aags::solve's, an enumeration of its own (terminal successors not
+  // expanded, nor counted unless a non-terminal transition reaches them too).
+  for (const char* name : {"riverswim", "sixarms", "frozenlake", "gambler", "cliff", "corridor"}) {
+    const FiniteMdp env = env_of(name);
+    EXPECT_EQ(env.state_count(), solve(env, env.initial_state()).states) << name;
+  }
   // A cell the start cannot reach does not count: here the holes wall the start in.
   EXPECT_EQ(env_of("frozenlake", {{"map", nlohmann::json::array({"SHF", "HFG"})}}).state_count(), 1U);
 }

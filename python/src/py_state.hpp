@@ -49,12 +49,18 @@ inline RewardBounds reward_bounds_of(const py::object& model) {
   return result;
 }
 
-// model.value_bounds, optional, an attribute or a method: None, or (V_min, V_max) finite with
-// V_min < V_max (aags/model.hpp); otherwise InvalidArgument naming value_bounds.
+// An optional member of a model, an attribute or a method: its value, called if callable;
+// None when absent.
+inline py::object optional_member(const py::object& model, const char* name) {
+  if (!py::hasattr(model, name)) return py::none();
+  py::object value = model.attr(name);
+  return PyCallable_Check(value.ptr()) ? value() : value;
+}
+
+// model.value_bounds, optional: None, or (V_min, V_max) finite with V_min < V_max
+// (aags/model.hpp); otherwise InvalidArgument naming value_bounds.
 inline std::optional<ValueBounds> value_bounds_of(const py::object& model) {
-  if (!py::hasattr(model, "value_bounds")) return std::nullopt;
-  py::object bounds = model.attr("value_bounds");
-  if (PyCallable_Check(bounds.ptr())) bounds = bounds();
+  const py::object bounds = optional_member(model, "value_bounds");
   if (bounds.is_none()) return std::nullopt;
   const bool pair = py::isinstance<py::sequence>(bounds) && !py::isinstance<py::str>(bounds) && py::len(bounds) == 2;
   ValueBounds result{std::nan(""), std::nan("")};
@@ -67,12 +73,10 @@ inline std::optional<ValueBounds> value_bounds_of(const py::object& model) {
   return result;
 }
 
-// model.state_count, optional, an attribute or a method: None, or how many states an episode
-// can be in, an integer >= 1 (aags/model.hpp); otherwise InvalidArgument naming state_count.
+// model.state_count, optional: None, or how many states an episode can be in, an integer
+// >= 1 (aags/model.hpp); otherwise InvalidArgument naming state_count.
 inline std::optional<std::size_t> state_count_of(const py::object& model) {
-  if (!py::hasattr(model, "state_count")) return std::nullopt;
-  py::object count = model.attr("state_count");
-  if (PyCallable_Check(count.ptr())) count = count();
+  const py::object count = optional_member(model, "state_count");
   if (count.is_none()) return std::nullopt;
   if (!py::isinstance<py::int_>(count) || py::isinstance<py::bool_>(count) || py::cast<long long>(count) < 1)
     throw_invalid("state_count", repr_of(count), "expected None or an integer >= 1 (the states an episode can be in)");

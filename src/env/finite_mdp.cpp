@@ -77,7 +77,7 @@ FiniteMdp::FiniteMdp(FiniteMdpSpec spec) {
     }
   }
   // The states an episode can be in: the start and every state a non-terminal transition
-  // enters from one of them (breadth first).
+  // enters from one of them (a graph search; the order does not matter for the count).
   std::vector<std::uint8_t> seen(spec.table.size(), 0);
   std::vector<int> frontier{spec.start};
   seen[static_cast<std::size_t>(spec.start)] = 1;

@@ -136,7 +136,6 @@
 #include "aags/confidence.hpp"
 #include "aags/dist2belief.hpp"
 #include "aags/hurwicz.hpp"
-#include "aags/interrupt.hpp"
 #include "aags/model.hpp"
 #include "aags/planners/aags_config.hpp"
 #include "aags/planners/decision.hpp"
@@ -183,9 +182,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     idm_strength_ = c.belief == "imprecise_dirichlet" ? c.idm_strength : 0.0;
     dominance_ = c.tie_break == "dominance";
     recommend_conditioned_ = c.recommend == "conditioned";
-    frame_from_states_ = c.frame_value == "states";
-    rewards_ = model.reward_bounds();
+    // Without a declared count the rule is `range` exactly: no bookkeeping at all then.
     state_count_ = declared_state_count(model);
+    frame_from_states_ = c.frame_value == "states" && state_count_.has_value();
     frame_lower_ = this->v_min_;
     frame_upper_ = this->v_max_;
     backup_variants_ = node_bound_ != NodeBound::kHurwicz || c.released_node_init || c.released_horizon_leaf ||
@@ -333,15 +332,12 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     const std::span<const double> lower(this->bounds_.edge_lower.data() + first, n);
     const std::span<const double> upper(this->bounds_.edge_upper.data() + first, n);
     scratch_node_h_.resize(std::max(scratch_node_h_.size(), n));
-    for (std::size_t a = 0; a < n; ++a) scratch_node_h_[a] = hurwicz(lower[a], upper[a], this->config_.alpha);
-    const std::span<const double> h(scratch_node_h_.data(), n);
-    std::size_t leader = 0;
-    if (dominance_) {
-      leader = dominance_argmax(h, lower, upper, nullptr);
-    } else {
-      const double best = *std::max_element(h.begin(), h.end());
-      while (h[leader] < best - this->tolerance_) ++leader;
+    double best_h = -INFINITY;
+    for (std::size_t a = 0; a < n; ++a) {
+      scratch_node_h_[a] = hurwicz(lower[a], upper[a], this->config_.alpha);
+      best_h = std::max(best_h, scratch_node_h_[a]);
     }
+    const std::size_t leader = hurwicz_choice(node, n, best_h);  // ties as a*'s
     // The challenger: Q⁺ of the others, the leader's excluded by setting it below every value.
     scratch_challenger_.assign(upper.begin(), upper.end());
     scratch_challenger_[leader] = -INFINITY;
@@ -375,6 +371,14 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       }
     }
     return pick;
+  }
+  // a* from the H values in scratch_node_h_ (greatest best_h): the first within tol of it, or
+  // under tie_break = dominance the dominance rule's choice among those.
+  std::size_t hurwicz_choice(NodeId node, std::size_t n, double best_h) const {
+    if (dominance_) return dominance_a_star(node, n);
+    std::size_t best = 0;
+    while (scratch_node_h_[best] < best_h - this->tolerance_) ++best;
+    return best;
   }
   // a* under tie_break = dominance, from the H values of the backup in progress.
   std::size_t dominance_a_star(NodeId node, std::size_t n) const {
@@ -455,7 +459,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     if (!frame_from_states_) return false;
     mark_met(this->root_);
     double lower = this->v_min_, upper = this->v_max_;
-    if (state_count_ && states_met_ >= *state_count_) {
+    if (states_met_ >= *state_count_) {
       const auto& graph = this->graph_;
       const auto& bounds = this->bounds_;
       double lowest = 0.0, highest = 0.0;  // an unseen outcome may end the episode
@@ -465,8 +469,9 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
         highest = std::max(highest, bounds.upper(node));
       }
       const double gamma = this->config_.gamma;
-      lower = std::clamp(rewards_.min + gamma * lowest, this->v_min_, this->v_max_);
-      upper = std::clamp(rewards_.max + gamma * highest, this->v_min_, this->v_max_);
+      const RewardBounds rewards = this->model_->reward_bounds();
+      lower = std::clamp(rewards.min + gamma * lowest, this->v_min_, this->v_max_);
+      upper = std::clamp(rewards.max + gamma * highest, this->v_min_, this->v_max_);
     }
     const bool moved = std::abs(lower - frame_lower_) > this->tolerance_ || std::abs(upper - frame_upper_) > this->tolerance_;
     if (moved) {
@@ -477,25 +482,11 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
     }
     return moved;
   }
-  // The end of a search under frame_value = states: sweeps over every node until neither a
-  // bound nor the phantoms move by more than tol (at most kMaxFrameSweeps).
+  // The end of a search under frame_value = states: the skeleton's sweeps, with the phantoms
+  // refreshed before each, until neither they nor a bound move by more than tol.
   void settle_frame() {
     if (!frame_moved_) return;  // the phantoms stayed at V_min, V_max: the range rule's search exactly
-    for (int sweep = 0; sweep < kMaxFrameSweeps; ++sweep) {
-      // Ctrl-C: the bounds after the sweeps so far are still valid (each sweep only applies
-      // the backups); the decision returns now rather than after O(nodes) more work.
-      if (sweep > 0 && interrupt_requested()) break;
-      const bool moved = refresh_frame();
-      double change = 0.0;
-      auto& bounds = this->bounds_;
-      for (NodeId node = static_cast<NodeId>(this->graph_.size()); node-- > 0;) {
-        const double lower = bounds.lower(node), upper = bounds.upper(node);
-        this->recompute(node);
-        change = std::max({change, std::abs(bounds.lower(node) - lower), std::abs(bounds.upper(node) - upper)});
-      }
-      if (!moved && change <= this->tolerance_) break;
-    }
-    this->bounds_.mark_propagated();
+    this->sweep_to_fixed_point(kMaxFrameSweeps, [this] { return refresh_frame(); });
   }
   void on_record(NodeId, EdgeId edge, std::size_t outcome) {
     if (!frame_from_states_) return;
@@ -742,15 +733,11 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
       node_choices_[node].keep_initial = 0;
       if (node_bound_ == NodeBound::kSampled && any_sampled) {  // ... among the sampled actions
         while (graph.edge(node, best).count == 0 || scratch_node_h_[best] < best_sampled_h - tol) ++best;
-      } else if (dominance_) {
-        best = dominance_a_star(node, n);
       } else {
-        while (scratch_node_h_[best] < best_h - tol) ++best;
+        best = hurwicz_choice(node, n, best_h);
       }
-    } else if (dominance_) {
-      best = dominance_a_star(node, n);
     } else {
-      while (scratch_node_h_[best] < best_h - tol) ++best;
+      best = hurwicz_choice(node, n, best_h);
     }
     const EdgeId chosen = graph.edge_id(node, best);
     NodeChoice& choice = node_choices_[node];
@@ -781,8 +768,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   double idm_strength_ = 0.0;  // belief = imprecise_dirichlet: its s (0: another belief)
   bool dominance_ = false;    // tie_break = dominance
   bool recommend_conditioned_ = false;
-  bool frame_from_states_ = false;  // frame_value = states
-  RewardBounds rewards_{};
+  bool frame_from_states_ = false;  // frame_value = states and the model declares state_count
   std::optional<std::size_t> state_count_;  // the model's declaration (aags/model.hpp)
   // The phantoms' values (frame_value; V_min, V_max under `range`) and the backup clock of
   // their last change; per node whether the search continued from it (a non-terminal
@@ -792,7 +778,7 @@ class AagsPlanner : public GraphSearch<AagsPlanner<M>, M, AagsConfig, AagsSearch
   bool frame_moved_ = false;  // whether they left V_min, V_max in this decision
   std::vector<std::uint8_t> continued_;
   std::size_t states_met_ = 0;
-  static constexpr int kMaxFrameSweeps = 10'000;
+  static constexpr std::uint64_t kMaxFrameSweeps = 10'000;
   bool backup_variants_ = false;  // a variant that backup_impl<true> handles is on
   EdgeId creating_edge_ = kNoEdge;  // set by new_node_bounds for the following on_new_node
   // One record per node and one per edge (in huge pages once large, as the graph's arrays):

@@ -77,7 +77,6 @@
 #include <unordered_map>
 #include <vector>
 
-#include "aags/interrupt.hpp"
 #include "aags/model.hpp"
 #include "aags/mass_function.hpp"  // Interval
 #include "aags/planners/decision.hpp"
@@ -443,24 +442,9 @@ class GbopPlanner : public GraphSearch<GbopPlanner<M>, M, GbopConfig, GbopSearch
   }
 
   void final_value_iteration() {
-    auto& stats = this->stats_;
-    auto& bounds = this->bounds_;
-    for (stats.final_sweeps = 1; stats.final_sweeps <= kMaxFinalSweeps; ++stats.final_sweeps) {
-      // Ctrl-C: the bounds after the sweeps so far are still valid bounds (each sweep only
-      // applies the backups); the decision returns now rather than after O(nodes) more work.
-      if (stats.final_sweeps > 1 && interrupt_requested()) break;
-      double change = 0.0;
-      for (NodeId node = static_cast<NodeId>(this->graph_.size()); node-- > 0;) {
-        const double lower = bounds.lower(node), upper = bounds.upper(node);
-        this->recompute(node);
-        change = std::max({change, std::abs(bounds.lower(node) - lower), std::abs(bounds.upper(node) - upper)});
-      }
-      if (change <= this->tolerance_) {
-        stats.final_converged = true;
-        break;
-      }
-    }
-    bounds.mark_propagated();
+    const auto sweeps = this->sweep_to_fixed_point(kMaxFinalSweeps, [] { return false; });
+    this->stats_.final_sweeps = sweeps.count;
+    this->stats_.final_converged = sweeps.converged;
   }
 
   std::vector<double> p_hat_, values_lower_, values_upper_;  // scratch

@@ -74,6 +74,7 @@
 #include <utility>
 #include <vector>
 
+#include "aags/interrupt.hpp"
 #include "aags/mass_function.hpp"  // Interval
 #include "aags/model.hpp"
 #include "aags/planners/decision.hpp"
@@ -196,6 +197,37 @@ class GraphSearch {
   void diagnose_root(DecisionDiagnostics&) {}
 
   // ---- Helpers for the rules ------------------------------------------------------------
+  // Gauss–Seidel sweeps over the whole graph, newest nodes first, until no bound moves by more
+  // than tol and `before_sweep()` (called first in every sweep) reports no change, at most
+  // `max_sweeps`; an interrupt request ends them after the first sweep (the bounds so far are
+  // valid: each sweep only applies the backups). GBOP's final value iteration, AAGS's
+  // settling of frame_value = states. `count` numbers the sweep that ended them (1-based;
+  // max_sweeps + 1 when the cap did).
+  struct Sweeps {
+    std::uint64_t count = 0;
+    bool converged = false;
+  };
+  template <class BeforeSweep>
+  Sweeps sweep_to_fixed_point(std::uint64_t max_sweeps, BeforeSweep before_sweep) {
+    Sweeps sweeps;
+    for (sweeps.count = 1; sweeps.count <= max_sweeps; ++sweeps.count) {
+      if (sweeps.count > 1 && interrupt_requested()) break;
+      const bool moved = before_sweep();
+      double change = 0.0;
+      for (NodeId node = static_cast<NodeId>(graph_.size()); node-- > 0;) {
+        const double lower = bounds_.lower(node), upper = bounds_.upper(node);
+        recompute(node);
+        change = std::max({change, std::abs(bounds_.lower(node) - lower), std::abs(bounds_.upper(node) - upper)});
+      }
+      if (!moved && change <= tolerance_) {
+        sweeps.converged = true;
+        break;
+      }
+    }
+    bounds_.mark_propagated();
+    return sweeps;
+  }
+
   // r̄_i + γ·[L(s'_i), U(s'_i)]; a terminal outcome is worth its reward only.
   Interval outcome_values(const Successor& o) const {
     const GraphBounds::NodeRecord& next = bounds_.nodes[o.node];  // L and U in one cache line
