@@ -228,7 +228,9 @@ TEST(Corridor, DeclaredValueBoundsReachTheGoalAtEveryAlphaAtBudget500) {
       undeclared += run_episode(wide, model, 1000 + episode).reached ? 1 : 0;
     }
     EXPECT_GE(reached, 5) << "alpha " << alpha;
-    if (alpha >= 0.5) EXPECT_EQ(undeclared, 0) << "alpha " << alpha;  // what the declaration changes
+    if (alpha >= 0.5) {
+      EXPECT_EQ(undeclared, 0) << "alpha " << alpha;  // what the declaration changes
+    }
   }
 }
 
@@ -273,7 +275,9 @@ TEST(Corridor, StatesFrameReachesTheGoalAtEveryAlphaWithTheRewardBoundsAlone) {
       // What the rule changes (the range rule's failures run all 150 steps: two episodes,
       // at the attitudes where it never reaches the goal).
       c.frame_value = "range";
-      if (alpha >= 0.75 && episode < 2) EXPECT_FALSE(reached(c, episode)) << "alpha " << alpha << " episode " << episode;
+      if (alpha >= 0.75 && episode < 2) {
+        EXPECT_FALSE(reached(c, episode)) << "alpha " << alpha << " episode " << episode;
+      }
     }
   }
 }

@@ -254,6 +254,56 @@ TEST_F(ExperimentTest, ASecondRunIntoABusyDirectoryIsRefused) {
   EXPECT_EQ(aags({"experiment", smoke_, "--out", dir.string(), "--resume", "--quiet"}).exit_code, 0);
 }
 
+// A record is a function of its config only while the build's defaults stay the same: records
+// written by a build with other defaults (here: a key that build did not have, and a default
+// changed) are refused on resume, naming the record and the key, and nothing is written.
+TEST_F(ExperimentTest, ResumeRefusesRecordsWrittenWithOtherResolvedParams) {
+  const fs::path dir = scratch_ / "older";
+  ASSERT_EQ(aags({"experiment", smoke_, "--out", dir.string(), "--trials", "2", "--quiet"}).exit_code, 0);
+  std::vector<json> records;
+  {
+    std::ifstream in(dir / "trials.jsonl");
+    for (std::string line; std::getline(in, line);) records.push_back(json::parse(line));
+  }
+  ASSERT_EQ(records.size(), 6u);
+  const auto rewrite = [&](const std::vector<json>& lines) {
+    std::ofstream out(dir / "trials.jsonl", std::ios::trunc);
+    for (const json& r : lines) out << r.dump() << "\n";
+  };
+  const auto written = [&] {
+    std::ifstream in(dir / "trials.jsonl");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  // The same records resume (nothing to run).
+  Result r = aags({"experiment", smoke_, "--out", dir.string(), "--trials", "2", "--resume", "--quiet"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"run\":0"));
+
+  std::vector<json> older = records;
+  json* aags_record = nullptr;
+  for (json& record : older) {
+    if (record.at("planner") == "aags" && record.at("trial") == 1) aags_record = &record;
+  }
+  ASSERT_NE(aags_record, nullptr);
+  const std::string label = aags_record->at("label");
+  aags_record->at("params").erase("frame_value");  // a key that build did not have
+  rewrite(older);
+  const std::string before = written();
+  r = aags({"experiment", smoke_, "--out", dir.string(), "--trials", "2", "--resume", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, AllOf(HasSubstr("--resume = " + dir.string() + " is invalid"),
+                           HasSubstr("the record of trial 1, label \"" + label + "\""),
+                           HasSubstr("frame_value: record (absent), this build \"states\""),
+                           HasSubstr("run into another directory")));
+  EXPECT_EQ(written(), before);
+
+  aags_record->at("params")["frame_value"] = "range";  // a default changed
+  rewrite(older);
+  r = aags({"experiment", smoke_, "--out", dir.string(), "--trials", "2", "--resume", "--quiet"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("frame_value: record \"range\", this build \"states\""));
+}
+
 TEST_F(ExperimentTest, ShardsMergedEqualTheWholeStudy) {
   const fs::path whole = scratch_ / "whole", s0 = scratch_ / "s0", s1 = scratch_ / "s1", s2 = scratch_ / "s2";
   const fs::path merged = scratch_ / "merged";
@@ -287,6 +337,32 @@ TEST_F(ExperimentTest, ShardsMergedEqualTheWholeStudy) {
   const Result mixed = aags({"merge", (scratch_ / "mixed").string(), s0.string(), other.string()});
   EXPECT_EQ(mixed.exit_code, 2);
   EXPECT_THAT(mixed.err, HasSubstr("differs"));
+  // A shard of the same config run by a build with another default (frame_value): refused,
+  // naming the record, the key and both shards; nothing is written.
+  const fs::path older = scratch_ / "s1-older";
+  fs::create_directories(older);
+  fs::copy_file(s1 / "config.json", older / "config.json");
+  json first_changed;  // the first record the merge meets in that shard (records are in finishing order)
+  {
+    std::ofstream out(older / "trials.jsonl");
+    for (json record : aags::experiment::read_trials(s1)) {
+      if (record["planner"] == "aags") {
+        record["params"]["frame_value"] = "range";
+        if (first_changed.is_null()) first_changed = record;
+      }
+      out << record.dump() << "\n";
+    }
+  }
+  ASSERT_FALSE(first_changed.is_null());
+  const Result builds = aags({"merge", (scratch_ / "builds").string(), s0.string(), older.string(), s2.string()});
+  EXPECT_EQ(builds.exit_code, 2);
+  EXPECT_THAT(builds.err, AllOf(HasSubstr(older.string() + " is invalid: the record of trial " +
+                                          std::to_string(first_changed["trial"].get<int>()) + ", label \"" +
+                                          first_changed["label"].get<std::string>() + "\""),
+                                HasSubstr("other than those of the same entry in " + s0.string()),
+                                HasSubstr("frame_value: here \"range\", there \"states\""),
+                                HasSubstr("shards run by builds with other defaults")));
+  EXPECT_FALSE(fs::exists(scratch_ / "builds" / "config.json"));
 }
 
 TEST_F(ExperimentTest, ConfigErrorsExitTwoWithAMessageNamingTheField) {

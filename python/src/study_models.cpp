@@ -288,9 +288,7 @@ class PythonModels final : public experiment::ExternalModels {
                    json* trace_out, bool record_decisions) const {
     const experiment::PlannerEntry& entry = config.entries.at(entry_index);
     const experiment::TrialSeeds seeds = experiment::trial_seeds(config.master_seed, trial, entry.label);
-    json params = entry.params;
-    params["seed"] = seeds.planner;
-    const json resolved = resolved_planner_config(entry.planner, params);
+    const json resolved = experiment::job_params(config, trial, entry_index);
     const py::object model = as_model(config.env, call_factory(find_factory(config.env), config.env_config));
     const PyModel simulator(model);
     const py::object start = config.start.is_null() ? model.attr("initial_state")(PyRng(seeds.trial))

@@ -54,6 +54,9 @@ std::size_t merge_studies(const fs::path& out_dir, const std::vector<fs::path>& 
   const std::map<std::string, std::size_t> entry_order = entry_order_of(config, dirs.front());
 
   std::map<std::pair<int, std::size_t>, json> merged;
+  // Per entry, the params (seed aside) of its first record and where it came from: shards
+  // run by builds with other defaults hold the same config but not the same planners.
+  std::map<std::string, std::pair<json, fs::path>> entry_params;
   for (const fs::path& dir : dirs) {
     if (read_config_file(dir) != config) {
       throw_invalid(names.dirs, dir.string(), "its config.json differs from that of " + dirs.front().string() + ": not shards of one study");
@@ -62,6 +65,16 @@ std::size_t merge_studies(const fs::path& out_dir, const std::vector<fs::path>& 
       const auto [trial, label] = record_key(record);
       const auto order = entry_order.find(label);
       if (order == entry_order.end()) throw_invalid("label", label, "a record whose label is not in config.json (in " + dir.string() + ")");
+      json params = record.contains("params") ? record.at("params") : json::object();
+      if (params.is_object()) params.erase("seed");
+      const auto [first, inserted] = entry_params.try_emplace(label, params, dir);
+      if (!inserted && first->second.first != params) {
+        throw_invalid(names.dirs, dir.string(),
+                      "the record of trial " + std::to_string(trial) + ", label \"" + label +
+                          "\" holds planner params other than those of the same entry in " + first->second.second.string() +
+                          " (" + first_params_difference(params, first->second.first, {"here", "there"}) +
+                          "): shards run by builds with other defaults; rerun this shard with the other's build");
+      }
       if (!merged.emplace(std::pair{trial, order->second}, std::move(record)).second) {
         throw_invalid("record", "trial " + std::to_string(trial) + " label \"" + label + "\"",
                       "appears twice among the merged directories (overlapping shards?)");

@@ -60,6 +60,13 @@ json job_record(const StudyConfig& config, int trial, std::size_t entry_index, c
   return record;
 }
 
+json job_params(const StudyConfig& config, int trial, std::size_t entry_index) {
+  const PlannerEntry& entry = config.entries.at(entry_index);
+  json params = entry.params;
+  params["seed"] = trial_seeds(config.master_seed, trial, entry.label).planner;
+  return resolved_planner_config(entry.planner, params);
+}
+
 json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool record_trace, json* trace_out,
             bool record_decisions) {
   const PlannerEntry& entry = config.entries.at(entry_index);
@@ -67,9 +74,7 @@ json run_job(const StudyConfig& config, int trial, std::size_t entry_index, bool
   json env_config = config.env_config;
   env_config["seed"] = seeds.trial;
   const AnyEnvironment env = make_env(config.env, env_config);
-  json params = entry.params;
-  params["seed"] = seeds.planner;
-  const json resolved = resolved_planner_config(entry.planner, params);
+  const json resolved = job_params(config, trial, entry_index);
   const EpisodeOptions options{.steps = config.steps, .record_trace = record_trace, .record_decisions = record_decisions};
   // Mode "decisions" (study.hpp): the first decision goes into the record whole.
   json first_decision;

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 
 #include "aags/error.hpp"
@@ -33,9 +34,32 @@ void check_options(const RunOptions& options) {
   }
 }
 
-// Checks a study already in `dir` against `resolved` (refused unless resuming the same
-// study), writes config.json if there is none and returns the keys of the records done.
-std::set<std::pair<int, std::string>> open_study(const fs::path& dir, const json& resolved, const RunOptions& options) {
+// A record written by a build whose defaults differ (a key added, a default changed) would be
+// mixed silently with this build's: every record's params must be what this build resolves
+// for its entry and trial.
+void check_record_params(const StudyConfig& config, const json& record, const fs::path& dir, const RunOptions& options) {
+  const auto [trial, label] = record_key(record);
+  for (std::size_t j = 0; j < config.entries.size(); ++j) {
+    if (config.entries[j].label != label) continue;
+    const json expected = job_params(config, trial, j);
+    const auto recorded = record.find("params");
+    if (recorded == record.end() || *recorded != expected) {
+      throw_invalid(options.names.resume, dir.string(),
+                    "the record of trial " + std::to_string(trial) + ", label \"" + label +
+                        "\" holds planner params other than this build's for its entry (" +
+                        first_params_difference(recorded == record.end() ? json::object() : *recorded, expected,
+                                                {"record", "this build"}) +
+                        "): another build wrote it; refusing to mix records, run into another directory");
+    }
+    return;
+  }
+}
+
+// Checks a study already in `dir` against `config` (refused unless resuming the same study
+// with the same resolved planner params), writes config.json if there is none and returns
+// the keys of the records done.
+std::set<std::pair<int, std::string>> open_study(const fs::path& dir, const StudyConfig& config, const RunOptions& options) {
+  const json resolved = config.to_json();
   const RunOptionNames& names = options.names;
   const fs::path config_path = dir / "config.json";
   const fs::path trials_path = dir / "trials.jsonl";
@@ -54,7 +78,10 @@ std::set<std::pair<int, std::string>> open_study(const fs::path& dir, const json
     }
   }
   std::set<std::pair<int, std::string>> done;
-  for (const json& record : read_trials(dir)) done.insert(record_key(record));  // checks every complete line
+  for (const json& record : read_trials(dir)) {  // checks every complete line
+    check_record_params(config, record, dir, options);
+    done.insert(record_key(record));
+  }
   if (!have_config) write_file_atomically(names.out_dir, config_path, resolved.dump(2) + "\n");
   drop_partial_last_line(trials_path);
   if (options.record_episodes) {
@@ -89,7 +116,7 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options) {
   // Nothing is written until the directory, its lock and any existing study in it check out.
   create_output_directory(options.names.out_dir, dir);
   const DirectoryLock lock(dir, options.names.out_dir);
-  const std::set<std::pair<int, std::string>> done = open_study(dir, config.to_json(), options);
+  const std::set<std::pair<int, std::string>> done = open_study(dir, config, options);
 
   std::vector<std::pair<int, std::size_t>> jobs;  // (trial, entry) of this shard not yet done
   RunSummary summary;

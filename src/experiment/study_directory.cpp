@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <set>
 #include <system_error>
 #include <vector>
 
@@ -37,6 +38,23 @@ std::string read_study_file(const fs::path& path) {
 
 std::pair<int, std::string> record_key(const json& record) {
   return {record.at("trial").get<int>(), record.at("label").get<std::string>()};
+}
+
+std::string first_params_difference(const json& left, const json& right,
+                                    std::pair<std::string_view, std::string_view> names) {
+  std::set<std::string> keys;
+  for (const auto& [key, value] : left.items()) keys.insert(key);
+  for (const auto& [key, value] : right.items()) keys.insert(key);
+  const auto shown = [](const json& object, const std::string& key) {
+    return object.contains(key) ? object.at(key).dump() : std::string("(absent)");
+  };
+  for (const std::string& key : keys) {
+    if (shown(left, key) != shown(right, key)) {
+      return key + ": " + std::string(names.first) + " " + shown(left, key) + ", " + std::string(names.second) + " " +
+             shown(right, key);
+    }
+  }
+  return "(none)";
 }
 
 void drop_partial_last_line(const fs::path& path) {

@@ -26,6 +26,12 @@ std::string read_study_file(const std::filesystem::path& path);
 // (trial, label) of a record; throws json::exception when either is missing.
 std::pair<int, std::string> record_key(const nlohmann::json& record);
 
+// The first key (in key order) in which two planner configs differ, as
+// "KEY: record V, this build W" with `names` = {"record", "this build"} (a missing key shown
+// as (absent)); "(none)" when they are equal.
+std::string first_params_difference(const nlohmann::json& left, const nlohmann::json& right,
+                                    std::pair<std::string_view, std::string_view> names);
+
 // Cuts a trailing partial line (a crash mid-write) off trials.jsonl.
 void drop_partial_last_line(const std::filesystem::path& path);
 

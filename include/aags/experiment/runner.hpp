@@ -92,6 +92,10 @@ RunSummary run_study(const StudyConfig& config, const RunOptions& options);
 nlohmann::json run_job(const StudyConfig& config, int trial, std::size_t entry, bool record_trace,
                        nlohmann::json* trace_out, bool record_decisions = false);
 
+// The planner config of one job, as its record's "params" holds it: the entry's params with
+// the trial's planner seed and every default of this build resolved.
+nlohmann::json job_params(const StudyConfig& config, int trial, std::size_t entry);
+
 struct EpisodeResult;  // episode_runner.hpp
 
 // The record of a finished job from its episode, the one schema of trials.jsonl (header
