@@ -151,7 +151,8 @@ testing::OracleResult oracle_for(const Planner& planner) {
     for (NodeId n = 1; n < planner.graph().size(); ++n) fixed[n] = planner.node_bounds(n);  // root: never pinned
   }
   return testing::hurwicz_value_iteration(mdp, d2b, c.alpha, c.gamma, planner.v_min(), planner.v_max(), 1e-13,
-                                          200000, planner.tolerance(), rule, fixed);
+                                          200000, planner.tolerance(), rule, fixed,
+                                          c.belief == "imprecise_dirichlet" ? c.idm_strength : 0.0);
 }
 
 // A ring of `size` states, two actions: action a moves 1 + a or 2 + a cells on (probability
@@ -718,12 +719,9 @@ TEST_P(AagsVariantOracle, Chain) {
   expect_matches_oracle(planner);
 }
 
+// Its root edges collect more than K_max outcomes: dist2belief's beliefs merge them into
+// K_max cells, the IDM's are exact for any k (the oracle computes those from Walley's definition).
 TEST_P(AagsVariantOracle, FreshTreeWithHorizonLeaves) {
-  if (std::string(std::get<0>(GetParam())).find("imprecise_dirichlet") != std::string::npos) {
-    // Its root edges collect more than K_max outcomes: the oracle's dist2belief merges them
-    // into K_max cells (an outer bound), AAGS's IDM backup is exact for any k (aags.hpp).
-    GTEST_SKIP() << "the oracle merges beyond K_max; the IDM backup does not";
-  }
   const testing::FreshTree model;
   AagsConfig c = config(std::get<1>(GetParam()), 60, 4);
   c.beta_scale = 0.0;

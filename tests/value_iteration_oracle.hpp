@@ -14,7 +14,9 @@
 //     point). `fixed` (optional, per node) pins the bounds of a node none of whose actions is
 //     sampled (the released_node_init / released_horizon_leaf leaves).
 //     The expectations are computed here from the focal sets, independently of
-//     BeliefFunction's own lower/upper_expectation.
+//     BeliefFunction's own lower/upper_expectation; with idm_strength s > 0 (belief =
+//     imprecise_dirichlet) from Walley's definition instead, for any number of outcomes:
+//       Q⁻ = (Σ n_i (r̄_i + γ L(s'_i)) + s·V_min)/(N + s),  Q⁺ likewise with U and V_max.
 //   kl_value_iteration (GBOP, docs/ALGORITHMS.md §7): Q± = max/min over the KL ball
 //     KL(p̂‖p) ≤ radius(s,a) of Σ p_i (r̄_i + γ U_i / L_i), plus one unseen outcome worth
 //     V_max / V_min; U(s) = max_a Q⁺, L(s) = max_a Q⁻.
@@ -106,7 +108,8 @@ inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& d
                                             double gamma, double v_min, double v_max, double tolerance = 1e-13,
                                             int max_sweeps = 200000, double tie_tolerance = 0.0,
                                             OracleNodeBound node_bound = OracleNodeBound::kHurwicz,
-                                            const std::vector<std::optional<Interval>>& fixed = {}) {
+                                            const std::vector<std::optional<Interval>>& fixed = {},
+                                            double idm_strength = 0.0) {
   const std::size_t n = mdp.actions.size();
   OracleResult r;
   r.lower.assign(n, v_min);
@@ -119,7 +122,7 @@ inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& d
     for (const auto& outcomes : mdp.actions[s]) {
       std::vector<std::uint64_t> counts;
       for (const OracleOutcome& o : outcomes) counts.push_back(o.count);
-      beliefs[s].push_back(outcomes.empty() ? nullptr : &dist2belief(counts));
+      beliefs[s].push_back(outcomes.empty() || idm_strength > 0.0 ? nullptr : &dist2belief(counts));
     }
   }
   for (r.sweeps = 1; r.sweeps <= max_sweeps; ++r.sweeps) {
@@ -133,12 +136,23 @@ inline OracleResult hurwicz_value_iteration(const OracleMdp& mdp, Dist2Belief& d
         continue;
       }
       for (std::size_t a = 0; a < acts.size(); ++a) {
-        if (beliefs[s][a] != nullptr) {
-          std::vector<double> lv, uv;
-          for (const OracleOutcome& o : acts[a]) {
-            lv.push_back(o.reward + (o.terminal ? 0.0 : gamma * r.lower[o.next]));
-            uv.push_back(o.reward + (o.terminal ? 0.0 : gamma * r.upper[o.next]));
+        if (acts[a].empty()) continue;
+        std::vector<double> lv, uv;
+        for (const OracleOutcome& o : acts[a]) {
+          lv.push_back(o.reward + (o.terminal ? 0.0 : gamma * r.lower[o.next]));
+          uv.push_back(o.reward + (o.terminal ? 0.0 : gamma * r.upper[o.next]));
+        }
+        if (idm_strength > 0.0) {
+          double count = 0.0, lower_sum = 0.0, upper_sum = 0.0;
+          for (std::size_t i = 0; i < acts[a].size(); ++i) {
+            const auto n_i = static_cast<double>(acts[a][i].count);
+            count += n_i;
+            lower_sum += n_i * lv[i];
+            upper_sum += n_i * uv[i];
           }
+          r.q_lower[s][a] = (lower_sum + idm_strength * v_min) / (count + idm_strength);
+          r.q_upper[s][a] = (upper_sum + idm_strength * v_max) / (count + idm_strength);
+        } else {
           const Interval q = focal_expectation(*beliefs[s][a], lv, uv, v_min, v_max);
           r.q_lower[s][a] = q.lower;
           r.q_upper[s][a] = q.upper;
