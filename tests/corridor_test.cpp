@@ -9,8 +9,8 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
-#include <variant>
 #include <utility>
+#include <variant>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -185,12 +185,6 @@ TEST(Corridor, DISABLED_Report) {
   print("UCT (c 8, rollout 25)", runs);
 }
 
-}  // namespace
-}  // namespace aags
-
-namespace aags {
-namespace {
-
 // The consistent profile (docs/ALGORITHMS.md §10) with the tight bounds [−1, 10] that pin the
 // paper's Q⁻ at V_min: every α reaches the goal once the budget lets the search see it.
 TEST(Corridor, ConsistentProfileWithTightBoundsReachesTheGoalAtEveryAlpha) {
@@ -233,12 +227,6 @@ TEST(Corridor, DeclaredValueBoundsReachTheGoalAtEveryAlphaAtBudget500) {
     }
   }
 }
-
-}  // namespace
-}  // namespace aags
-
-namespace aags {
-namespace {
 
 // The textbook corridor (aags::make_env("corridor"): the same 20 cells, reward bounds
 // [−1, 10]) declares the 19 states an episode can be in, so the default profile's

@@ -50,10 +50,6 @@ std::size_t count_of(const std::string& text, const std::string& needle) {
   return n;
 }
 
-// make_attitude: action 0 pays 0.5 and ends (one outcome), action 1 pays 1 or 0 with
-// probability 1/2 each and ends. Every successor is terminal, so each edge's bounds are its
-// belief function's expectations of the outcome rewards with the phantoms at V_min = 0 and
-// V_max = 1/(1-γ) = 20: computed here from an independent dist2belief of the edge's counts.
 // The planner's decision from state 0 and its decision graph, which the reader must accept.
 template <class M, class Planner>
 std::pair<Decision, json> plan_and_export(const M& model, Planner& planner) {
@@ -63,6 +59,10 @@ std::pair<Decision, json> plan_and_export(const M& model, Planner& planner) {
   return {decision, std::move(graph)};
 }
 
+// make_attitude: action 0 pays 0.5 and ends (one outcome), action 1 pays 1 or 0 with
+// probability 1/2 each and ends. Every successor is terminal, so each edge's bounds are its
+// belief function's expectations of the outcome rewards with the phantoms at V_min = 0 and
+// V_max = 1/(1-γ) = 20: computed here from an independent dist2belief of the edge's counts.
 TEST(DecisionGraph, AagsGraphMatchesViewsAndIndependentBeliefs) {
   const TabularModel model = make_attitude(0.5, 1.0, 0.0, 0.5);
   AagsConfig config = testing::paper_rules();

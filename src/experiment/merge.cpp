@@ -65,8 +65,7 @@ std::size_t merge_studies(const fs::path& out_dir, const std::vector<fs::path>& 
       const auto [trial, label] = record_key(record);
       const auto order = entry_order.find(label);
       if (order == entry_order.end()) throw_invalid("label", label, "a record whose label is not in config.json (in " + dir.string() + ")");
-      json params = record.contains("params") ? record.at("params") : json::object();
-      if (params.is_object()) params.erase("seed");
+      json params = params_but_seed(record);
       const auto [first, inserted] = entry_params.try_emplace(label, params, dir);
       if (!inserted && first->second.first != params) {
         throw_invalid(names.dirs, dir.string(),

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <mutex>
 #include <set>
 #include <stdexcept>
@@ -35,23 +36,20 @@ void check_options(const RunOptions& options) {
 }
 
 // A record written by a build whose defaults differ (a key added, a default changed) would be
-// mixed silently with this build's: every record's params must be what this build resolves
-// for its entry and trial.
-void check_record_params(const StudyConfig& config, const json& record, const fs::path& dir, const RunOptions& options) {
-  const auto [trial, label] = record_key(record);
-  for (std::size_t j = 0; j < config.entries.size(); ++j) {
-    if (config.entries[j].label != label) continue;
-    const json expected = job_params(config, trial, j);
-    const auto recorded = record.find("params");
-    if (recorded == record.end() || *recorded != expected) {
-      throw_invalid(options.names.resume, dir.string(),
-                    "the record of trial " + std::to_string(trial) + ", label \"" + label +
-                        "\" holds planner params other than this build's for its entry (" +
-                        first_params_difference(recorded == record.end() ? json::object() : *recorded, expected,
-                                                {"record", "this build"}) +
-                        "): another build wrote it; refusing to mix records, run into another directory");
-    }
-    return;
+// mixed silently with this build's: every record's params, the seed aside, must be what this
+// build resolves for its entry (label -> those params: `expected`).
+void check_record_params(const std::map<std::string, json>& expected, const json& record,
+                         const std::pair<int, std::string>& key, const fs::path& dir, const RunOptions& options) {
+  const auto& [trial, label] = key;
+  const auto entry = expected.find(label);
+  if (entry == expected.end()) return;
+  const json recorded = params_but_seed(record);
+  if (recorded != entry->second) {
+    throw_invalid(options.names.resume, dir.string(),
+                  "the record of trial " + std::to_string(trial) + ", label \"" + label +
+                      "\" holds planner params other than this build's for its entry (" +
+                      first_params_difference(recorded, entry->second, {"record", "this build"}) +
+                      "): another build wrote it; refusing to mix records, run into another directory");
   }
 }
 
@@ -77,10 +75,17 @@ std::set<std::pair<int, std::string>> open_study(const fs::path& dir, const Stud
                     "refusing to mix studies");
     }
   }
+  std::map<std::string, json> expected;  // per label, this build's params (seed aside)
+  for (std::size_t j = 0; have_trials && j < config.entries.size(); ++j) {
+    json params = job_params(config, 0, j);
+    params.erase("seed");
+    expected.emplace(config.entries[j].label, std::move(params));
+  }
   std::set<std::pair<int, std::string>> done;
   for (const json& record : read_trials(dir)) {  // checks every complete line
-    check_record_params(config, record, dir, options);
-    done.insert(record_key(record));
+    auto key = record_key(record);
+    check_record_params(expected, record, key, dir, options);
+    done.insert(std::move(key));
   }
   if (!have_config) write_file_atomically(names.out_dir, config_path, resolved.dump(2) + "\n");
   drop_partial_last_line(trials_path);

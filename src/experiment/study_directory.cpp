@@ -40,6 +40,13 @@ std::pair<int, std::string> record_key(const json& record) {
   return {record.at("trial").get<int>(), record.at("label").get<std::string>()};
 }
 
+json params_but_seed(const json& record) {
+  const auto found = record.find("params");
+  json params = found != record.end() && found->is_object() ? *found : json::object();
+  params.erase("seed");
+  return params;
+}
+
 std::string first_params_difference(const json& left, const json& right,
                                     std::pair<std::string_view, std::string_view> names) {
   std::set<std::string> keys;

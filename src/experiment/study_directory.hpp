@@ -26,6 +26,10 @@ std::string read_study_file(const std::filesystem::path& path);
 // (trial, label) of a record; throws json::exception when either is missing.
 std::pair<int, std::string> record_key(const nlohmann::json& record);
 
+// A record's "params" without its "seed" (an empty object when it has none): what every
+// record of one entry shares, whatever its trial (the seed is the trial's, study.hpp).
+nlohmann::json params_but_seed(const nlohmann::json& record);
+
 // The first key (in key order) in which two planner configs differ, as
 // "KEY: record V, this build W" with `names` = {"record", "this build"} (a missing key shown
 // as (absent)); "(none)" when they are equal.
